@@ -1,0 +1,62 @@
+#pragma once
+// Plain data exchanged across the HAL boundary, once per cycle. Joint order: hip, knee, ankle.
+// No OS or bus headers here: backends translate to and from these.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+namespace llrr::hal {
+
+inline constexpr std::size_t kJointCount = 3;
+enum class Joint : std::uint8_t { kHip = 0, kKnee = 1, kAnkle = 2 };
+inline constexpr std::array<const char*, kJointCount> kJointNames{"hip", "knee", "ankle"};
+
+using TimeNs = std::int64_t;  // monotonic nanoseconds
+
+// Drive status bits reported by each drive (and by the plant backend the same way).
+namespace status {
+inline constexpr std::uint16_t kReady = 1u << 0;      // powered, configured, may be enabled
+inline constexpr std::uint16_t kEnabled = 1u << 1;    // bridge enabled, follows duty
+inline constexpr std::uint16_t kFault = 1u << 2;      // see fault bits
+}  // namespace status
+
+// Drive fault bits (sticky in the drive until it is disabled and re-enabled).
+namespace drive_fault {
+inline constexpr std::uint16_t kOvercurrent = 1u << 0;
+inline constexpr std::uint16_t kOvertemperature = 1u << 1;
+inline constexpr std::uint16_t kUndervoltage = 1u << 2;
+inline constexpr std::uint16_t kOvervoltage = 1u << 3;
+inline constexpr std::uint16_t kEncoder = 1u << 4;
+inline constexpr std::uint16_t kCommandTimeout = 1u << 5;
+inline constexpr std::uint16_t kInternal = 1u << 6;
+}  // namespace drive_fault
+
+struct JointFeedback {
+  std::int32_t encoder_counts = 0;  // motor-side quadrature counts, wraps as int32
+  float current_A = 0.0f;           // motor current, signed
+  std::uint16_t status = 0;         // status::*
+  std::uint16_t faults = 0;         // drive_fault::*
+  TimeNs sample_time_ns = 0;        // when the drive sampled encoder and current
+  bool fresh = false;               // a new sample arrived since the previous read()
+};
+
+struct Feedback {
+  std::array<JointFeedback, kJointCount> joints{};
+  bool estop_pressed = false;  // the e-stop input, as wired to the controller
+  // Bus / transport problems seen since the last read (error frames, lost frames...).
+  std::uint32_t link_errors = 0;
+};
+
+struct JointCommand {
+  float duty = 0.0f;    // PWM duty in [-1, 1]; motor voltage = duty * supply
+  bool enable = false;  // request bridge enabled
+};
+
+struct Command {
+  std::array<JointCommand, kJointCount> joints{};
+};
+
+// Small status codes in the ArduPilot manner: negative error, 0 nothing to do, 1 done.
+enum class IoStatus : std::int8_t { kError = -1, kNoData = 0, kOk = 1 };
+
+}  // namespace llrr::hal
