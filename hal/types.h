@@ -19,6 +19,10 @@ inline constexpr std::uint16_t kReady = 1u << 0;      // powered, configured, ma
 inline constexpr std::uint16_t kEnabled = 1u << 1;    // bridge enabled, follows duty
 inline constexpr std::uint16_t kFault = 1u << 2;      // see fault bits
 }  // namespace status
+// Drive enable is a polled state machine: the controller holds JointCommand::enable and
+// watches these bits, one read per cycle. A drive goes kReady -> (enable held for its
+// enable delay) -> kReady|kEnabled; a fault drops kEnabled and sets kFault until the enable
+// request is released and raised again. Releasing enable disables the bridge at once.
 
 // Drive fault bits (sticky in the drive until it is disabled and re-enabled).
 namespace drive_fault {
@@ -32,7 +36,8 @@ inline constexpr std::uint16_t kInternal = 1u << 6;
 }  // namespace drive_fault
 
 struct JointFeedback {
-  std::int32_t encoder_counts = 0;  // motor-side quadrature counts, wraps as int32
+  // Motor-side quadrature counts, wraps as int32 (a consumer must difference them modulo 2^32).
+  std::int32_t encoder_counts = 0;
   float current_A = 0.0f;           // motor current, signed
   std::uint16_t status = 0;         // status::*
   std::uint16_t faults = 0;         // drive_fault::*
@@ -48,8 +53,8 @@ struct Feedback {
 };
 
 struct JointCommand {
-  float duty = 0.0f;    // PWM duty in [-1, 1]; motor voltage = duty * supply
-  bool enable = false;  // request bridge enabled
+  float duty = 0.0f;    // PWM duty in [-1, 1]; motor voltage = duty * supply. Ignored when disabled.
+  bool enable = false;  // request bridge enabled (hold it true every cycle to stay enabled)
 };
 
 struct Command {

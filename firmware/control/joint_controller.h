@@ -11,9 +11,11 @@ class JointController {
   virtual const char* name() const noexcept = 0;
   // Real-time. Clears integrators and filters so the next update() starts bumpless at `state`.
   virtual void reset(const JointState& state) noexcept = 0;
-  // Real-time, never blocks, never throws. dt_s is the measured period (already clamped).
-  // Output voltages are saturated to +-supply_V with anti-windup; may be non-finite only if
-  // inputs were, which the safety supervisor catches.
+  // Real-time, never blocks, never throws, no allocation. dt_s is the measured period
+  // (already clamped). Output voltages are saturated to +-supply_V with anti-windup.
+  // Contract on bad input: if any of state, ref or dt_s is non-finite, the output is zero
+  // volts with ControlOutput::non_finite set and the controller's state is left untouched;
+  // the safety supervisor turns that into a fault. The output is otherwise always finite.
   virtual ControlOutput update(const JointState& state, const Reference& ref, double dt_s) noexcept = 0;
 };
 

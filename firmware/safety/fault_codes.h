@@ -1,6 +1,7 @@
 #pragma once
 // Stable fault codes: the numbers are part of the telemetry and summary.json interface.
-// Never renumber; add new codes at the end of their group.
+// Never renumber; add new codes at the end of their group. The reaction of every code, its
+// detection rule and latency are tabulated in firmware/safety/README.md.
 #include <cstdint>
 
 namespace llrr::firmware {
@@ -12,6 +13,8 @@ enum class FaultCode : std::uint16_t {
   kHardLimit = 11,        // hard position limit crossed: immediate disable
   kVelocityLimit = 12,
   kTrackingError = 13,    // |q_ref - q| too large (patient resisting, spasticity): controlled stop
+  kHardLimitPredicted = 14,  // q + qd * brake_time would pass the hard limit: immediate disable
+  kOverspeed = 15,        // |qd| far above the velocity limit (a runaway): immediate disable
   // Sensors
   kOvercurrent = 20,      // measured motor current above the limit
   kEncoderJump = 21,      // implausible step between two samples
@@ -34,6 +37,43 @@ enum class FaultReaction : std::uint8_t {
   kImmediateDisable = 1,  // zero duty and disable now
 };
 
+// Every code but kNone, in numeric order (for tables, telemetry headers and tests).
+inline constexpr FaultCode kAllFaultCodes[] = {
+    FaultCode::kSoftLimit,      FaultCode::kHardLimit,          FaultCode::kVelocityLimit,
+    FaultCode::kTrackingError,  FaultCode::kHardLimitPredicted, FaultCode::kOverspeed,
+    FaultCode::kOvercurrent,    FaultCode::kEncoderJump,        FaultCode::kEncoderFrozen,
+    FaultCode::kStaleFeedback,  FaultCode::kDriveFault,         FaultCode::kDriveEnableTimeout,
+    FaultCode::kBusError,       FaultCode::kOverruns,           FaultCode::kNonFiniteOutput,
+    FaultCode::kEstop,
+};
+
+// "soft-limit", "encoder-jump"...; "none" for kNone, "unknown" for a number not listed.
 const char* fault_name(FaultCode code) noexcept;
+// The one reaction of each code (kImmediateDisable for unknown numbers: the safe default).
+FaultReaction fault_reaction(FaultCode code) noexcept;
+// Stable telemetry bit of each code (one bit per code, never reused); 0 for kNone/unknown.
+constexpr std::uint32_t fault_bit(FaultCode code) noexcept {
+  // Bit positions are telemetry: fixed here, never derived from the enum order.
+  switch (code) {
+    case FaultCode::kNone: return 0;
+    case FaultCode::kSoftLimit: return 1u << 0;
+    case FaultCode::kHardLimit: return 1u << 1;
+    case FaultCode::kVelocityLimit: return 1u << 2;
+    case FaultCode::kTrackingError: return 1u << 3;
+    case FaultCode::kHardLimitPredicted: return 1u << 4;
+    case FaultCode::kOverspeed: return 1u << 5;
+    case FaultCode::kOvercurrent: return 1u << 8;
+    case FaultCode::kEncoderJump: return 1u << 9;
+    case FaultCode::kEncoderFrozen: return 1u << 10;
+    case FaultCode::kStaleFeedback: return 1u << 11;
+    case FaultCode::kDriveFault: return 1u << 16;
+    case FaultCode::kDriveEnableTimeout: return 1u << 17;
+    case FaultCode::kBusError: return 1u << 18;
+    case FaultCode::kOverruns: return 1u << 24;
+    case FaultCode::kNonFiniteOutput: return 1u << 25;
+    case FaultCode::kEstop: return 1u << 28;
+  }
+  return 0;
+}
 
 }  // namespace llrr::firmware

@@ -2,11 +2,15 @@
 // The safety supervisor: runs every cycle after the controller and before the write, and
 // decides whether the controller's output may reach the drives. Lead's draft of the
 // contract between the supervisor (h-safety) and the loop (h-runtime); extend, don't rename.
+// The fault table and the state machine are in firmware/safety/README.md.
 #include <array>
+#include <cstddef>
 #include <cstdint>
 
 #include "firmware/control/control_types.h"
+#include "firmware/safety/drive_enable.h"
 #include "firmware/safety/fault_codes.h"
+#include "firmware/safety/fault_log.h"
 #include "hal/types.h"
 
 namespace llrr::firmware {
@@ -27,6 +31,9 @@ struct JointSafetyLimits {
   double current_max_A = 10.0;
   double tracking_error_max_rad = 0.1;
   double encoder_jump_max_rad = 0.05;  // per sample; above this a step is implausible
+  // Time constant of the joint coasting at zero duty (inertia over back-EMF + viscous
+  // damping, J / b): q + qd * brake_time_s is where it would come to rest once disabled.
+  double brake_time_s = 0.1;
 };
 
 struct SafetyLimits {
@@ -37,6 +44,19 @@ struct SafetyLimits {
   hal::TimeNs stale_timeout_ns = 3'000'000;  // no fresh sample for this long
   hal::TimeNs enable_timeout_ns = 200'000'000;
   double stop_time_s = 0.3;              // a controlled stop must finish within this
+  double overspeed_factor = 1.5;         // |qd| above factor * velocity_max: immediate disable
+  // Transport errors are a leaky bucket: each reported error adds one, each clean cycle
+  // removes one; a full bucket is a bus fault. Absorbs a stray error frame, not a dead bus.
+  std::uint32_t bus_error_budget = 10;
+  double advisory_fraction = 0.8;        // "near the limit" advisories above this fraction
+  double soft_limit_approach_rad = 0.05;  // advisory band inside the soft limits
+};
+
+// What the supervisor needs of the drive train to read raw encoder data.
+struct JointGeometry {
+  // Motor-side counts per radian of joint motion (lines * 4 * gear ratio / 2 pi); the sign
+  // does not matter to the checks.
+  std::array<double, hal::kJointCount> counts_per_joint_rad{};
 };
 
 // Everything the supervisor looks at in one cycle.
@@ -47,7 +67,10 @@ struct SupervisorInput {
   Reference reference;                      // what the controller was asked to follow
   ControlOutput output;                     // what the controller wants to send
   int consecutive_overruns = 0;
-  bool estop = false;
+  bool estop = false;                       // OR-ed with feedback->estop_pressed
+  // The soft-stop reference has come to rest (ReferenceSource::finished): a controlled
+  // stop may end before stop_time_s.
+  bool stop_finished = false;
 };
 
 struct FaultRecord {
@@ -63,6 +86,121 @@ struct SupervisorVerdict {
   bool output_allowed = false;     // pass the controller output; else zero duty
   bool begin_controlled_stop = false;  // switch the reference to a soft stop now
   bool new_fault = false;
+  FaultCode fault = FaultCode::kNone;  // the first fault raised this cycle
+  SafetyState state = SafetyState::kDisabled;  // after this cycle
+};
+
+// "Limit active" indications: not faults, never latched, recomputed every cycle.
+namespace advisory {
+inline constexpr std::uint32_t kSoftLimitApproach = 1u << 0;  // within the approach band
+inline constexpr std::uint32_t kVelocityNearLimit = 1u << 1;
+inline constexpr std::uint32_t kCurrentNearLimit = 1u << 2;
+inline constexpr std::uint32_t kTrackingErrorNear = 1u << 3;
+inline constexpr std::uint32_t kOverrun = 1u << 4;            // this cycle overran
+inline constexpr std::uint32_t kLinkErrors = 1u << 5;         // transport errors this cycle
+inline constexpr std::uint32_t kDriveFaultBits = 1u << 6;     // a drive shows fault bits
+inline constexpr std::uint32_t kEnabling = 1u << 7;           // enable sequence in progress
+}  // namespace advisory
+
+struct SupervisorCounters {
+  std::uint64_t cycles = 0;
+  std::uint64_t overrun_cycles = 0;      // cycles that came in with consecutive_overruns > 0
+  std::uint64_t link_errors = 0;         // sum of Feedback::link_errors
+  std::uint64_t stale_cycles = 0;        // cycles with at least one joint not fresh
+  std::uint32_t refused_requests = 0;
+  std::uint32_t resets = 0;
+};
+
+class Supervisor {
+ public:
+  static constexpr std::size_t kFaultLogCapacity = 32;
+
+  // Non-real-time. Accepted only while DISABLED (not enabling) or in FAULT, and only for
+  // consistent limits (finite, hard_min < soft_min < soft_max < hard_max, positive limits,
+  // positive counts per rad). Until configured, request_enable() is refused.
+  bool configure(const SafetyLimits& limits, const JointGeometry& geometry) noexcept;
+
+  // Operator commands: call from the loop thread between cycles (never concurrently with
+  // update()). Each returns whether it was accepted; a refused request changes nothing.
+  // DISABLED -> (enable sequence) -> ENABLED. Refused when latched, unconfigured, or the last
+  // cycle saw a reset-blocking condition (e-stop, stale data...) or a joint outside its soft
+  // limits (move the limb back by hand: the drives are back-drivable when disabled).
+  bool request_enable() noexcept;
+  bool request_run() noexcept;      // ENABLED -> RUNNING
+  bool request_stop() noexcept;     // RUNNING -> STOPPING -> ENABLED (idempotent while STOPPING)
+  bool request_disable() noexcept;  // any -> DISABLED (through a controlled stop when RUNNING)
+  // FAULT -> DISABLED, clears the latch. Refused in any other state and while a condition
+  // that caused or would cause a fault is still present (see README).
+  bool reset() noexcept;
+
+  // Real-time, every cycle: runs the checks, records and latches faults, steps the state
+  // machine and the drive-enable sequence. No allocation, no locks, no exceptions.
+  SupervisorVerdict update(const SupervisorInput& in) noexcept;
+
+  SafetyState state() const noexcept { return state_; }
+  bool latched() const noexcept { return latched_; }
+  // The fault log since configure(); it survives reset() as a record.
+  const FaultRecord* faults() const noexcept { return log_.data(); }
+  std::size_t fault_count() const noexcept { return log_.size(); }
+  std::uint32_t dropped_fault_count() const noexcept { return log_.dropped(); }
+  // The fault that latched the current FAULT (code kNone when not latched).
+  FaultRecord first_fault() const noexcept { return first_fault_; }
+  // fault_bit() of every code raised since the last reset.
+  std::uint32_t fault_bits() const noexcept { return fault_bits_; }
+  std::uint32_t advisories() const noexcept { return advisories_; }
+  const SupervisorCounters& counters() const noexcept { return counters_; }
+  const SafetyLimits& limits() const noexcept { return limits_; }
+  bool configured() const noexcept { return configured_; }
+
+ private:
+  // Conditions are kept per joint plus one slot for the robot as a whole (e-stop, bus...).
+  static constexpr std::size_t kRobotSlot = hal::kJointCount;
+  static constexpr std::size_t kSlots = hal::kJointCount + 1;
+
+  void observe(const SupervisorInput& in) noexcept;
+  double age_s(hal::TimeNs now_ns, std::size_t j) const noexcept;  // of joint j's last sample
+  void present(FaultCode code, std::size_t slot, double value) noexcept;
+  void raise(FaultCode code, std::size_t slot, hal::TimeNs t_ns, double value,
+             SupervisorVerdict& v) noexcept;
+  void enter_fault() noexcept;
+  void enter_disabled() noexcept;
+  bool armed() const noexcept {
+    return state_ == SafetyState::kEnabled || state_ == SafetyState::kRunning ||
+           state_ == SafetyState::kStopping;
+  }
+
+  SafetyLimits limits_{};
+  JointGeometry geometry_{};
+  bool configured_ = false;
+
+  SafetyState state_ = SafetyState::kDisabled;
+  bool latched_ = false;
+  bool disable_after_stop_ = false;
+  bool stop_pending_ = false;  // a stop was requested between cycles: begins next update
+  hal::TimeNs stop_started_ns_ = 0;
+  std::uint64_t stop_started_cycle_ = 0;
+  DriveEnableSequencer drives_{};
+
+  // Measurement history for the encoder checks.
+  std::array<bool, hal::kJointCount> have_sample_{};
+  std::array<std::int32_t, hal::kJointCount> last_counts_{};
+  std::array<hal::TimeNs, hal::kJointCount> last_sample_ns_{};
+  std::array<std::int32_t, hal::kJointCount> frozen_counts_{};
+  std::array<int, hal::kJointCount> frozen_cycles_{};
+  std::uint32_t bus_bucket_ = 0;
+
+  // This cycle's conditions (present_) and those already recorded while continuously present
+  // (recorded_): a condition is recorded on its rising edge only, so the log is not flooded.
+  std::array<std::uint32_t, kSlots> present_{};
+  std::array<std::array<double, 32>, kSlots> present_value_{};
+  std::array<std::uint32_t, kSlots> recorded_{};
+  bool last_within_soft_ = false;
+
+  FixedLog<FaultRecord, kFaultLogCapacity> log_{};
+  FaultRecord first_fault_{};
+  std::uint32_t fault_bits_ = 0;
+  std::uint32_t advisories_ = 0;
+  SupervisorCounters counters_{};
 };
 
 }  // namespace llrr::firmware

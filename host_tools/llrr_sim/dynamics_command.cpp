@@ -17,8 +17,14 @@ std::string number(double v) {
   return buf;
 }
 
-std::string vector_json(const sim::Vec3& v) {
-  return "[" + number(v[0]) + ", " + number(v[1]) + ", " + number(v[2]) + "]";
+// Appends rather than chaining operator+: GCC 12 reports a false -Wrestrict on the chain.
+void append_vector(std::string& out, const sim::Vec3& v) {
+  out += '[';
+  for (Eigen::Index k = 0; k < 3; ++k) {
+    if (k > 0) out += ", ";
+    out += number(v[k]);
+  }
+  out += ']';
 }
 
 }  // namespace
@@ -30,10 +36,14 @@ std::string dynamics_json(const sim::RobotParams& params, const std::array<doubl
   model.compute(sim::Vec3(q_rad[0], q_rad[1], q_rad[2]), sim::Vec3(qd_rad_s[0], qd_rad_s[1], qd_rad_s[2]), terms);
   std::string out = "{\"M\": [";
   for (Eigen::Index r = 0; r < 3; ++r) {
-    out += (r == 0 ? "" : ", ");
-    out += vector_json(terms.M.row(r).transpose());
+    if (r > 0) out += ", ";
+    append_vector(out, terms.M.row(r).transpose());
   }
-  out += "], \"C_qd\": " + vector_json(terms.C_qd) + ", \"G\": " + vector_json(terms.G) + "}";
+  out += "], \"C_qd\": ";
+  append_vector(out, terms.C_qd);
+  out += ", \"G\": ";
+  append_vector(out, terms.G);
+  out += '}';
   return out;
 }
 

@@ -32,7 +32,11 @@ plot::Figure scenario_figure(const sim::ScenarioRequest& request) {
     }
   }
   plot::Figure fig;
-  fig.title = std::string(sc.name) + ": " + std::string(sc.description);
+  // The run's actual start and step, since --q0 and --dt may override the definition.
+  char run[128];
+  std::snprintf(run, sizeof run, " [q0 = (%g, %g, %g) rad, dt = %g ms]", request.q0_rad[0], request.q0_rad[1],
+                request.q0_rad[2], request.dt_s * 1e3);
+  fig.title = std::string(sc.name) + ": " + std::string(sc.description) + run;
   fig.panels.push_back(joint_panel("joint angle (rad)", "q", "_rad", names));
   fig.panels.push_back(joint_panel("joint speed (rad/s)", "qd", "_rad_s", names));
   if (sc.options.motors) fig.panels.push_back(joint_panel("motor current (A)", "i", "_A", names));

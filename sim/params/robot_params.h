@@ -38,8 +38,9 @@ struct RobotParams {
   std::array<DriveParams, kJointCount> drives{};
   // Gravity in the base frame (x horizontal, y up): default 9.81 m/s^2 along -y.
   std::array<double, 2> gravity_m_s2{0.0, -9.81};
-  // Half-width of the velocity band in which a joint may stick (Karnopp). See plant.h.
-  double stiction_velocity_band_rad_s = 1e-3;
+  // Half-width of the velocity band in which a joint may stick (Karnopp). See
+  // sim/drive/friction.h and sim/README.md for why 0.01 rad/s.
+  double stiction_velocity_band_rad_s = 1e-2;
 };
 
 }  // namespace llrr::sim

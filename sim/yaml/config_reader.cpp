@@ -1,5 +1,6 @@
 #include "sim/yaml/config_reader.h"
 
+#include <cctype>
 #include <cmath>
 #include <sstream>
 
@@ -74,6 +75,13 @@ YAML::Node ConfigReader::get(const char* key) {
 double ConfigReader::parse_number(const YAML::Node& n, const char* key) const {
   if (!n.IsScalar()) fail(key, scalar_text(n), "expected a number");
   const std::string& s = n.Scalar();
+  // YAML spells non-finite floats .inf / -.inf / .nan (any case): refuse them as such rather
+  // than as "not a number", which would mislead.
+  std::string lower;
+  for (const char c : s) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (lower == ".inf" || lower == "+.inf" || lower == "-.inf" || lower == ".nan") {
+    fail(key, s, "must be a finite number");
+  }
   std::size_t used = 0;
   double v = 0.0;
   try {

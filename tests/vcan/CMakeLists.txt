@@ -21,13 +21,14 @@ add_test(NAME vcan_bench_in_vm
                  --timeout ${LLRR_VM_TIMEOUT}
                  --
                  ${CMAKE_CTEST_COMMAND} --test-dir ${_vcan_ctest_dir}
-                 -L "^vcan$" --no-tests=error --output-on-failure
+                 -L "^vcan$" -j 1 --no-tests=error --output-on-failure
          WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
 math(EXPR _vcan_ctest_timeout "${LLRR_VM_TIMEOUT} + 60")
 set_tests_properties(vcan_bench_in_vm PROPERTIES
   LABELS vcan_vm
   TIMEOUT ${_vcan_ctest_timeout}
-  # Natively, two runs would share vcan0 and see each other's frames.
+  # vcan0 is one shared bus: natively, two runs (or -j inside, hence -j 1 above) would
+  # see each other's frames.
   RESOURCE_LOCK llrr_vcan
   # The inner ctest needs the vcan test executables; building is not ctest's job, so at
   # least fail clearly when they are missing rather than boot a VM for nothing.

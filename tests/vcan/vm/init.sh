@@ -13,6 +13,7 @@ mount -t proc proc /proc
 mount -t sysfs sysfs /sys
 mount -t devtmpfs devtmpfs /dev
 exec </dev/console >/dev/console 2>&1
+up() { cut -d' ' -f1 /proc/uptime; }
 
 # The host waits for this exact line; the debug-exit port makes qemu stop right away,
 # with poweroff only as a fallback (the host then still has the line).
@@ -28,6 +29,9 @@ die() {
   echo "llrr-vm-init: $*"
   finish 125
 }
+
+# A KVM probe only needs proof that the guest got this far, quickly.
+grep -q 'llrr.probe=1' /proc/cmdline && finish 0
 
 for m in $(cat /modules.order); do
   insmod "/lib/modules/$m" || die "insmod $m failed"
@@ -80,6 +84,8 @@ echo 33554432 >/proc/sys/net/core/wmem_max
 echo 4194304 >/proc/sys/net/core/wmem_default
 echo 10000 >/proc/sys/net/core/netdev_max_backlog
 
-echo "llrr-vm-init: kernel $(uname -r), vcan0/vcan1 up, running $RUN/cmd.sh"
+echo "llrr-vm-init: kernel $(uname -r), vcan0/vcan1 up after $(up)s of guest uptime, running $RUN/cmd.sh"
 chroot $H /bin/sh "$RUN/cmd.sh"
-finish $?
+rc=$?
+echo "llrr-vm-init: command done at $(up)s of guest uptime"
+finish $rc

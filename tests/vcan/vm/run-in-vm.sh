@@ -11,7 +11,8 @@
 #
 # Environment: LLRR_VCAN_MODE (auto|vm|native), LLRR_VM_TIMEOUT (s, default 600),
 # LLRR_VM_KERNEL (path to a vmlinuz), LLRR_VM_MEM (MiB, default 1024),
-# LLRR_VM_CPUS (default 1), LLRR_VM_KEEP=1 keeps the per-run folder.
+# LLRR_VM_CPUS (default 1), LLRR_VM_ACCEL (kvm|tcg; default: probe /dev/kvm once),
+# LLRR_VM_KEEP=1 keeps the per-run folder.
 # GTEST_*, CTEST_* and LLRR_* variables are forwarded to CMD.
 set -euo pipefail
 
@@ -192,6 +193,36 @@ if [[ ! -f "$initrd" || "$(cat "$key_file" 2>/dev/null)" != "$key" ]]; then
   rm -rf "$stage"
 fi
 
+# ---------------------------------------------------------------- kernel image (cached)
+# Under software emulation the guest needs ~15 s just to unpack an xz bzImage; booting the
+# unpacked ELF through its PVH entry point skips that. Falls back to the bzImage.
+boot_kernel=$kernel
+if grep -q '^CONFIG_PVH=y' "/boot/config-$kver" 2>/dev/null; then
+  vmlinux=$work_dir/vmlinux-$kver
+  vkey=$(stat -c '%n %s %Y' "$kernel")
+  if [[ ! -f "$vmlinux" || "$(cat "$vmlinux.key" 2>/dev/null)" != "$vkey" ]]; then
+    rm -f "$vmlinux" "$vmlinux.key"
+    tmp=$vmlinux.tmp.$$
+    for fmt in 'xz:\xfd7zXZ\x00' 'zstd:\x28\xb5\x2f\xfd' 'gzip:\x1f\x8b\x08'; do
+      tool=${fmt%%:*}
+      command -v "$tool" >/dev/null || continue
+      off=$(LC_ALL=C grep -obUaP "${fmt#*:}" "$kernel" 2>/dev/null | head -1 | cut -d: -f1 || true)
+      [[ -n "$off" ]] || continue
+      case "$tool" in
+        xz) tail -c +$((off + 1)) "$kernel" | xz -dc --single-stream >"$tmp" 2>/dev/null || true ;;
+        *) tail -c +$((off + 1)) "$kernel" | "$tool" -dc >"$tmp" 2>/dev/null || true ;;
+      esac
+      if [[ "$(head -c 4 "$tmp" 2>/dev/null | od -An -tx1 | tr -d ' \n')" == 7f454c46 ]]; then
+        mv -f "$tmp" "$vmlinux"
+        echo "$vkey" >"$vmlinux.key"
+        break
+      fi
+    done
+    rm -f "$tmp"
+  fi
+  [[ -f "$vmlinux" ]] && boot_kernel=$vmlinux
+fi
+
 # ---------------------------------------------------------------- run
 # The guest gets no spaces from us: kernel command line words are split on whitespace.
 [[ "$build_dir$work_dir$PWD" != *[[:space:]]* ]] || fail "paths with whitespace are not supported: $build_dir"
@@ -218,50 +249,78 @@ squote() { local s=${1//\'/\'\\\'\'}; printf "'%s'" "$s"; }
   printf '\n'
 } >"$run_dir/cmd.sh"
 
-accel=tcg
-cpu=qemu64
-if [[ -r /dev/kvm && -w /dev/kvm ]]; then
-  # kvm:tcg falls back to emulation when /dev/kvm exists but cannot be used (nested VM).
-  accel=kvm:tcg
-  cpu=max
-fi
 bios=()
 [[ -f /usr/share/qemu/qboot.rom ]] && bios=(-bios /usr/share/qemu/qboot.rom)
-console=$run_dir/console.log
-qemu_args=(
-  -machine "pc,accel=$accel" -cpu "$cpu" -smp "${LLRR_VM_CPUS:-1}" -m "${LLRR_VM_MEM:-1024}"
-  -nodefaults -no-user-config -display none -no-reboot "${bios[@]}"
-  -kernel "$kernel" -initrd "$initrd"
-  -append "console=ttyS0 panic=-1 quiet loglevel=3 rdinit=/init llrr.build=$build_dir llrr.run=$run_dir"
-  -chardev "file,id=con0,path=$console" -serial chardev:con0
-  -virtfs "local,path=/,mount_tag=hostroot,security_model=none,readonly=on,multidevs=remap"
-  -virtfs "local,path=$build_dir,mount_tag=build,security_model=none,multidevs=remap"
-  -device isa-debug-exit,iobase=0xf4,iosize=0x04
-)
+# mitigations=off: a throwaway test guest; it shaves seconds off an emulated boot.
+base_append="console=ttyS0 panic=-1 quiet loglevel=3 rdinit=/init mitigations=off"
 
-echo "$prog: booting $kernel (accel $accel, timeout ${timeout_s}s): $*"
-t0=$(date +%s.%N)
-: >"$console"
-timeout --kill-after=10 "$timeout_s" "$qemu" "${qemu_args[@]}" </dev/null >"$run_dir/qemu.log" 2>&1 &
-qemu_pid=$!
-# Stream the guest console live (ctest -V, CI logs); tail stops once qemu is gone.
-tail -s 0.2 -n +1 -f --pid="$qemu_pid" "$console" | tr -d '\r' &
-tail_pid=$!
-set +e
-wait "$qemu_pid"
-qemu_rc=$?
-wait "$tail_pid"
-set -e
-qemu_pid=""
-t1=$(date +%s.%N)
-elapsed=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.1f", b - a }')
+# boot_vm ACCEL TIMEOUT_S CONSOLE_FILE APPEND [QEMU ARGS...]: sets qemu_rc and elapsed.
+boot_vm() {
+  local accel=$1 limit=$2 con=$3 append=$4 t0 t1
+  shift 4
+  : >"$con"
+  t0=$(date +%s.%N)
+  timeout --kill-after=10 "$limit" "$qemu" \
+    -machine "pc,accel=$accel" -cpu max -smp "${LLRR_VM_CPUS:-1}" -m "${LLRR_VM_MEM:-1024}" \
+    -nodefaults -no-user-config -display none -no-reboot "${bios[@]}" \
+    -kernel "$boot_kernel" -initrd "$initrd" -append "$base_append $append" \
+    -chardev "file,id=con0,path=$con" -serial chardev:con0 \
+    -device isa-debug-exit,iobase=0xf4,iosize=0x04 "$@" \
+    </dev/null >"$run_dir/qemu.log" 2>&1 &
+  qemu_pid=$!
+  if [[ "${quiet_boot:-0}" != 1 ]]; then
+    # Stream the guest console live (ctest -V, CI logs); tail stops once qemu is gone.
+    tail -s 0.2 -n +1 -f --pid="$qemu_pid" "$con" | tr -d '\r' &
+    tail_pid=$!
+  fi
+  set +e
+  wait "$qemu_pid"
+  qemu_rc=$?
+  [[ -n "${tail_pid:-}" ]] && wait "$tail_pid"
+  set -e
+  qemu_pid=""
+  tail_pid=""
+  t1=$(date +%s.%N)
+  elapsed=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.1f", b - a }')
+}
+result_of() { tr -d '\r' <"$1" | grep -E '^LLRR-VM-RESULT rc=[0-9]+$' | tail -1 || true; }
+
+# A /dev/kvm that opens is not a KVM that runs: under nested virtualisation it can crawl
+# so badly that the kernel never gets past its first lines. A short boot to the start of
+# init decides, once per host boot (cached by boot_id).
+accel=${LLRR_VM_ACCEL:-}
+if [[ -z "$accel" ]]; then
+  accel=tcg
+  if [[ -r /dev/kvm && -w /dev/kvm ]]; then
+    boot_id=$(cat /proc/sys/kernel/random/boot_id 2>/dev/null || echo unknown)
+    probe_cache=$work_dir/kvm-probe-$boot_id
+    if [[ -f "$probe_cache" ]]; then
+      accel=$(cat "$probe_cache")
+    else
+      quiet_boot=1 boot_vm kvm "${LLRR_VM_KVM_PROBE_S:-15}" "$run_dir/probe.log" llrr.probe=1
+      if [[ -n "$(result_of "$run_dir/probe.log")" ]]; then
+        accel=kvm
+        echo "$prog: KVM works here (probe booted in ${elapsed}s)"
+      else
+        echo "$prog: /dev/kvm present but unusable (probe got nowhere in ${elapsed}s); using software emulation"
+      fi
+      echo "$accel" >"$probe_cache"
+    fi
+  fi
+fi
+
+console=$run_dir/console.log
+echo "$prog: booting $boot_kernel (accel $accel, timeout ${timeout_s}s): $*"
+boot_vm "$accel" "$timeout_s" "$console" "llrr.build=$build_dir llrr.run=$run_dir" \
+  -virtfs "local,path=/,mount_tag=hostroot,security_model=none,readonly=on,multidevs=remap" \
+  -virtfs "local,path=$build_dir,mount_tag=build,security_model=none,multidevs=remap"
 cp -f "$console" "$work_dir/last-console.log" 2>/dev/null || true
 
 if [[ -s "$run_dir/qemu.log" ]]; then
   echo "$prog: qemu said:"
   sed 's/^/  /' "$run_dir/qemu.log"
 fi
-result=$(tr -d '\r' <"$console" | grep -E '^LLRR-VM-RESULT rc=[0-9]+$' | tail -1 || true)
+result=$(result_of "$console")
 if [[ -z "$result" ]]; then
   if ((qemu_rc == 124 || qemu_rc == 137)); then
     fail "VM timed out after ${timeout_s}s without a result (console: $work_dir/last-console.log)"

@@ -1,0 +1,21 @@
+# llrr_firmware_app: what turns the firmware library into a session: the backend factory
+# (board file -> hal::RobotHardware), the session runner used by llrr-firmware and the
+# closed-loop tests, the fault-injection specs, summary.json and the plots.
+add_library(llrr_firmware_app STATIC
+  backend_factory.cpp
+  injection.cpp
+  session.cpp
+  session_report.cpp)
+target_include_directories(llrr_firmware_app PUBLIC ${LLRR_ROOT})
+target_link_libraries(llrr_firmware_app
+  PUBLIC llrr_firmware llrr_hal_plant
+  PRIVATE llrr_plot nlohmann_json::nlohmann_json llrr_warnings)
+# The SocketCAN backend slots in here once hal/socketcan/ builds a library of that name
+# (see backend_factory.cpp); the firmware library itself never knows.
+if(TARGET llrr_hal_socketcan)
+  target_link_libraries(llrr_firmware_app PRIVATE llrr_hal_socketcan)
+  target_compile_definitions(llrr_firmware_app PRIVATE LLRR_HAVE_SOCKETCAN=1)
+endif()
+
+add_executable(llrr-firmware main.cpp)
+target_link_libraries(llrr-firmware PRIVATE llrr_firmware_app CLI11::CLI11 llrr_warnings)

@@ -1,0 +1,54 @@
+#include "firmware/app/backend_factory.h"
+
+#include <cmath>
+
+#include "firmware/exercise/posture.h"
+
+namespace llrr::firmware {
+
+hal::PlantHardwareConfig plant_hardware_config(const BoardConfig& board) {
+  const PlantBackendConfig& p = board.backend.plant;
+  hal::PlantHardwareConfig c;
+  c.robot = board.robot;
+  c.options = p.options;
+  c.supply_V = board.supply_V;
+  for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+    c.encoders[j].counts_per_motor_rev = board.encoders.counts_per_motor_rev;
+    c.encoders[j].zero_offset_counts = board.encoders.zero_offset_counts[j];
+    c.encoders[j].direction = board.encoders.direction[j];
+    c.encoders[j].gear_ratio = board.robot.drives[j].gear_ratio;
+  }
+  c.current_resolution_A = board.current_resolution_A;
+  c.current_noise_A = p.current_noise_A;
+  c.noise_seed = p.noise_seed;
+  c.enable_delay_ns = static_cast<hal::TimeNs>(std::llround(p.enable_delay_s * 1e9));
+  c.drive_trip_current_A = p.drive_trip_current_A;
+  if (p.initial_q_rad) {
+    for (std::size_t j = 0; j < hal::kJointCount; ++j) c.initial_q_rad[static_cast<Eigen::Index>(j)] = (*p.initial_q_rad)[j];
+  } else {
+    const auto posture = Posture::from_name(board.posture);
+    c.initial_q_rad = posture ? posture->to_model_rad(Vec3::Zero()) : Vec3::Zero();
+  }
+  return c;
+}
+
+Backend make_backend(const BoardConfig& board) {
+  Backend b;
+  if (board.backend.type == "plant") {
+    auto plant = std::make_unique<hal::PlantHardware>(plant_hardware_config(board));
+    b.plant = plant.get();
+    b.hardware = std::move(plant);
+    return b;
+  }
+  if (board.backend.type == "socketcan") {
+#if defined(LLRR_HAVE_SOCKETCAN)
+    // hal/socketcan/ provides the loader for backend.socketcan; wire it here when it lands.
+#endif
+    throw BackendError(board.file + ": backend.type: socketcan: backend not built into this binary "
+                       "(hal/socketcan/ has no llrr_hal_socketcan library yet); use a board with "
+                       "backend.type: plant, e.g. boards/sim/board.yaml");
+  }
+  throw BackendError(board.file + ": backend.type: '" + board.backend.type + "' is not a known backend");
+}
+
+}  // namespace llrr::firmware

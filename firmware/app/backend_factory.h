@@ -1,0 +1,32 @@
+#pragma once
+// Board file -> hal::RobotHardware. The one place that knows the backends; the loop and the
+// controller only ever see the hal::RobotHardware interface. Not real-time.
+#include <memory>
+#include <stdexcept>
+
+#include "firmware/config/board_config.h"
+#include "hal/plant/plant_hardware.h"
+#include "hal/robot_hardware.h"
+
+namespace llrr::firmware {
+
+class BackendError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Backend {
+  std::unique_ptr<hal::RobotHardware> hardware;
+  // Set when the backend is the in-process plant: its fault-injection and patient hooks.
+  hal::PlantHardware* plant = nullptr;
+};
+
+// The plant backend's settings from the board: robot, supply, encoders, current sensor and
+// backend.plant (initial pose defaults to the posture's anatomical neutral).
+hal::PlantHardwareConfig plant_hardware_config(const BoardConfig& board);
+
+// backend.type plant -> PlantHardware; socketcan -> the SocketCAN backend when this binary
+// was built with it, else BackendError "backend not built". start() is not called.
+Backend make_backend(const BoardConfig& board);
+
+}  // namespace llrr::firmware

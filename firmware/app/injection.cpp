@@ -1,0 +1,115 @@
+#include "firmware/app/injection.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace llrr::firmware {
+namespace {
+
+constexpr const char* kInjectForms =
+    "encoder-jump:JOINT@T, encoder-freeze:JOINT@T, drive-fault:JOINT@T, overcurrent:JOINT@T, estop@T, overruns:N@T "
+    "(JOINT hip|knee|ankle, T seconds from the start)";
+
+[[noreturn]] void bad(const std::string& option, const std::string& spec, const std::string& what,
+                      const char* forms) {
+  throw std::invalid_argument(option + " '" + spec + "': " + what + "; expected " + forms);
+}
+
+int parse_joint(const std::string& s) {
+  if (s == "hip") return 0;
+  if (s == "knee") return 1;
+  if (s == "ankle") return 2;
+  return -1;
+}
+
+// A whole-string finite number (std::stod would accept "1.5abc").
+bool parse_double(const std::string& s, double& out) {
+  if (s.empty()) return false;
+  std::size_t used = 0;
+  try {
+    out = std::stod(s, &used);
+  } catch (const std::exception&) {
+    return false;
+  }
+  return used == s.size() && std::isfinite(out);
+}
+
+}  // namespace
+
+const char* injection_kind_name(InjectionKind k) noexcept {
+  switch (k) {
+    case InjectionKind::kEncoderJump: return "encoder-jump";
+    case InjectionKind::kEncoderFreeze: return "encoder-freeze";
+    case InjectionKind::kDriveFault: return "drive-fault";
+    case InjectionKind::kOvercurrent: return "overcurrent";
+    case InjectionKind::kEstop: return "estop";
+    case InjectionKind::kOverruns: return "overruns";
+  }
+  return "unknown";
+}
+
+Injection parse_injection(const std::string& spec) {
+  const std::string opt = "--inject";
+  Injection inj;
+  inj.spec = spec;
+  const auto at = spec.rfind('@');
+  if (at == std::string::npos) bad(opt, spec, "missing '@T'", kInjectForms);
+  const std::string head = spec.substr(0, at);
+  const std::string t_text = spec.substr(at + 1);
+  if (!parse_double(t_text, inj.t_s) || inj.t_s < 0.0) {
+    bad(opt, spec, "time '" + t_text + "' is not a number of seconds >= 0", kInjectForms);
+  }
+  const auto colon = head.find(':');
+  const std::string kind = head.substr(0, colon);
+  const std::string arg = colon == std::string::npos ? std::string() : head.substr(colon + 1);
+  if (kind == "estop") {
+    if (colon != std::string::npos) bad(opt, spec, "estop takes no argument", kInjectForms);
+    inj.kind = InjectionKind::kEstop;
+    return inj;
+  }
+  if (kind == "overruns") {
+    double n = 0.0;
+    if (!parse_double(arg, n) || n < 1.0 || n > 1e6 || n != std::floor(n)) {
+      bad(opt, spec, "count '" + arg + "' is not an integer in [1, 1000000]", kInjectForms);
+    }
+    inj.kind = InjectionKind::kOverruns;
+    inj.count = static_cast<int>(n);
+    return inj;
+  }
+  if (kind == "encoder-jump") {
+    inj.kind = InjectionKind::kEncoderJump;
+  } else if (kind == "encoder-freeze") {
+    inj.kind = InjectionKind::kEncoderFreeze;
+  } else if (kind == "drive-fault") {
+    inj.kind = InjectionKind::kDriveFault;
+  } else if (kind == "overcurrent") {
+    inj.kind = InjectionKind::kOvercurrent;
+  } else {
+    bad(opt, spec, "unknown fault '" + kind + "'", kInjectForms);
+  }
+  inj.joint = parse_joint(arg);
+  if (inj.joint < 0) bad(opt, spec, "joint '" + arg + "' is not hip, knee or ankle", kInjectForms);
+  return inj;
+}
+
+PatientTorque parse_patient_torque(const std::string& spec) {
+  constexpr const char* kForm = "JOINT:NM@T (JOINT hip|knee|ankle, NM torque in N m within +-100, T seconds >= 0)";
+  const std::string opt = "--patient-torque";
+  PatientTorque p;
+  p.spec = spec;
+  const auto colon = spec.find(':');
+  const auto at = spec.rfind('@');
+  if (colon == std::string::npos || at == std::string::npos || at < colon) bad(opt, spec, "malformed", kForm);
+  const std::string joint = spec.substr(0, colon);
+  const std::string nm = spec.substr(colon + 1, at - colon - 1);
+  const std::string t = spec.substr(at + 1);
+  p.joint = parse_joint(joint);
+  if (p.joint < 0) bad(opt, spec, "joint '" + joint + "' is not hip, knee or ankle", kForm);
+  if (!parse_double(nm, p.torque_Nm) || std::fabs(p.torque_Nm) > 100.0) {
+    bad(opt, spec, "torque '" + nm + "' is not a number of N m within +-100", kForm);
+  }
+  if (!parse_double(t, p.t_s) || p.t_s < 0.0) bad(opt, spec, "time '" + t + "' is not a number of seconds >= 0", kForm);
+  return p;
+}
+
+}  // namespace llrr::firmware

@@ -1,0 +1,60 @@
+// llrr-firmware: runs one session of the controller against the backend of a board file.
+// Exit 0 when the session ended as planned; non-zero, with the reason on stderr, when it was
+// refused (1, also for bad arguments), ended in a fault (2) or failed otherwise (3).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "firmware/app/injection.h"
+#include "firmware/app/session.h"
+#include "firmware/app/session_report.h"
+
+int main(int argc, char** argv) {
+  using namespace llrr::firmware;
+  CLI::App app{"llrr-firmware: the LLRR controller, one session against the board's backend"};
+  SessionOptions o;
+  std::vector<std::string> injects;
+  std::vector<std::string> torques;
+  bool no_plots = false;
+  app.add_option("--board", o.board_path, "board file, e.g. boards/sim/board.yaml")->required();
+  app.add_option("--exercise", o.exercise, "built-in exercise (cpm-knee, gait, ...) or an exercise YAML file")
+      ->required();
+  app.add_option("--out", o.out_dir, "output directory: telemetry.csv, summary.json, PNG plots")->required();
+  app.add_option("--duration", o.duration_s, "end the session (with a soft stop) after S seconds")
+      ->check(CLI::Range(0.001, 86400.0));
+  app.add_flag("--realtime", o.realtime, "pace on the monotonic clock (real time) instead of virtual time");
+  app.add_option("--inject", injects,
+                 "FAULT@T: encoder-jump:JOINT, encoder-freeze:JOINT, drive-fault:JOINT, overcurrent:JOINT, "
+                 "estop, overruns:N (repeatable)");
+  app.add_option("--patient-torque", torques, "JOINT:NM@T: a step of external torque from T on (repeatable)");
+  app.add_option("--controller", o.controller, "override the board's controller")
+      ->check(CLI::IsMember({"pid", "computed-torque", "impedance"}));
+  app.add_flag("--no-plots", no_plots, "skip the PNG plots");
+  try {
+    app.parse(argc, argv);
+    for (const std::string& s : injects) o.injections.push_back(parse_injection(s));
+    for (const std::string& s : torques) o.patient_torques.push_back(parse_patient_torque(s));
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 1;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "llrr-firmware: %s\n", e.what());
+    return 1;
+  }
+  o.plots = !no_plots;
+
+  SessionResult r;
+  try {
+    r = run_session(o);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "llrr-firmware: internal error: %s\n", e.what());
+    return 3;
+  }
+  if (r.end != SessionEnd::kRefused) std::fputs(format_session_report(r).c_str(), stdout);
+  if (r.end != SessionEnd::kCompleted) {
+    std::fprintf(stderr, "llrr-firmware: session %s: %s\n", session_end_name(r.end), r.reason.c_str());
+  }
+  return r.exit_code();
+}

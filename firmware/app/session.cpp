@@ -1,0 +1,367 @@
+#include "firmware/app/session.h"
+
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <numbers>
+
+#include "firmware/app/backend_factory.h"
+#include "firmware/app/session_report.h"
+#include "firmware/control/controller_factory.h"
+#include "firmware/estimation/joint_estimator.h"
+#include "firmware/exercise/exercise.h"
+#include "firmware/exercise/exercise_limits.h"
+#include "firmware/exercise/exercise_player.h"
+#include "firmware/exercise/posture.h"
+#include "firmware/loop/monotonic_clock.h"
+#include "firmware/loop/realtime_setup.h"
+#include "firmware/loop/virtual_clock.h"
+#include "firmware/telemetry/telemetry_writer.h"
+
+namespace llrr::firmware {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+constexpr double kEncoderJumpRad = 10.0 * std::numbers::pi / 180.0;
+
+// Applies the injections and patient torques at their times, and charges the stalls of
+// `overruns:N@T`. Runs in the cycle: only pre-sized storage, no allocation.
+class SessionHook final : public CycleHook {
+ public:
+  SessionHook(const SessionOptions& o, const BoardConfig& board, hal::PlantHardware* plant, VirtualClock* vclock,
+              hal::TimeNs period_ns)
+      : board_(board), plant_(plant), vclock_(vclock), period_ns_(period_ns), user_(o.test_hook) {
+    for (const Injection& i : o.injections) injections_.push_back({i, false, 0.0});
+    for (const PatientTorque& p : o.patient_torques) torques_.push_back({p, false});
+  }
+
+  void before_cycle(std::uint64_t index, double t_s) noexcept override {
+    if (user_ != nullptr) user_->before_cycle(index, t_s);
+    for (auto& p : injections_) {
+      if (p.applied || t_s + 1e-9 < p.injection.t_s) continue;
+      p.applied = true;
+      p.t_applied_s = t_s;
+      apply(p.injection);
+    }
+    for (auto& p : torques_) {
+      if (p.applied || t_s + 1e-9 < p.torque.t_s) continue;
+      p.applied = true;
+      if (plant_ != nullptr) plant_->set_external_torque(static_cast<std::size_t>(p.torque.joint), p.torque.torque_Nm);
+    }
+  }
+
+  void after_cycle(std::uint64_t index) noexcept override {
+    if (stall_cycles_ > 0) {
+      --stall_cycles_;
+      const hal::TimeNs stall = period_ns_ + period_ns_ / 2;
+      if (vclock_ != nullptr) {
+        vclock_->advance(stall);
+      } else {
+        const hal::TimeNs until = wall_.now() + stall;
+        while (wall_.now() < until) {
+        }
+      }
+    }
+    if (user_ != nullptr) user_->after_cycle(index);
+  }
+
+  struct Pending {
+    Injection injection;
+    bool applied;
+    double t_applied_s;
+  };
+  const std::vector<Pending>& injections() const { return injections_; }
+
+ private:
+  void apply(const Injection& i) noexcept {
+    const auto j = static_cast<std::size_t>(i.joint);
+    switch (i.kind) {
+      case InjectionKind::kEncoderJump: {
+        const double per_rad = static_cast<double>(board_.encoders.counts_per_motor_rev) *
+                               board_.robot.drives[j].gear_ratio / (2.0 * std::numbers::pi);
+        plant_->inject_encoder_offset(j, static_cast<std::int32_t>(std::lround(kEncoderJumpRad * per_rad)));
+        break;
+      }
+      case InjectionKind::kEncoderFreeze: plant_->freeze_encoder(j, true); break;
+      case InjectionKind::kDriveFault: plant_->set_drive_fault(j, hal::drive_fault::kInternal); break;
+      case InjectionKind::kOvercurrent:
+        plant_->force_current_reading(j, 1.5 * board_.limits.joints[j].current_max_A);
+        break;
+      case InjectionKind::kEstop: plant_->set_estop(true); break;
+      case InjectionKind::kOverruns: stall_cycles_ += i.count; break;
+    }
+  }
+
+  struct PendingTorque {
+    PatientTorque torque;
+    bool applied;
+  };
+  const BoardConfig& board_;
+  hal::PlantHardware* plant_;
+  VirtualClock* vclock_;
+  hal::TimeNs period_ns_;
+  CycleHook* user_;
+  MonotonicClock wall_;
+  std::vector<Pending> injections_;
+  std::vector<PendingTorque> torques_;
+  int stall_cycles_ = 0;
+};
+
+SessionResult refused(SessionResult r, const std::string& why) {
+  r.end = SessionEnd::kRefused;
+  r.reason = why;
+  return r;
+}
+
+ExerciseLimits exercise_limits(const BoardConfig& board, const Posture& posture) {
+  ExerciseLimits l = default_exercise_limits(posture);
+  for (std::size_t j = 0; j < 3; ++j) {
+    const JointSafetyLimits& s = board.limits.joints[j];
+    l.joint[j].min_rad = s.soft_min_rad;
+    l.joint[j].max_rad = s.soft_max_rad;
+    // Plan below the supervisor's velocity limit: tracking overshoot must not trip it.
+    l.joint[j].max_velocity_rad_s = 0.8 * s.velocity_max_rad_s;
+  }
+  return l;
+}
+
+void fill_timing(const CycleStats& s, TimingSummary& t) {
+  t.period_p50_us = static_cast<double>(s.period.percentile(0.5)) * 1e-3;
+  t.period_p99_us = static_cast<double>(s.period.percentile(0.99)) * 1e-3;
+  t.period_max_us = static_cast<double>(s.period.max()) * 1e-3;
+  t.compute_p50_us = static_cast<double>(s.compute.percentile(0.5)) * 1e-3;
+  t.compute_p99_us = static_cast<double>(s.compute.percentile(0.99)) * 1e-3;
+  t.compute_max_us = static_cast<double>(s.compute.max()) * 1e-3;
+  t.max_consecutive_overruns = s.max_consecutive_overruns;
+}
+
+}  // namespace
+
+const char* session_end_name(SessionEnd e) noexcept {
+  switch (e) {
+    case SessionEnd::kCompleted: return "completed";
+    case SessionEnd::kRefused: return "refused";
+    case SessionEnd::kFault: return "fault";
+    case SessionEnd::kError: return "error";
+  }
+  return "unknown";
+}
+
+SessionResult run_session(const SessionOptions& o) {
+  SessionResult r;
+  r.exercise = o.exercise.empty() ? std::string("hold") : o.exercise;
+
+  // --- everything that can be refused, before anything is powered ---
+  BoardConfig board;
+  try {
+    board = load_board_config(o.board_path);
+    if (!o.controller.empty()) board.controller.type = o.controller;
+    if (o.edit_board) o.edit_board(board);
+  } catch (const std::exception& e) {
+    return refused(r, std::string("board file refused: ") + e.what());
+  }
+  r.board = board.board;
+  r.controller = board.controller.type;
+  r.backend = board.backend.type;
+  r.rate_hz = board.loop.rate_hz;
+  r.realtime = o.realtime || board.loop.realtime;
+  r.telemetry_ring_capacity = board.telemetry_ring_capacity;
+
+  if (!o.out_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(o.out_dir, ec);
+    if (ec) return refused(r, "cannot create output directory " + o.out_dir + ": " + ec.message());
+  }
+  // From here on a refusal still leaves a summary.json behind when there is a directory.
+  auto refuse = [&o, &r](const std::string& why) {
+    SessionResult out = refused(r, why);
+    if (!o.out_dir.empty()) write_session_files(o.out_dir, out, false);
+    return out;
+  };
+
+  std::unique_ptr<JointController> controller;
+  try {
+    controller = make_controller(board.controller.type, board.controller, board.robot);
+  } catch (const std::exception& e) {
+    return refuse(std::string("controller refused: ") + e.what());
+  }
+  Backend backend;
+  try {
+    backend = make_backend(board);
+  } catch (const std::exception& e) {
+    return refuse(e.what());
+  }
+  if (backend.plant == nullptr && (!o.injections.empty() || !o.patient_torques.empty())) {
+    return refuse("--inject and --patient-torque need the plant backend (board backend.type: plant)");
+  }
+  const auto posture = Posture::from_name(board.posture);
+  if (!posture) return refuse("unknown posture '" + board.posture + "'");
+  std::optional<Exercise> exercise;
+  if (!o.exercise.empty()) {
+    try {
+      exercise = load_exercise(o.exercise);
+    } catch (const std::exception& e) {
+      return refuse(std::string("exercise refused: ") + e.what());
+    }
+    r.exercise = exercise->name;
+  }
+
+  if (!backend.hardware->start()) return refuse(std::string("backend failed to start: ") + backend.hardware->error());
+
+  VirtualClock vclock;
+  MonotonicClock mclock;
+  hal::Clock& clock = r.realtime ? static_cast<hal::Clock&>(mclock) : static_cast<hal::Clock&>(vclock);
+
+  // The measured pose, drives disabled: the exercise is planned (and checked) from here.
+  hal::Feedback fb0{};
+  backend.hardware->read(clock.now(), fb0);
+  std::unique_ptr<ExercisePlayer> player;
+  {
+    JointEstimator probe(board.estimator);
+    probe.reset(fb0);
+    const JointState s0 = probe.update(fb0, 1.0 / board.loop.rate_hz);
+    if (exercise) {
+      try {
+        player = compile_exercise(*exercise, *posture, exercise_limits(board, *posture), s0.q_rad);
+      } catch (const std::exception& e) {
+        backend.hardware->stop();
+        return refuse(std::string("exercise refused: ") + e.what());
+      }
+    }
+  }
+
+  Supervisor supervisor;
+  JointGeometry geometry;
+  for (std::size_t j = 0; j < 3; ++j) {
+    geometry.counts_per_joint_rad[j] = static_cast<double>(board.encoders.counts_per_motor_rev) *
+                                       board.robot.drives[j].gear_ratio / (2.0 * std::numbers::pi);
+  }
+  if (!supervisor.configure(board.limits, geometry)) {
+    return refuse("the supervisor refused the board's limits (inconsistent or non-finite)");
+  }
+
+  const double period_s = 1.0 / board.loop.rate_hz;
+  CyclePlan plan;
+  plan.period_s = period_s;
+  plan.supply_V = board.supply_V;
+  plan.direction = board.encoders.direction;
+  plan.duration_s = o.duration_s;
+  JointEstimator estimator(board.estimator);
+  ControlCycle cycle(plan, estimator, *controller, supervisor, player.get());
+
+  // A cap on the session's length, so a lifecycle that never ends cannot run forever.
+  double planned_s = plan.settle_s + (player ? player->duration_s() : 0.0);
+  if (o.duration_s > 0.0 && (player == nullptr || o.duration_s < planned_s)) planned_s = o.duration_s;
+  const double cap_s = planned_s + 5.0;
+  const auto max_cycles = static_cast<std::uint64_t>(std::ceil(cap_s * board.loop.rate_hz));
+
+  std::unique_ptr<TelemetryWriter> telemetry;
+  try {
+    TelemetryOptions t;
+    t.ring_capacity = board.telemetry_ring_capacity;
+    if (!o.out_dir.empty()) t.csv_path = (std::filesystem::path(o.out_dir) / "telemetry.csv").string();
+    t.keep_in_memory = o.keep_telemetry;
+    t.expected_records = o.keep_telemetry ? static_cast<std::size_t>(max_cycles) : 0;
+    telemetry = std::make_unique<TelemetryWriter>(t);
+  } catch (const std::exception& e) {
+    return refuse(e.what());
+  }
+  r.telemetry_ring_capacity = telemetry->ring_capacity();
+  if (o.stall_telemetry_consumer) telemetry->set_paused(true);
+
+  const hal::TimeNs period_ns = static_cast<hal::TimeNs>(std::llround(1e9 * period_s));
+  SessionHook hook(o, board, backend.plant, r.realtime ? nullptr : &vclock, period_ns);
+  LoopOptions lopt;
+  lopt.rate_hz = board.loop.rate_hz;
+  lopt.max_cycles = max_cycles;
+  ControlLoop loop(lopt, clock, *backend.hardware, cycle, telemetry.get(), &hook);
+
+  // The writer thread starts first so it does not inherit the loop's real-time priority.
+  telemetry->start();
+  if (r.realtime) {
+    RealtimeRequest rq;
+    rq.fifo_priority = board.loop.fifo_priority;
+    rq.cpu = board.loop.cpu;
+    const RealtimeReport rep = apply_realtime(rq);
+    if (!rep.warning.empty()) {
+      std::fprintf(stderr, "llrr-firmware: warning: %s\n", rep.warning.c_str());
+      r.warnings.push_back(rep.warning);
+    }
+  }
+  const bool within_cap = loop.run();
+  const hal::TimeNs end_ns = clock.now();
+  backend.hardware->stop();
+  telemetry->set_paused(false);
+  telemetry->stop();
+
+  // --- report ---
+  const CycleStats& st = loop.stats();
+  r.cycles = st.cycles;
+  r.overruns = st.overruns;
+  r.duration_s = static_cast<double>(end_ns - loop.start_ns()) * 1e-9;
+  fill_timing(st, r.timing);
+  const TrackingStats& tr = cycle.tracking();
+  r.tracking_samples = tr.samples;
+  for (std::size_t j = 0; j < 3; ++j) {
+    r.rms_error_deg[j] =
+        tr.samples > 0 ? std::sqrt(tr.sum_sq_error_rad2[j] / static_cast<double>(tr.samples)) * kRadToDeg : 0.0;
+    r.max_error_deg[j] = tr.max_abs_error_rad[j] * kRadToDeg;
+    r.peak_current_A[j] = tr.peak_abs_current_A[j];
+    r.max_abs_angle_deg[j] = tr.max_abs_q_rad[j] * kRadToDeg;
+  }
+  for (std::size_t k = 0; k < supervisor.fault_count(); ++k) {
+    const FaultRecord& f = supervisor.faults()[k];
+    r.faults.push_back({f.code, f.joint, static_cast<double>(f.t_ns - loop.start_ns()) * 1e-9, f.value});
+  }
+  for (const auto& p : hook.injections()) {
+    InjectionOutcome out;
+    out.spec = p.injection.spec;
+    if (p.applied) {
+      out.t_inject_s = p.t_applied_s;
+      for (const SessionFault& f : r.faults) {
+        if (f.t_s + 1e-9 >= p.t_applied_s) {
+          out.t_detect_s = f.t_s;
+          break;
+        }
+      }
+    }
+    r.injections.push_back(out);
+  }
+  r.final_state = supervisor.state();
+  r.telemetry_dropped = telemetry->dropped();
+  r.telemetry_written = telemetry->written();
+  if (o.keep_telemetry) r.telemetry = telemetry->take_records();
+
+  if (!within_cap) {
+    r.end = SessionEnd::kError;
+    r.reason = "the session did not end within its time cap of " + std::to_string(cap_s) + " s (lifecycle phase " +
+               lifecycle_phase_name(cycle.phase()) + ")";
+  } else if (cycle.phase() == LifecyclePhase::kDone) {
+    r.end = SessionEnd::kCompleted;
+  } else if (cycle.phase() == LifecyclePhase::kFault) {
+    r.end = SessionEnd::kFault;
+    const FaultRecord f = supervisor.first_fault();
+    r.reason = std::string("fault ") + fault_name(f.code) + " (" + std::to_string(static_cast<int>(f.code)) + ")" +
+               (f.joint >= 0 ? std::string(" on ") + hal::kJointNames[static_cast<std::size_t>(f.joint)] : "") +
+               " at t = " + std::to_string(static_cast<double>(f.t_ns - loop.start_ns()) * 1e-9) + " s";
+  } else {
+    r.end = cycle.phase() == LifecyclePhase::kRefused && r.tracking_samples == 0 ? SessionEnd::kRefused
+                                                                                   : SessionEnd::kError;
+    r.reason = cycle.failure() != nullptr ? cycle.failure() : "the lifecycle ended early";
+  }
+  if (telemetry->write_failed()) {
+    r.warnings.push_back("writing telemetry.csv failed (disk full?)");
+    if (r.end == SessionEnd::kCompleted) {
+      r.end = SessionEnd::kError;
+      r.reason = "writing telemetry.csv failed";
+    }
+  }
+  if (!o.out_dir.empty()) {
+    r.files.push_back((std::filesystem::path(o.out_dir) / "telemetry.csv").string());
+    write_session_files(o.out_dir, r, o.plots);
+  }
+  return r;
+}
+
+}  // namespace llrr::firmware

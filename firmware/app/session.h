@@ -1,0 +1,101 @@
+#pragma once
+// One session of the firmware against a backend, exactly as llrr-firmware runs it, callable
+// in-process (the closed-loop tests use it directly). Not real-time itself: it builds
+// everything, runs the real-time loop, then reports.
+//
+//   board file -> backend, estimator, controller, supervisor; exercise -> compiled from the
+//   measured pose (refused -> nothing is enabled, nothing moves); loop until the lifecycle
+//   ends; telemetry (in memory and/or DIR/telemetry.csv), summary.json and plots.
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "firmware/app/injection.h"
+#include "firmware/config/board_config.h"
+#include "firmware/loop/control_loop.h"
+#include "firmware/safety/supervisor.h"
+#include "firmware/telemetry/telemetry_record.h"
+
+namespace llrr::firmware {
+
+struct SessionOptions {
+  std::string board_path;          // e.g. LLRR_SOURCE_DIR "/boards/sim/board.yaml"
+  std::string exercise;            // built-in name (cpm-knee, gait...) or a YAML file; empty: hold only
+  std::string controller;          // pid | computed-torque | impedance; empty: the board's
+  double duration_s = 0.0;         // > 0: end the session (soft stop) at this time; 0: the exercise's
+  bool realtime = false;           // pace on the monotonic clock (also when the board says so)
+  std::vector<Injection> injections;
+  std::vector<PatientTorque> patient_torques;
+  std::string out_dir;             // empty: no files at all
+  bool plots = true;               // PNGs into out_dir (needs gnuplot)
+  bool keep_telemetry = true;      // SessionResult::telemetry holds every record
+  // For tests: edit the loaded board before anything is built (gains, limits, ring size...).
+  std::function<void(BoardConfig&)> edit_board;
+  // For tests: called inside every cycle (real-time rules apply), after the session's own hook.
+  CycleHook* test_hook = nullptr;
+  // For tests: the telemetry consumer takes nothing until the loop has ended.
+  bool stall_telemetry_consumer = false;
+};
+
+enum class SessionEnd : std::uint8_t {
+  kCompleted = 0,  // ran as planned, drives disabled at the end: exit 0
+  kRefused = 1,    // never enabled: bad board, exercise, controller, arguments...: exit 1
+  kFault = 2,      // a latched fault ended it: exit 2
+  kError = 3,      // anything else (time cap, files): exit 3
+};
+const char* session_end_name(SessionEnd e) noexcept;
+
+struct SessionFault {
+  FaultCode code = FaultCode::kNone;
+  int joint = -1;  // 0..2 or -1
+  double t_s = 0.0;
+  double value = 0.0;
+};
+
+struct InjectionOutcome {
+  std::string spec;
+  std::optional<double> t_inject_s;  // when it was applied (the first cycle at or after T)
+  std::optional<double> t_detect_s;  // first fault recorded at or after t_inject_s
+};
+
+struct TimingSummary {
+  double period_p50_us = 0, period_p99_us = 0, period_max_us = 0;   // on the loop's clock
+  double compute_p50_us = 0, compute_p99_us = 0, compute_max_us = 0;  // host time, read..write
+  int max_consecutive_overruns = 0;
+};
+
+struct SessionResult {
+  SessionEnd end = SessionEnd::kError;
+  std::string reason;  // empty when completed
+  std::string board, exercise, controller, backend;
+  SafetyState final_state = SafetyState::kDisabled;
+  std::uint64_t cycles = 0;
+  std::uint64_t overruns = 0;
+  double duration_s = 0.0;  // loop time of the last cycle
+  double rate_hz = 0.0;
+  bool realtime = false;
+  std::array<double, 3> rms_error_deg{};  // over RUNNING and STOPPING cycles
+  std::array<double, 3> max_error_deg{};
+  std::array<double, 3> peak_current_A{};     // |measured|, whole session
+  std::array<double, 3> max_abs_angle_deg{};  // |estimated model angle|, whole session
+  std::uint64_t tracking_samples = 0;
+  std::vector<SessionFault> faults;
+  std::vector<InjectionOutcome> injections;
+  TimingSummary timing;
+  std::uint64_t telemetry_dropped = 0;
+  std::uint64_t telemetry_written = 0;
+  std::size_t telemetry_ring_capacity = 0;
+  std::vector<TelemetryRecord> telemetry;  // when keep_telemetry
+  std::vector<std::string> warnings;       // printed once to stderr as they happen, too
+  std::vector<std::string> files;          // written into out_dir
+
+  int exit_code() const noexcept { return static_cast<int>(end); }
+};
+
+// Never throws for anything a user can get wrong: those come back as kRefused with a reason.
+SessionResult run_session(const SessionOptions& options);
+
+}  // namespace llrr::firmware

@@ -1,0 +1,150 @@
+#include "firmware/app/session_report.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "host_tools/plot/plot.h"
+
+namespace llrr::firmware {
+namespace {
+
+using nlohmann::json;
+namespace plot = llrr::tools::plot;
+
+json joint_array(const std::array<double, 3>& v) { return json::array({v[0], v[1], v[2]}); }
+
+json optional_number(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
+plot::Figure angle_figure() {
+  plot::Figure f;
+  f.title = "reference vs measured joint angle (model angles)";
+  const char* names[] = {"hip", "knee", "ankle"};
+  for (int j = 1; j <= 3; ++j) {
+    const std::string n = std::to_string(j);
+    f.panels.push_back({std::string(names[j - 1]) + " angle (rad)",
+                        {{"q_ref" + n + "_rad", std::string(names[j - 1]) + " reference"},
+                         {"q" + n + "_rad", std::string(names[j - 1]) + " measured"}}});
+  }
+  return f;
+}
+
+plot::Figure three_series(const std::string& title, const std::string& y, const std::string& prefix,
+                          const std::string& suffix) {
+  plot::Figure f;
+  f.title = title;
+  plot::Panel p;
+  p.y_label = y;
+  const char* names[] = {"hip", "knee", "ankle"};
+  for (int j = 1; j <= 3; ++j) p.series.push_back({prefix + std::to_string(j) + suffix, names[j - 1]});
+  f.panels.push_back(p);
+  return f;
+}
+
+}  // namespace
+
+std::string summary_json(const SessionResult& r) {
+  json j;
+  j["exercise"] = r.exercise;
+  j["controller"] = r.controller;
+  j["board"] = r.board;
+  j["backend"] = r.backend;
+  j["end"] = session_end_name(r.end);
+  j["exit_code"] = r.exit_code();
+  j["reason"] = r.reason;
+  j["final_state"] = safety_state_name(r.final_state);
+  j["cycles"] = r.cycles;
+  j["overruns"] = r.overruns;
+  j["duration_s"] = r.duration_s;
+  j["rate_hz"] = r.rate_hz;
+  j["realtime"] = r.realtime;
+  j["joints"] = json::array({"hip", "knee", "ankle"});
+  j["rms_error_deg"] = joint_array(r.rms_error_deg);
+  j["max_error_deg"] = joint_array(r.max_error_deg);
+  j["tracking_samples"] = r.tracking_samples;
+  j["peak_current_A"] = joint_array(r.peak_current_A);
+  j["max_abs_angle_deg"] = joint_array(r.max_abs_angle_deg);
+  json faults = json::array();
+  for (const SessionFault& f : r.faults) {
+    faults.push_back({{"code", static_cast<int>(f.code)},
+                      {"name", fault_name(f.code)},
+                      {"joint", f.joint >= 0 ? json(hal::kJointNames[static_cast<std::size_t>(f.joint)]) : json(nullptr)},
+                      {"t_s", f.t_s},
+                      {"value", f.value}});
+  }
+  j["faults"] = faults;
+  json inj = json::array();
+  for (const InjectionOutcome& i : r.injections) {
+    inj.push_back({{"spec", i.spec}, {"t_inject_s", optional_number(i.t_inject_s)}, {"t_detect_s", optional_number(i.t_detect_s)}});
+  }
+  j["injections"] = inj;
+  j["timing"] = {{"period_p50_us", r.timing.period_p50_us},   {"period_p99_us", r.timing.period_p99_us},
+                 {"period_max_us", r.timing.period_max_us},   {"compute_p50_us", r.timing.compute_p50_us},
+                 {"compute_p99_us", r.timing.compute_p99_us}, {"compute_max_us", r.timing.compute_max_us},
+                 {"max_consecutive_overruns", r.timing.max_consecutive_overruns}};
+  j["telemetry"] = {{"written", r.telemetry_written},
+                    {"dropped", r.telemetry_dropped},
+                    {"ring_capacity", r.telemetry_ring_capacity}};
+  j["warnings"] = r.warnings;
+  return j.dump(2) + "\n";
+}
+
+void write_session_files(const std::string& dir, SessionResult& r, bool plots) {
+  const std::filesystem::path d(dir);
+  const std::filesystem::path csv = d / "telemetry.csv";
+  if (plots && std::filesystem::exists(csv) && r.cycles > 0) {
+    const std::pair<const char*, plot::Figure> figures[] = {
+        {"angles.png", angle_figure()},
+        {"currents.png", three_series("measured motor currents", "current (A)", "i", "_A")},
+        {"voltages.png", three_series("commanded motor voltages", "voltage (V)", "u", "_V")},
+    };
+    for (const auto& [name, fig] : figures) {
+      try {
+        plot::render_png(fig, csv, d / name);
+        r.files.push_back((d / name).string());
+      } catch (const std::exception& e) {
+        const std::string w = std::string("plot ") + name + " not written: " + e.what();
+        std::fprintf(stderr, "llrr-firmware: warning: %s\n", w.c_str());
+        r.warnings.push_back(w);
+      }
+    }
+  }
+  r.files.push_back((d / "summary.json").string());
+  std::ofstream out(d / "summary.json");
+  out << summary_json(r);
+  if (!out) std::fprintf(stderr, "llrr-firmware: error: cannot write %s\n", (d / "summary.json").c_str());
+}
+
+std::string format_session_report(const SessionResult& r) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(3);
+  s << "session " << session_end_name(r.end) << ": " << r.exercise << " with " << r.controller << " on board "
+    << r.board << " (" << r.backend << (r.realtime ? ", real time" : ", virtual time") << ")\n";
+  s << "  cycles " << r.cycles << " (" << r.duration_s << " s at " << r.rate_hz << " Hz), overruns " << r.overruns
+    << ", final state " << safety_state_name(r.final_state) << "\n";
+  s << "  tracking error deg  hip/knee/ankle: rms " << r.rms_error_deg[0] << " / " << r.rms_error_deg[1] << " / "
+    << r.rms_error_deg[2] << ", max " << r.max_error_deg[0] << " / " << r.max_error_deg[1] << " / "
+    << r.max_error_deg[2] << "\n";
+  s << "  peak current A " << r.peak_current_A[0] << " / " << r.peak_current_A[1] << " / " << r.peak_current_A[2]
+    << "\n";
+  s << "  period us p50/p99/max " << r.timing.period_p50_us << " / " << r.timing.period_p99_us << " / "
+    << r.timing.period_max_us << "; compute us p50/p99/max " << r.timing.compute_p50_us << " / "
+    << r.timing.compute_p99_us << " / " << r.timing.compute_max_us << "\n";
+  s << "  telemetry records " << r.telemetry_written << ", dropped " << r.telemetry_dropped << "\n";
+  for (const SessionFault& f : r.faults) {
+    s << "  fault " << fault_name(f.code) << " (" << static_cast<int>(f.code) << ")"
+      << (f.joint >= 0 ? std::string(" on ") + hal::kJointNames[static_cast<std::size_t>(f.joint)] : std::string())
+      << " at t = " << f.t_s << " s\n";
+  }
+  for (const InjectionOutcome& i : r.injections) {
+    s << "  injected " << i.spec << ": at " << (i.t_inject_s ? std::to_string(*i.t_inject_s) : "never")
+      << " s, detected " << (i.t_detect_s ? std::to_string(*i.t_detect_s) + " s" : "never") << "\n";
+  }
+  for (const std::string& f : r.files) s << "  wrote " << f << "\n";
+  return s.str();
+}
+
+}  // namespace llrr::firmware

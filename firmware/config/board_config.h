@@ -1,0 +1,75 @@
+#pragma once
+// The board file: everything that differs between targets (sim, vcan bench, the real
+// controller) as plain data. Loaded and range-checked once, before a session, by one
+// visitor; every error names the file, the key, the value and the allowed range, and
+// unknown keys are refused. Angles are degrees in the file and radians here.
+// Schema and an annotated example: firmware/README.md, boards/sim/board.yaml.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "firmware/control/controller_config.h"
+#include "firmware/estimation/estimator_config.h"
+#include "firmware/safety/supervisor.h"
+#include "sim/params/robot_params.h"
+#include "sim/plant/plant.h"
+#include "sim/yaml/config_reader.h"
+
+namespace llrr::firmware {
+
+struct LoopConfig {
+  double rate_hz = 1000.0;
+  bool realtime = false;   // pace with the monotonic clock (default for real hardware)
+  int fifo_priority = 80;  // SCHED_FIFO priority on the real clock; 0: leave the scheduler
+  int cpu = -1;            // CPU to pin the loop to on the real clock; -1: don't
+};
+
+// The simulated drives and plant behind backend.type: plant.
+struct PlantBackendConfig {
+  sim::PlantOptions options{};
+  double enable_delay_s = 0.005;
+  double drive_trip_current_A = 18.0;
+  double current_noise_A = 0.0;
+  std::uint64_t noise_seed = 1;
+  // Model angles the plant starts at, at rest; absent: the posture's anatomical neutral.
+  std::optional<std::array<double, 3>> initial_q_rad;
+};
+
+struct BackendConfig {
+  std::string type = "plant";  // plant | socketcan
+  PlantBackendConfig plant{};
+  // backend.socketcan, unread: handed as-is to the SocketCAN backend's own loader, which
+  // checks it (and calls finish()). Empty unless type == socketcan.
+  std::optional<sim::yaml::ConfigReader> socketcan;
+};
+
+struct EncoderBoardConfig {
+  std::int64_t counts_per_motor_rev = 4096;
+  std::array<std::int32_t, 3> zero_offset_counts{};
+  std::array<int, 3> direction{1, 1, 1};
+};
+
+struct BoardConfig {
+  std::string file;        // path as given
+  std::string board;       // board name
+  std::string robot_file;  // resolved path of the robot description
+  sim::RobotParams robot{};
+  std::string posture = "supine";
+  double supply_V = 24.0;
+  LoopConfig loop{};
+  BackendConfig backend{};
+  EncoderBoardConfig encoders{};
+  double current_resolution_A = 0.01;
+  EstimatorConfig estimator{};  // geometry filled from encoders + robot
+  SafetyLimits limits{};
+  ControllerConfig controller{};  // controller.type selects it; supply_V is the board's
+  std::size_t telemetry_ring_capacity = 8192;
+};
+
+// Non-real-time. Throws sim::yaml::ConfigError (file, key, value, range).
+BoardConfig load_board_config(const std::string& path);
+// The visitor behind it; `base_dir` resolves the relative robot file.
+void visit_board_config(sim::yaml::ConfigReader& r, const std::string& base_dir, BoardConfig& config);
+
+}  // namespace llrr::firmware

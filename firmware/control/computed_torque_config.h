@@ -1,0 +1,29 @@
+#pragma once
+// Gains and options of the computed-torque controller (README.md: equations and tuning).
+#include <array>
+
+namespace llrr::firmware {
+
+struct ComputedTorqueConfig {
+  // Outer PD(+I) in acceleration units: qdd_cmd = qdd_ref + kp e + kd e' + ki int(e).
+  // kp = wn^2, kd = 2 zeta wn with wn = 40 rad/s (6.4 Hz), zeta = 1: fast against the
+  // 0.5 Hz exercises, slow against the 1 kHz loop and the 50 Hz velocity observer.
+  std::array<double, 3> kp_1_s2{1600.0, 1600.0, 1600.0};
+  std::array<double, 3> kd_1_s{80.0, 80.0, 80.0};
+  std::array<double, 3> ki_1_s3{0.0, 0.0, 0.0};  // off: the model is exact enough; for mismatch
+  std::array<double, 3> integrator_limit_rad_s2{50.0, 50.0, 50.0};
+  // Model options: reflected rotor inertia Kg^2 Im on M's diagonal; friction feedforward as
+  // this fraction of the robot's Fc and b (Coulomb on tanh(qd_ref / eps), viscous on qd).
+  bool rotor_inertia = true;
+  double friction_compensation = 1.0;
+  double coulomb_smoothing_rad_s = 0.01;
+  // L di_des/dt term of the motor model (from the change of i_des over one period).
+  bool inductance_feedforward = false;
+  // Inner PI current loop (current_loop.h). Off by default: see README.md for the comparison.
+  bool current_loop = false;
+  std::array<double, 3> current_kp_V_A{1.0, 1.0, 1.0};
+  std::array<double, 3> current_ki_V_A_s{460.0, 460.0, 460.0};  // kp R / L: cancels the electrical pole
+  std::array<double, 3> current_integrator_limit_V{4.0, 4.0, 4.0};
+};
+
+}  // namespace llrr::firmware

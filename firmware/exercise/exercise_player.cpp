@@ -1,0 +1,68 @@
+#include "firmware/exercise/exercise_player.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "firmware/exercise/cpm_player.h"
+#include "firmware/exercise/gait_player.h"
+#include "firmware/exercise/validation.h"
+
+namespace llrr::firmware {
+
+ExercisePlayer::ExercisePlayer(const Exercise& exercise, const Posture& posture, const ExerciseLimits& limits)
+    : name_(exercise.name),
+      source_(exercise.source),
+      type_(exercise.type),
+      posture_(posture),
+      stop_settings_(limits.stop) {}
+
+void ExercisePlayer::plan_soft_start(const Vec3& q_start_rad, const ExerciseLimits& limits) {
+  const Vec3 first = posture_.to_model_rad(motion(0.0).pos);
+  const double farthest = (first - q_start_rad).cwiseAbs().maxCoeff();
+  start_ = SegmentPlan(q_start_rad);
+  start_s_ = 0.0;
+  // A NaN pose gives a NaN distance: the plan then starts with NaN and validation refuses it.
+  if (!(farthest > 0.0)) return;
+  start_s_ = std::max(limits.start_min_duration_s, min_jerk_duration_for_mean_speed(farthest, limits.start_speed_rad_s));
+  start_.append_move(first, start_s_);
+}
+
+Sample3 ExercisePlayer::nominal(double t_s) const noexcept {
+  if (t_s < start_s_) return start_.sample(t_s);
+  return posture_.to_model(motion(t_s - start_s_));
+}
+
+Reference ExercisePlayer::sample(double t_s) noexcept {
+  if (stopping_ && t_s >= stop_t0_s_) return to_reference(stop_.eval(t_s - stop_t0_s_));
+  return to_reference(nominal(t_s));
+}
+
+void ExercisePlayer::request_stop(double t_s) noexcept {
+  if (stopping_) return;  // the first request wins: a second one must not restart the braking
+  const double t = std::max(0.0, t_s);
+  stopping_ = true;
+  stop_t0_s_ = t;
+  stop_ = SoftStop::from_state(nominal(t), stop_settings_);
+}
+
+bool ExercisePlayer::finished(double t_s) const noexcept {
+  if (stopping_) return t_s >= stop_end_s();
+  return t_s >= duration_s();
+}
+
+std::unique_ptr<ExercisePlayer> compile_exercise(const Exercise& exercise, const Posture& posture,
+                                                 const ExerciseLimits& limits, const Vec3& q_start_rad) {
+  std::unique_ptr<ExercisePlayer> player;
+  switch (exercise.type) {
+    case ExerciseType::kCpm:
+      player = std::make_unique<CpmPlayer>(exercise, posture, limits, q_start_rad);
+      break;
+    case ExerciseType::kGait:
+      player = std::make_unique<GaitPlayer>(exercise, posture, limits, q_start_rad);
+      break;
+  }
+  if (const std::optional<std::string> error = validate(*player, limits)) throw ExerciseRefused(*error);
+  return player;
+}
+
+}  // namespace llrr::firmware

@@ -1,0 +1,154 @@
+#include "firmware/exercise/validation.h"
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "firmware/exercise/exercise_player.h"
+#include "firmware/exercise/joint_names.h"
+
+namespace llrr::firmware {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+constexpr int kStopSamples = 32;
+
+// printf-style formatting into a std::string (validation only, never in the loop).
+template <typename... Args>
+std::string format(const char* fmt, Args... args) {
+  char buf[1024];
+  std::snprintf(buf, sizeof buf, fmt, args...);
+  return buf;
+}
+
+enum class Kind { kNonFinite, kPosition, kVelocity, kAcceleration };
+
+// One point beyond a limit; `excess` ranks points of the same joint and kind (the worst one
+// is reported: the furthest the exercise would go, not merely the first sample past the line).
+struct Violation {
+  std::size_t joint = 0;
+  Kind kind = Kind::kNonFinite;
+  double excess = 0.0;
+  double t_s = 0.0;
+  Sample3 at{};
+  std::string phase;
+};
+
+class Checker {
+ public:
+  Checker(const ExercisePlayer& p, const ExerciseLimits& l) : player_(p), limits_(l) {}
+
+  // Records the worst violation of the (joint, kind) that failed first.
+  void check(const Sample3& m, double t_s, const char* phase_fmt, double phase_arg = 0.0) {
+    for (std::size_t j = 0; j < 3; ++j) {
+      const JointExerciseLimits& lim = limits_.joint[j];
+      if (!std::isfinite(m.pos[j]) || !std::isfinite(m.vel[j]) || !std::isfinite(m.acc[j])) {
+        record(j, Kind::kNonFinite, 0.0, m, t_s, phase_fmt, phase_arg);
+      } else if (!(m.pos[j] >= lim.min_rad && m.pos[j] <= lim.max_rad)) {
+        record(j, Kind::kPosition, std::max(lim.min_rad - m.pos[j], m.pos[j] - lim.max_rad), m, t_s, phase_fmt,
+               phase_arg);
+      } else if (!(std::abs(m.vel[j]) <= lim.max_velocity_rad_s)) {
+        record(j, Kind::kVelocity, std::abs(m.vel[j]) - lim.max_velocity_rad_s, m, t_s, phase_fmt, phase_arg);
+      } else if (!(std::abs(m.acc[j]) <= lim.max_acceleration_rad_s2)) {
+        record(j, Kind::kAcceleration, std::abs(m.acc[j]) - lim.max_acceleration_rad_s2, m, t_s, phase_fmt,
+               phase_arg);
+      }
+    }
+  }
+
+  bool failed() const { return worst_.has_value(); }
+
+  std::string phase_fmt_at(double t_s) const {
+    if (t_s <= 0.0) return "at the measured start pose";
+    if (t_s < player_.soft_start_duration_s()) return "during the soft start from the measured pose";
+    return "during the exercise";
+  }
+
+  std::string message() const {
+    const Violation& v = *worst_;
+    const std::size_t j = v.joint;
+    const std::size_t qn = j + 1;
+    const JointExerciseLimits& lim = limits_.joint[j];
+    const Sample3& m = v.at;
+    const Sample3 a = player_.posture().to_anatomical(m);
+    const char* phase = v.phase.c_str();
+    const std::string head = "exercise '" + player_.name() + "' (" + player_.source() + "): ";
+    switch (v.kind) {
+      case Kind::kNonFinite:
+        return head + format("the %s reference is not finite (q%zu = %g rad) at t = %.3f s %s (is the measured "
+                             "start pose valid?)",
+                             kJointNames[j], qn, m.pos[j], v.t_s, phase);
+      case Kind::kPosition: {
+        const double a_lo = anatomical_limit(j, lim.min_rad);
+        const double a_hi = anatomical_limit(j, lim.max_rad);
+        return head + format("%s reaches %.1f° %s (model q%zu = %.3f rad) at t = %.3f s %s, beyond the position "
+                             "soft limit q%zu in [%.3f, %.3f] rad (%s %s %.1f° to %.1f° in the %s posture)",
+                             kJointNames[j], a.pos[j] * kRadToDeg, kAnatomicalMotionNames[j], qn, m.pos[j], v.t_s,
+                             phase, qn, lim.min_rad, lim.max_rad, kJointNames[j], kAnatomicalMotionNames[j],
+                             std::min(a_lo, a_hi) * kRadToDeg, std::max(a_lo, a_hi) * kRadToDeg,
+                             player_.posture().name());
+      }
+      case Kind::kVelocity:
+        return head + format("%s speed %.1f °/s (model q%zu velocity %.3f rad/s) at t = %.3f s %s exceeds the "
+                             "velocity limit %.1f °/s (%.3f rad/s)%s",
+                             kJointNames[j], std::abs(m.vel[j]) * kRadToDeg, qn, m.vel[j], v.t_s, phase,
+                             lim.max_velocity_rad_s * kRadToDeg, lim.max_velocity_rad_s, speed_hint().c_str());
+      case Kind::kAcceleration:
+        return head + format("%s acceleration %.0f °/s² (model q%zu %.2f rad/s²) at t = %.3f s %s exceeds the "
+                             "acceleration limit %.0f °/s² (%.2f rad/s²)",
+                             kJointNames[j], std::abs(m.acc[j]) * kRadToDeg, qn, m.acc[j], v.t_s, phase,
+                             lim.max_acceleration_rad_s2 * kRadToDeg, lim.max_acceleration_rad_s2);
+    }
+    return head + "does not fit the limits";
+  }
+
+ private:
+  void record(std::size_t j, Kind kind, double excess, const Sample3& m, double t_s, const char* phase_fmt,
+              double phase_arg) {
+    if (worst_ && (worst_->joint != j || worst_->kind != kind || !(excess > worst_->excess))) return;
+    worst_ = Violation{j, kind, excess, t_s, m, format(phase_fmt, phase_arg)};
+  }
+
+  double anatomical_limit(std::size_t j, double q_rad) const {
+    const Posture& p = player_.posture();
+    return p.jacobian_diagonal()[j] * (q_rad - p.offset_rad()[j]);
+  }
+
+  std::string speed_hint() const {
+    if (player_.type() != ExerciseType::kCpm) return "";
+    return format("; a CPM sweep peaks at %.3f x speed_deg_s, the mean speed", kMinJerkPeakSpeedFactor);
+  }
+
+  const ExercisePlayer& player_;
+  const ExerciseLimits& limits_;
+  std::optional<Violation> worst_;
+};
+
+}  // namespace
+
+std::optional<std::string> validate(const ExercisePlayer& player, const ExerciseLimits& limits) {
+  Checker checker(player, limits);
+  const double end = player.duration_s();
+  const double dt = limits.sample_period_s;
+  const auto steps = static_cast<long>(std::ceil(end / dt));
+  for (long i = 0; i <= steps; ++i) {
+    const double t = std::min(end, static_cast<double>(i) * dt);
+    checker.check(player.nominal(t), t, checker.phase_fmt_at(t).c_str());
+  }
+  if (checker.failed()) return checker.message();
+  // Only once the plan itself fits: a soft stop requested at any moment must fit as well.
+  const double dts = limits.stop_check_period_s;
+  const auto stops = static_cast<long>(std::ceil(end / dts));
+  for (long i = 0; i <= stops; ++i) {
+    const double t0 = std::min(end, static_cast<double>(i) * dts);
+    const SoftStop stop = SoftStop::from_state(player.nominal(t0), player.stop_settings());
+    for (int k = 1; k <= kStopSamples; ++k) {
+      const double tau = stop.duration_s() * k / kStopSamples;
+      checker.check(stop.eval(tau), t0 + tau, "during a soft stop requested at t = %.3f s", t0);
+    }
+  }
+  if (checker.failed()) return checker.message();
+  return std::nullopt;
+}
+
+}  // namespace llrr::firmware

@@ -1,0 +1,185 @@
+#include "firmware/loop/control_cycle.h"
+
+#include <cmath>
+
+#include "firmware/safety/command_gate.h"
+
+namespace llrr::firmware {
+
+const char* lifecycle_phase_name(LifecyclePhase p) noexcept {
+  switch (p) {
+    case LifecyclePhase::kStarting: return "starting";
+    case LifecyclePhase::kEnabling: return "enabling";
+    case LifecyclePhase::kHolding: return "holding";
+    case LifecyclePhase::kRunning: return "running";
+    case LifecyclePhase::kStopping: return "stopping";
+    case LifecyclePhase::kDisabling: return "disabling";
+    case LifecyclePhase::kDone: return "done";
+    case LifecyclePhase::kFault: return "fault";
+    case LifecyclePhase::kRefused: return "refused";
+  }
+  return "unknown";
+}
+
+ControlCycle::ControlCycle(const CyclePlan& plan, JointEstimator& estimator, JointController& controller,
+                           Supervisor& supervisor, ReferenceSource* exercise) noexcept
+    : plan_(plan), estimator_(estimator), controller_(controller), supervisor_(supervisor), exercise_(exercise) {}
+
+Reference ControlCycle::hold_reference() const noexcept {
+  Reference r;
+  r.q_rad = hold_q_rad_;
+  return r;
+}
+
+void ControlCycle::step(double t_s, hal::TimeNs now_ns, double dt_s, int consecutive_overruns,
+                        const hal::Feedback& fb, hal::Command& cmd, TelemetryRecord& rec) noexcept {
+  if (first_) {
+    estimator_.reset(fb);
+    first_ = false;
+  }
+  state_ = estimator_.update(fb, dt_s);
+
+  // The reference: the exercise once it runs (its soft start begins at the pose it was
+  // compiled from, which is also what we hold before), otherwise a hold.
+  if (exercise_ != nullptr && run_t0_s_ >= 0.0) {
+    ref_ = exercise_->sample(t_s - run_t0_s_);
+  } else if (exercise_ != nullptr) {
+    ref_ = exercise_->sample(0.0);
+  } else {
+    if (phase_ == LifecyclePhase::kStarting || phase_ == LifecyclePhase::kEnabling) hold_q_rad_ = state_.q_rad;
+    ref_ = hold_reference();
+  }
+
+  const SafetyState before = supervisor_.state();
+  const bool armed = before == SafetyState::kEnabled || before == SafetyState::kRunning ||
+                     before == SafetyState::kStopping;
+  // Nothing reaches the drives while disarmed, so keep the controller reset at the measured
+  // state: it starts bumpless, with no integral wound up while the limb was loose.
+  if (!armed) controller_.reset(state_);
+  const ControlOutput out = controller_.update(state_, ref_, dt_s);
+
+  SupervisorInput in;
+  in.now_ns = now_ns;
+  in.feedback = &fb;
+  in.state = state_;
+  in.reference = ref_;
+  in.output = out;
+  in.consecutive_overruns = consecutive_overruns;
+  in.stop_finished = exercise_ != nullptr ? (run_t0_s_ < 0.0 || exercise_->finished(t_s - run_t0_s_)) : true;
+  const SupervisorVerdict v = supervisor_.update(in);
+  if (v.begin_controlled_stop && exercise_ != nullptr && run_t0_s_ >= 0.0) {
+    exercise_->request_stop(t_s - run_t0_s_);
+  }
+
+  cmd = make_command(v, out, plan_.supply_V);
+  for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+    cmd.joints[j].duty *= static_cast<float>(plan_.direction[j]);
+  }
+
+  if (v.state == SafetyState::kRunning || v.state == SafetyState::kStopping) {
+    ++tracking_.samples;
+    for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+      const auto e = static_cast<Eigen::Index>(j);
+      const double err = ref_.q_rad[e] - state_.q_rad[e];
+      tracking_.sum_sq_error_rad2[j] += err * err;
+      tracking_.max_abs_error_rad[j] = std::fmax(tracking_.max_abs_error_rad[j], std::fabs(err));
+    }
+  }
+  for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+    const auto e = static_cast<Eigen::Index>(j);
+    tracking_.peak_abs_current_A[j] = std::fmax(tracking_.peak_abs_current_A[j], std::fabs(state_.current_A[e]));
+    tracking_.max_abs_q_rad[j] = std::fmax(tracking_.max_abs_q_rad[j], std::fabs(state_.q_rad[e]));
+  }
+
+  advance_lifecycle(t_s, v, fb);
+
+  rec.t_s = t_s;
+  rec.state = static_cast<std::uint8_t>(v.state);
+  rec.fault_bits = supervisor_.fault_bits();
+  for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+    const auto e = static_cast<Eigen::Index>(j);
+    rec.q_ref_rad[j] = ref_.q_rad[e];
+    rec.qd_ref_rad_s[j] = ref_.qd_rad_s[e];
+    rec.q_rad[j] = state_.q_rad[e];
+    rec.qd_rad_s[j] = state_.qd_rad_s[e];
+    rec.current_A[j] = fb.joints[j].current_A;
+    rec.duty[j] = cmd.joints[j].duty;
+    rec.voltage_V[j] = static_cast<double>(cmd.joints[j].duty) * plan_.direction[j] * plan_.supply_V;
+    rec.drive_status[j] = fb.joints[j].status;
+    rec.drive_faults[j] = fb.joints[j].faults;
+  }
+}
+
+void ControlCycle::advance_lifecycle(double t_s, const SupervisorVerdict& v, const hal::Feedback& fb) noexcept {
+  auto enter = [this, t_s](LifecyclePhase p) {
+    phase_ = p;
+    phase_t0_s_ = t_s;
+  };
+  if (v.state == SafetyState::kFault && phase_ != LifecyclePhase::kFault) {
+    enter(LifecyclePhase::kFault);
+    failure_ = "fault";
+  }
+  const bool duration_over = plan_.duration_s > 0.0 && t_s >= plan_.duration_s;
+  switch (phase_) {
+    case LifecyclePhase::kStarting:
+      // One cycle of disabled observation first: the supervisor refuses to enable a limb it
+      // has not seen inside its soft limits.
+      if (supervisor_.request_enable()) {
+        enter(LifecyclePhase::kEnabling);
+      } else {
+        enter(LifecyclePhase::kRefused);
+        failure_ = "drive enable refused by the supervisor (limb outside soft limits, e-stop or stale feedback)";
+      }
+      break;
+    case LifecyclePhase::kEnabling:
+      if (v.state == SafetyState::kEnabled) {
+        hold_q_rad_ = state_.q_rad;
+        enter(LifecyclePhase::kHolding);
+      }
+      break;
+    case LifecyclePhase::kHolding:
+      if (duration_over || (exercise_ == nullptr && plan_.duration_s <= 0.0)) {
+        if (supervisor_.request_disable()) enter(LifecyclePhase::kDisabling);
+      } else if (exercise_ != nullptr && t_s - phase_t0_s_ >= plan_.settle_s) {
+        if (supervisor_.request_run()) {
+          run_t0_s_ = t_s + plan_.period_s;  // the exercise's t = 0 is the next cycle
+          enter(LifecyclePhase::kRunning);
+        }
+      }
+      break;
+    case LifecyclePhase::kRunning:
+      if (v.state == SafetyState::kEnabled) {
+        // The supervisor ended the run on its own (a stop it completed): hold and finish.
+        if (supervisor_.request_disable()) enter(LifecyclePhase::kDisabling);
+      } else if (v.state == SafetyState::kStopping) {
+        enter(LifecyclePhase::kStopping);
+      } else if (duration_over || exercise_->finished(t_s + plan_.period_s - run_t0_s_)) {
+        if (supervisor_.request_stop()) enter(LifecyclePhase::kStopping);
+      }
+      break;
+    case LifecyclePhase::kStopping:
+      if (v.state == SafetyState::kEnabled || v.state == SafetyState::kDisabled) {
+        if (supervisor_.request_disable()) enter(LifecyclePhase::kDisabling);
+      }
+      break;
+    case LifecyclePhase::kDisabling: {
+      bool any_enabled = false;
+      for (const auto& j : fb.joints) any_enabled = any_enabled || (j.status & hal::status::kEnabled) != 0;
+      if (v.state == SafetyState::kDisabled && !any_enabled) {
+        enter(LifecyclePhase::kDone);
+      } else if (t_s - phase_t0_s_ > plan_.disable_timeout_s) {
+        enter(LifecyclePhase::kRefused);
+        failure_ = "drives did not report disabled within the disable timeout";
+      }
+      break;
+    }
+    case LifecyclePhase::kFault:
+      if (t_s - phase_t0_s_ >= plan_.epilogue_s) fault_epilogue_over_ = true;
+      break;
+    case LifecyclePhase::kDone:
+    case LifecyclePhase::kRefused:
+      break;
+  }
+}
+
+}  // namespace llrr::firmware

@@ -1,0 +1,93 @@
+#pragma once
+// One control cycle and the session's lifecycle, free of any backend or clock:
+//   estimate -> reference -> controller -> supervisor -> command (+ telemetry record).
+// The lifecycle it drives through the supervisor's requests:
+//   DISABLED -> enable sequence (polled) -> ENABLED, holding the pose reached -> RUNNING the
+//   exercise -> its end (or the session's duration) -> controlled stop -> ENABLED -> disable
+//   -> done. Any fault latches FAULT; the cycle keeps running (drives off) for a short
+//   epilogue so telemetry shows the aftermath, then reports done.
+// Real-time: step() never allocates, locks, blocks or throws; the only virtual calls are the
+// controller's and the reference source's.
+#include <array>
+#include <cstdint>
+
+#include "firmware/control/joint_controller.h"
+#include "firmware/estimation/joint_estimator.h"
+#include "firmware/exercise/reference_source.h"
+#include "firmware/safety/supervisor.h"
+#include "firmware/telemetry/telemetry_record.h"
+#include "hal/types.h"
+
+namespace llrr::firmware {
+
+struct CyclePlan {
+  double period_s = 0.001;
+  double supply_V = 24.0;
+  std::array<int, hal::kJointCount> direction{1, 1, 1};  // drive mounting signs (duty = dir * U / supply)
+  double settle_s = 0.2;      // hold after enabling before the exercise starts
+  double duration_s = 0.0;    // > 0: stop the exercise (softly) this long after the session start
+  double epilogue_s = 0.2;    // keep cycling (drives off) after a fault, for the record
+  double disable_timeout_s = 1.0;
+};
+
+enum class LifecyclePhase : std::uint8_t {
+  kStarting, kEnabling, kHolding, kRunning, kStopping, kDisabling, kDone, kFault, kRefused,
+};
+const char* lifecycle_phase_name(LifecyclePhase p) noexcept;
+
+// Tracking statistics accumulated in the cycle (no telemetry needed, so drops can't bias them).
+struct TrackingStats {
+  std::array<double, hal::kJointCount> sum_sq_error_rad2{};
+  std::array<double, hal::kJointCount> max_abs_error_rad{};
+  std::uint64_t samples = 0;  // cycles that counted (RUNNING and STOPPING)
+  std::array<double, hal::kJointCount> peak_abs_current_A{};
+  std::array<double, hal::kJointCount> max_abs_q_rad{};
+};
+
+class ControlCycle {
+ public:
+  // Non-real-time. All references must outlive the cycle; `exercise` may be null (hold only).
+  ControlCycle(const CyclePlan& plan, JointEstimator& estimator, JointController& controller,
+               Supervisor& supervisor, ReferenceSource* exercise) noexcept;
+
+  // Real-time. One cycle at loop time `t_s` (since the session start), measured period
+  // `dt_s`, with this cycle's feedback. Fills the command to write and the telemetry record.
+  void step(double t_s, hal::TimeNs now_ns, double dt_s, int consecutive_overruns, const hal::Feedback& fb,
+            hal::Command& cmd, TelemetryRecord& rec) noexcept;
+
+  LifecyclePhase phase() const noexcept { return phase_; }
+  bool done() const noexcept {
+    return phase_ == LifecyclePhase::kDone || phase_ == LifecyclePhase::kRefused ||
+           (phase_ == LifecyclePhase::kFault && fault_epilogue_over_);
+  }
+  // Why the session did not end as planned (static text), or nullptr.
+  const char* failure() const noexcept { return failure_; }
+  const TrackingStats& tracking() const noexcept { return tracking_; }
+  double run_started_s() const noexcept { return run_t0_s_; }
+  const JointState& state() const noexcept { return state_; }
+  const Reference& reference() const noexcept { return ref_; }
+
+ private:
+  void advance_lifecycle(double t_s, const SupervisorVerdict& v, const hal::Feedback& fb) noexcept;
+  Reference hold_reference() const noexcept;
+
+  CyclePlan plan_;
+  JointEstimator& estimator_;
+  JointController& controller_;
+  Supervisor& supervisor_;
+  ReferenceSource* exercise_;
+
+  LifecyclePhase phase_ = LifecyclePhase::kStarting;
+  bool first_ = true;
+  bool stop_requested_ = false;
+  bool fault_epilogue_over_ = false;
+  const char* failure_ = nullptr;
+  double phase_t0_s_ = 0.0;
+  double run_t0_s_ = -1.0;
+  Vec3 hold_q_rad_ = Vec3::Zero();
+  JointState state_{};
+  Reference ref_{};
+  TrackingStats tracking_{};
+};
+
+}  // namespace llrr::firmware

@@ -1,0 +1,69 @@
+#include "firmware/loop/control_loop.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace llrr::firmware {
+
+ControlLoop::ControlLoop(const LoopOptions& options, hal::Clock& clock, hal::RobotHardware& hardware,
+                         ControlCycle& cycle, TelemetryWriter* telemetry, CycleHook* hook) noexcept
+    : options_(options),
+      clock_(clock),
+      hardware_(hardware),
+      cycle_(cycle),
+      telemetry_(telemetry),
+      hook_(hook),
+      period_ns_(static_cast<hal::TimeNs>(std::llround(1e9 / options.rate_hz))) {}
+
+bool ControlLoop::run() noexcept {
+  const double period_s = static_cast<double>(period_ns_) * 1e-9;
+  hal::Feedback fb{};
+  hal::Command cmd{};
+  TelemetryRecord rec{};
+  t0_ns_ = clock_.now();
+  hal::TimeNs next = t0_ns_;
+  hal::TimeNs last_wake = t0_ns_;
+  for (std::uint64_t k = 0;; ++k) {
+    if (options_.max_cycles != 0 && k >= options_.max_cycles) return false;
+    clock_.sleep_until(next);
+    const hal::TimeNs wake = clock_.now();
+    const hal::TimeNs wall_start = wall_.now();
+    if (k > 0) stats_.period.add(wake - last_wake);
+    // dt from sample times, clamped to a sane range (PX4): a late cycle must not make a
+    // derivative or an integrator jump.
+    const double dt_s = k == 0 ? period_s
+                               : std::clamp(static_cast<double>(wake - last_wake) * 1e-9, 0.5 * period_s,
+                                            2.0 * period_s);
+    last_wake = wake;
+    const double t_s = static_cast<double>(wake - t0_ns_) * 1e-9;
+
+    if (hook_ != nullptr) hook_->before_cycle(k, t_s);
+    if (hardware_.read(wake, fb) == hal::IoStatus::kError) ++io_errors_;
+    cycle_.step(t_s, wake, dt_s, stats_.consecutive_overruns, fb, cmd, rec);
+    if (hardware_.write(wake, next + period_ns_, cmd) == hal::IoStatus::kError) ++io_errors_;
+    const hal::TimeNs wall_compute = wall_.now() - wall_start;
+    stats_.compute.add(wall_compute);
+    rec.compute_ns = static_cast<std::uint32_t>(std::min<hal::TimeNs>(wall_compute, 0xFFFFFFFF));
+    if (hook_ != nullptr) hook_->after_cycle(k);
+
+    ++stats_.cycles;
+    const hal::TimeNs end = clock_.now();
+    next += period_ns_;
+    const bool overrun = end > next;
+    rec.overrun = overrun;
+    if (telemetry_ != nullptr) telemetry_->push(rec);
+    if (overrun) {
+      ++stats_.overruns;
+      ++stats_.consecutive_overruns;
+      stats_.max_consecutive_overruns = std::max(stats_.max_consecutive_overruns, stats_.consecutive_overruns);
+      // Keep the absolute grid but skip the slots already lost: start the next cycle at once,
+      // never a burst of catch-up cycles.
+      next += ((end - next) / period_ns_) * period_ns_;
+    } else {
+      stats_.consecutive_overruns = 0;
+    }
+    if (cycle_.done()) return true;
+  }
+}
+
+}  // namespace llrr::firmware

@@ -1,0 +1,41 @@
+#include "firmware/safety/fault_codes.h"
+
+namespace llrr::firmware {
+
+const char* fault_name(FaultCode code) noexcept {
+  switch (code) {
+    case FaultCode::kNone: return "none";
+    case FaultCode::kSoftLimit: return "soft-limit";
+    case FaultCode::kHardLimit: return "hard-limit";
+    case FaultCode::kVelocityLimit: return "velocity-limit";
+    case FaultCode::kTrackingError: return "tracking-error";
+    case FaultCode::kHardLimitPredicted: return "hard-limit-predicted";
+    case FaultCode::kOverspeed: return "overspeed";
+    case FaultCode::kOvercurrent: return "overcurrent";
+    case FaultCode::kEncoderJump: return "encoder-jump";
+    case FaultCode::kEncoderFrozen: return "encoder-frozen";
+    case FaultCode::kStaleFeedback: return "stale-feedback";
+    case FaultCode::kDriveFault: return "drive-fault";
+    case FaultCode::kDriveEnableTimeout: return "drive-enable-timeout";
+    case FaultCode::kBusError: return "bus-error";
+    case FaultCode::kOverruns: return "overruns";
+    case FaultCode::kNonFiniteOutput: return "non-finite-output";
+    case FaultCode::kEstop: return "estop";
+  }
+  return "unknown";
+}
+
+FaultReaction fault_reaction(FaultCode code) noexcept {
+  switch (code) {
+    // The position is still trustworthy and the drives still work, so holding the limb with
+    // power is safer than letting it sink under gravity at zero duty.
+    case FaultCode::kSoftLimit:
+    case FaultCode::kVelocityLimit:
+    case FaultCode::kTrackingError:
+      return FaultReaction::kControlledStop;
+    default:
+      return FaultReaction::kImmediateDisable;
+  }
+}
+
+}  // namespace llrr::firmware

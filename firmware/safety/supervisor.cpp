@@ -1,0 +1,448 @@
+#include "firmware/safety/supervisor.h"
+
+#include <bit>
+#include <cmath>
+#include <initializer_list>
+#include <limits>
+
+namespace llrr::firmware {
+
+namespace {
+
+using FC = FaultCode;
+
+constexpr std::uint32_t bits_of(std::initializer_list<FC> codes) noexcept {
+  std::uint32_t b = 0;
+  for (FC c : codes) b |= fault_bit(c);
+  return b;
+}
+
+// Which checks may raise a fault in which state. Always: the operator and the execution
+// itself. Powered (drives enabled or being enabled): anything that makes the motion unsafe
+// or the measurement untrustworthy. Armed (enable sequence complete): checks that need the
+// drives to be following, or a meaningful reference.
+constexpr std::uint32_t kAlways = bits_of({FC::kEstop, FC::kNonFiniteOutput, FC::kOverruns});
+constexpr std::uint32_t kPowered =
+    bits_of({FC::kStaleFeedback, FC::kOvercurrent, FC::kEncoderJump, FC::kHardLimit,
+             FC::kHardLimitPredicted, FC::kOverspeed, FC::kBusError});
+constexpr std::uint32_t kArmed = bits_of({FC::kDriveFault, FC::kVelocityLimit, FC::kSoftLimit,
+                                          FC::kEncoderFrozen, FC::kTrackingError});
+// Conditions that refuse reset() while present. Not the drive fault bits: the drives keep
+// them until disabled and re-enabled, so they are checked again by the enable sequence.
+constexpr std::uint32_t kResetBlocking =
+    bits_of({FC::kEstop, FC::kNonFiniteOutput, FC::kOverruns, FC::kStaleFeedback,
+             FC::kOvercurrent, FC::kHardLimit, FC::kOverspeed, FC::kVelocityLimit});
+
+// When several faults appear in one cycle, the root cause is recorded first: an encoder
+// jump also makes the estimated position breach a limit, not the other way round.
+constexpr FC kRaiseOrder[] = {
+    FC::kEstop,        FC::kNonFiniteOutput, FC::kOverruns,  FC::kDriveFault,
+    FC::kBusError,     FC::kStaleFeedback,   FC::kEncoderJump, FC::kEncoderFrozen,
+    FC::kOvercurrent,  FC::kHardLimit,       FC::kHardLimitPredicted, FC::kOverspeed,
+    FC::kVelocityLimit, FC::kSoftLimit,      FC::kTrackingError,
+};
+
+std::size_t bit_index(FC code) noexcept {
+  return static_cast<std::size_t>(std::countr_zero(fault_bit(code)));
+}
+
+bool positive(double x) noexcept { return std::isfinite(x) && x > 0.0; }
+
+hal::TimeNs seconds_to_ns(double s) noexcept {
+  return static_cast<hal::TimeNs>(std::llround(s * 1e9));
+}
+
+}  // namespace
+
+const char* safety_state_name(SafetyState s) noexcept {
+  switch (s) {
+    case SafetyState::kDisabled: return "disabled";
+    case SafetyState::kEnabled: return "enabled";
+    case SafetyState::kRunning: return "running";
+    case SafetyState::kStopping: return "stopping";
+    case SafetyState::kFault: return "fault";
+  }
+  return "unknown";
+}
+
+bool Supervisor::configure(const SafetyLimits& limits, const JointGeometry& geometry) noexcept {
+  const bool idle = (state_ == SafetyState::kDisabled &&
+                     drives_.phase() != DriveEnableSequencer::Phase::kEnabling) ||
+                    state_ == SafetyState::kFault;
+  if (!idle) return false;
+  for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+    const JointSafetyLimits& l = limits.joints[j];
+    const bool ordered = std::isfinite(l.hard_min_rad) && std::isfinite(l.hard_max_rad) &&
+                         l.hard_min_rad < l.soft_min_rad && l.soft_min_rad < l.soft_max_rad &&
+                         l.soft_max_rad < l.hard_max_rad;
+    if (!ordered || !positive(l.velocity_max_rad_s) || !positive(l.current_max_A) ||
+        !positive(l.tracking_error_max_rad) || !positive(l.encoder_jump_max_rad) ||
+        !(std::isfinite(l.brake_time_s) && l.brake_time_s >= 0.0) ||
+        !positive(geometry.counts_per_joint_rad[j])) {
+      return false;
+    }
+  }
+  if (limits.max_consecutive_overruns < 1 || limits.frozen_encoder_cycles < 1 ||
+      !(std::isfinite(limits.frozen_min_ref_speed_rad_s) &&
+        limits.frozen_min_ref_speed_rad_s >= 0.0) ||
+      limits.stale_timeout_ns <= 0 || limits.enable_timeout_ns <= 0 ||
+      !positive(limits.stop_time_s) ||
+      !(std::isfinite(limits.overspeed_factor) && limits.overspeed_factor >= 1.0) ||
+      limits.bus_error_budget < 1 ||
+      !(std::isfinite(limits.advisory_fraction) && limits.advisory_fraction > 0.0 &&
+        limits.advisory_fraction <= 1.0) ||
+      !(std::isfinite(limits.soft_limit_approach_rad) && limits.soft_limit_approach_rad >= 0.0)) {
+    return false;
+  }
+  limits_ = limits;
+  geometry_ = geometry;
+  drives_.set_timeout(limits.enable_timeout_ns);
+  configured_ = true;
+  return true;
+}
+
+bool Supervisor::request_enable() noexcept {
+  bool blocked = false;
+  for (std::size_t s = 0; s < kSlots; ++s) blocked = blocked || (present_[s] & kResetBlocking) != 0;
+  bool seen_all = true;
+  for (bool h : have_sample_) seen_all = seen_all && h;
+  if (state_ != SafetyState::kDisabled || latched_ || !configured_ || blocked || !seen_all ||
+      !last_within_soft_ || drives_.phase() == DriveEnableSequencer::Phase::kEnabling) {
+    ++counters_.refused_requests;
+    return false;
+  }
+  drives_.request_enable();
+  return true;
+}
+
+bool Supervisor::request_run() noexcept {
+  if (state_ != SafetyState::kEnabled || latched_) {
+    ++counters_.refused_requests;
+    return false;
+  }
+  state_ = SafetyState::kRunning;
+  return true;
+}
+
+bool Supervisor::request_stop() noexcept {
+  if (state_ == SafetyState::kStopping) return true;
+  if (state_ != SafetyState::kRunning) {
+    ++counters_.refused_requests;
+    return false;
+  }
+  state_ = SafetyState::kStopping;
+  stop_pending_ = true;
+  return true;
+}
+
+bool Supervisor::request_disable() noexcept {
+  switch (state_) {
+    case SafetyState::kDisabled:
+      drives_.request_disable();  // also abandons an enable sequence in progress
+      return true;
+    case SafetyState::kFault:
+      return true;  // already disabled
+    case SafetyState::kEnabled:
+      enter_disabled();
+      return true;
+    case SafetyState::kRunning:
+      // Never drop a moving limb: stop along the soft-stop reference first.
+      state_ = SafetyState::kStopping;
+      stop_pending_ = true;
+      disable_after_stop_ = true;
+      return true;
+    case SafetyState::kStopping:
+      disable_after_stop_ = true;
+      return true;
+  }
+  return false;
+}
+
+bool Supervisor::reset() noexcept {
+  bool blocked = false;
+  for (std::size_t s = 0; s < kSlots; ++s) blocked = blocked || (present_[s] & kResetBlocking) != 0;
+  if (state_ != SafetyState::kFault || blocked) {
+    ++counters_.refused_requests;
+    return false;
+  }
+  state_ = SafetyState::kDisabled;
+  latched_ = false;
+  first_fault_ = FaultRecord{};
+  fault_bits_ = 0;
+  recorded_ = {};
+  frozen_cycles_ = {};
+  ++counters_.resets;
+  return true;
+}
+
+void Supervisor::enter_fault() noexcept {
+  state_ = SafetyState::kFault;
+  latched_ = true;
+  stop_pending_ = false;
+  disable_after_stop_ = false;
+  drives_.request_disable();
+}
+
+void Supervisor::enter_disabled() noexcept {
+  state_ = SafetyState::kDisabled;
+  stop_pending_ = false;
+  disable_after_stop_ = false;
+  drives_.request_disable();
+}
+
+void Supervisor::present(FaultCode code, std::size_t slot, double value) noexcept {
+  const std::uint32_t bit = fault_bit(code);
+  if ((present_[slot] & bit) == 0) present_value_[slot][bit_index(code)] = value;
+  present_[slot] |= bit;
+}
+
+void Supervisor::raise(FaultCode code, std::size_t slot, hal::TimeNs t_ns, double value,
+                       SupervisorVerdict& v) noexcept {
+  const FaultRecord r{code, slot == kRobotSlot ? std::int8_t{-1} : static_cast<std::int8_t>(slot),
+                      t_ns, value};
+  log_.push(r);
+  if (first_fault_.code == FaultCode::kNone) first_fault_ = r;
+  fault_bits_ |= fault_bit(code);
+  if (!v.new_fault) v.fault = code;
+  v.new_fault = true;
+}
+
+double Supervisor::age_s(hal::TimeNs now_ns, std::size_t j) const noexcept {
+  return have_sample_[j] ? 1e-9 * static_cast<double>(now_ns - last_sample_ns_[j])
+                         : std::numeric_limits<double>::infinity();
+}
+
+void Supervisor::observe(const SupervisorInput& in) noexcept {
+  present_ = {};
+  advisories_ = 0;
+  const hal::Feedback* fb = in.feedback;
+  const bool tracking_meaningful =
+      state_ == SafetyState::kEnabled || state_ == SafetyState::kRunning;
+  const double frac = limits_.advisory_fraction;
+
+  if (in.estop || (fb != nullptr && fb->estop_pressed)) present(FC::kEstop, kRobotSlot, 1.0);
+  if (in.consecutive_overruns > 0) {
+    ++counters_.overrun_cycles;
+    advisories_ |= advisory::kOverrun;
+  }
+  if (in.consecutive_overruns >= limits_.max_consecutive_overruns) {
+    present(FC::kOverruns, kRobotSlot, static_cast<double>(in.consecutive_overruns));
+  }
+  if (fb != nullptr) {
+    counters_.link_errors += fb->link_errors;
+    if (fb->link_errors > 0) {
+      advisories_ |= advisory::kLinkErrors;
+      const std::uint32_t room = UINT32_MAX - bus_bucket_;
+      bus_bucket_ += fb->link_errors < room ? fb->link_errors : room;
+    } else if (bus_bucket_ > 0) {
+      --bus_bucket_;
+    }
+    if (bus_bucket_ >= limits_.bus_error_budget) {
+      present(FC::kBusError, kRobotSlot, static_cast<double>(bus_bucket_));
+    }
+  }
+
+  // The controller saw a non-finite input and zeroed its output: still a fault, the cause
+  // (estimator, reference) must not pass silently.
+  if (in.output.non_finite) {
+    present(FC::kNonFiniteOutput, kRobotSlot, std::numeric_limits<double>::quiet_NaN());
+  }
+
+  bool within_soft = true;
+  bool any_stale = false;
+  for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+    const JointSafetyLimits& l = limits_.joints[j];
+    const double q = in.state.q_rad[static_cast<Eigen::Index>(j)];
+    const double qd = in.state.qd_rad_s[static_cast<Eigen::Index>(j)];
+    const auto ji = static_cast<Eigen::Index>(j);
+
+    const bool finite = std::isfinite(in.output.voltage_V[ji]) && std::isfinite(q) &&
+                        std::isfinite(qd) && std::isfinite(in.reference.q_rad[ji]) &&
+                        std::isfinite(in.reference.qd_rad_s[ji]) &&
+                        std::isfinite(in.reference.qdd_rad_s2[ji]);
+    if (!finite) {
+      // The first offending number, so the log says which signal it was.
+      double bad = in.output.voltage_V[ji];
+      if (std::isfinite(bad)) bad = std::isfinite(q) ? qd : q;
+      present(FC::kNonFiniteOutput, j, bad);
+      within_soft = false;
+    } else {
+      if (q < l.hard_min_rad || q > l.hard_max_rad) present(FC::kHardLimit, j, q);
+      const double q_rest = q + qd * l.brake_time_s;
+      if ((qd > 0.0 && q_rest > l.hard_max_rad) || (qd < 0.0 && q_rest < l.hard_min_rad)) {
+        present(FC::kHardLimitPredicted, j, q_rest);
+      }
+      if (q < l.soft_min_rad || q > l.soft_max_rad) {
+        present(FC::kSoftLimit, j, q);
+        within_soft = false;
+      } else if (q < l.soft_min_rad + limits_.soft_limit_approach_rad ||
+                 q > l.soft_max_rad - limits_.soft_limit_approach_rad) {
+        advisories_ |= advisory::kSoftLimitApproach;
+      }
+      const double speed = std::fabs(qd);
+      if (speed > l.velocity_max_rad_s * limits_.overspeed_factor) present(FC::kOverspeed, j, qd);
+      if (speed > l.velocity_max_rad_s) {
+        present(FC::kVelocityLimit, j, qd);
+      } else if (speed > frac * l.velocity_max_rad_s) {
+        advisories_ |= advisory::kVelocityNearLimit;
+      }
+      if (tracking_meaningful) {
+        const double e = in.reference.q_rad[ji] - q;
+        if (std::fabs(e) > l.tracking_error_max_rad) {
+          present(FC::kTrackingError, j, e);
+        } else if (std::fabs(e) > frac * l.tracking_error_max_rad) {
+          advisories_ |= advisory::kTrackingErrorNear;
+        }
+      }
+    }
+
+    if (fb == nullptr) {
+      any_stale = true;
+      present(FC::kStaleFeedback, j, age_s(in.now_ns, j));
+      continue;
+    }
+    const hal::JointFeedback& f = fb->joints[j];
+
+    // Written so that a NaN current trips the check.
+    const double i_A = static_cast<double>(f.current_A);
+    if (!(std::fabs(i_A) <= l.current_max_A)) {
+      present(FC::kOvercurrent, j, i_A);
+    } else if (std::fabs(i_A) > frac * l.current_max_A) {
+      advisories_ |= advisory::kCurrentNearLimit;
+    }
+
+    if (f.fresh) {
+      if (have_sample_[j]) {
+        // Counts wrap as int32: the difference modulo 2^32 is the true step.
+        const auto step = static_cast<std::int32_t>(static_cast<std::uint32_t>(f.encoder_counts) -
+                                                    static_cast<std::uint32_t>(last_counts_[j]));
+        const double step_rad = static_cast<double>(step) / geometry_.counts_per_joint_rad[j];
+        if (configured_ && std::fabs(step_rad) > l.encoder_jump_max_rad) {
+          present(FC::kEncoderJump, j, step_rad);
+        }
+      }
+      if (armed() && std::fabs(in.reference.qd_rad_s[ji]) > limits_.frozen_min_ref_speed_rad_s &&
+          have_sample_[j] && f.encoder_counts == frozen_counts_[j]) {
+        ++frozen_cycles_[j];
+      } else {
+        frozen_cycles_[j] = 0;
+        frozen_counts_[j] = f.encoder_counts;
+      }
+      last_counts_[j] = f.encoder_counts;
+      last_sample_ns_[j] = f.sample_time_ns;
+      have_sample_[j] = true;
+    } else {
+      any_stale = true;
+      // A cycle without a sample neither proves nor disproves motion, but must not let a
+      // frozen window restart when the reference slows for a moment in between.
+    }
+    if (frozen_cycles_[j] >= limits_.frozen_encoder_cycles) {
+      present(FC::kEncoderFrozen, j, static_cast<double>(frozen_cycles_[j]));
+    }
+    if (!have_sample_[j] || in.now_ns - last_sample_ns_[j] > limits_.stale_timeout_ns) {
+      present(FC::kStaleFeedback, j, age_s(in.now_ns, j));
+    }
+
+    const bool drive_faulted = f.faults != 0 || (f.status & hal::status::kFault) != 0;
+    if (drive_faulted) advisories_ |= advisory::kDriveFaultBits;
+    const bool dropped_enable = drives_.phase() == DriveEnableSequencer::Phase::kEnabled &&
+                                (f.status & hal::status::kEnabled) == 0;
+    if (armed() && (drive_faulted || dropped_enable)) {
+      present(FC::kDriveFault, j, static_cast<double>(f.faults));
+    }
+  }
+  if (any_stale) ++counters_.stale_cycles;
+  last_within_soft_ = within_soft;
+  if (drives_.phase() == DriveEnableSequencer::Phase::kEnabling) advisories_ |= advisory::kEnabling;
+}
+
+SupervisorVerdict Supervisor::update(const SupervisorInput& in) noexcept {
+  SupervisorVerdict v;
+  ++counters_.cycles;
+  const bool armed_at_start = armed();
+  const bool enabling = state_ == SafetyState::kDisabled &&
+                        drives_.phase() == DriveEnableSequencer::Phase::kEnabling;
+
+  if (state_ == SafetyState::kStopping && stop_pending_) {
+    stop_pending_ = false;
+    stop_started_ns_ = in.now_ns;
+    stop_started_cycle_ = counters_.cycles;
+    v.begin_controlled_stop = true;
+  }
+
+  observe(in);
+
+  const std::uint32_t raisable =
+      kAlways | (armed_at_start || enabling ? kPowered : 0u) | (armed_at_start ? kArmed : 0u);
+  bool immediate = false;
+  bool controlled = false;
+  std::array<std::uint32_t, kSlots> fresh_edges{};
+  for (std::size_t s = 0; s < kSlots; ++s) {
+    fresh_edges[s] = present_[s] & raisable & ~recorded_[s];
+    recorded_[s] = (recorded_[s] | fresh_edges[s]) & present_[s];
+  }
+  for (FC code : kRaiseOrder) {
+    const std::uint32_t bit = fault_bit(code);
+    for (std::size_t k = 0; k < kSlots; ++k) {
+      const std::size_t slot = (k + kRobotSlot) % kSlots;  // robot, hip, knee, ankle
+      if ((fresh_edges[slot] & bit) == 0) continue;
+      raise(code, slot, in.now_ns, present_value_[slot][bit_index(code)], v);
+      if (fault_reaction(code) == FaultReaction::kImmediateDisable) {
+        immediate = true;
+      } else {
+        controlled = true;
+      }
+    }
+  }
+
+  const DriveEnableSequencer::Poll p = drives_.poll(in.now_ns, in.feedback);
+  if (p.timed_out) {
+    raise(FC::kDriveEnableTimeout, static_cast<std::size_t>(p.joint), in.now_ns,
+          static_cast<double>(p.status), v);
+    immediate = true;
+  }
+
+  if (immediate) {
+    enter_fault();
+  } else if (controlled) {
+    latched_ = true;
+    if (state_ == SafetyState::kEnabled || state_ == SafetyState::kRunning) {
+      state_ = SafetyState::kStopping;
+      stop_pending_ = false;
+      stop_started_ns_ = in.now_ns;
+      stop_started_cycle_ = counters_.cycles;
+      v.begin_controlled_stop = true;
+    } else if (state_ != SafetyState::kStopping) {
+      enter_fault();
+    }
+    // Already STOPPING (operator stop): the stop goes on, but now ends in FAULT.
+  }
+
+  if (state_ == SafetyState::kDisabled && p.became_enabled && !latched_) {
+    state_ = SafetyState::kEnabled;
+  }
+  if (state_ == SafetyState::kStopping && !v.begin_controlled_stop) {
+    const bool reference_at_rest = in.stop_finished && counters_.cycles > stop_started_cycle_;
+    const bool deadline = in.now_ns - stop_started_ns_ >= seconds_to_ns(limits_.stop_time_s);
+    if (reference_at_rest || deadline) {
+      if (latched_) {
+        enter_fault();
+      } else if (disable_after_stop_) {
+        enter_disabled();
+      } else {
+        state_ = SafetyState::kEnabled;
+      }
+    }
+  }
+
+  v.drives_enabled = drives_.commanded_enabled();
+  // A state that became permissive in this cycle passes output from the next one: the
+  // checks of this cycle ran under the stricter state.
+  bool non_finite = false;
+  for (std::uint32_t b : present_) non_finite = non_finite || (b & fault_bit(FC::kNonFiniteOutput)) != 0;
+  v.output_allowed = armed() && armed_at_start && v.drives_enabled && !non_finite;
+  v.state = state_;
+  return v;
+}
+
+}  // namespace llrr::firmware

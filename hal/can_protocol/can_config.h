@@ -1,0 +1,65 @@
+#pragma once
+// Bus configuration of the drive protocol, as the board's can.yaml states it. Plain struct
+// with in-class defaults (the CiA 301 predefined connection set for nodes 1..3); loaded and
+// range-checked by one visitor. Not real-time: loading allocates and throws.
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "hal/can_protocol/can_frame.h"
+#include "hal/types.h"
+
+namespace llrr::sim::yaml {
+class ConfigReader;
+}
+
+namespace llrr::hal {
+
+// CiA 301 function codes: COB-ID = function code + node id.
+inline constexpr std::uint32_t kNmtId = 0x000;
+inline constexpr std::uint32_t kSyncDefaultId = 0x080;
+inline constexpr std::uint32_t kEmcyBase = 0x080;
+inline constexpr std::uint32_t kTpdo1Base = 0x180;
+inline constexpr std::uint32_t kRpdo1Base = 0x200;
+inline constexpr std::uint32_t kHeartbeatBase = 0x700;
+
+struct DriveBusConfig {
+  std::uint8_t node_id = 0;
+  std::uint32_t feedback_id = 0;   // default kTpdo1Base + node_id
+  std::uint32_t emcy_id = 0;       // default kEmcyBase + node_id
+  std::uint32_t heartbeat_id = 0;  // default kHeartbeatBase + node_id
+};
+
+constexpr DriveBusConfig default_drive_bus(std::uint8_t node_id) noexcept {
+  return {node_id, kTpdo1Base + node_id, kEmcyBase + node_id, kHeartbeatBase + node_id};
+}
+
+struct CanConfig {
+  std::int64_t bitrate_bps = 1'000'000;
+  // One broadcast command for all drives; RPDO1 of "node 0", which no node can own.
+  std::uint32_t command_id = kRpdo1Base;
+  bool sync_enabled = false;  // the command frame already acts as SYNC
+  std::uint32_t sync_id = kSyncDefaultId;
+  int heartbeat_period_ms = 100;     // drive heartbeat producer time (1017h)
+  int emcy_inhibit_ms = 10;          // min. time between two EMCYs of one drive (1015h)
+  int feedback_timeout_cycles = 3;   // controller: cycles without fresh feedback -> fault
+  int command_timeout_ms = 5;        // drive: time without a valid command -> bridge off
+  std::array<DriveBusConfig, kJointCount> drives{default_drive_bus(1), default_drive_bus(2),
+                                                 default_drive_bus(3)};
+};
+
+// The one visitor: reads `r` into `c` (absent keys keep their defaults), range-checks every
+// value, checks node ids and CAN ids are unique, and rejects unknown keys.
+// Throws sim::yaml::ConfigError naming file, key, value and the allowed range.
+void visit_can_config(sim::yaml::ConfigReader& r, CanConfig& c);
+CanConfig load_can_config(const std::string& path);
+
+// Accepts a can.yaml or a board.yaml; for a board.yaml, follows backend.socketcan.can
+// (relative to the board file). Returns the can.yaml path. Throws ConfigError.
+std::string resolve_can_config_path(const std::string& path);
+
+// The same checks visit_can_config makes on ids, for configs built in code. Returns
+// nullptr when valid, else a static description of the first problem.
+const char* check_can_ids(const CanConfig& c) noexcept;
+
+}  // namespace llrr::hal

@@ -1,0 +1,115 @@
+#pragma once
+// The in-process plant backend: hal::RobotHardware over sim::Plant, in lockstep with the
+// caller's clock. read(now) integrates the plant up to `now` (RK4 at the plant's own step),
+// then samples it the way the real drives would: quantised motor-side encoder counts, a
+// current sensor of finite resolution with optional seeded noise, and status/fault bits.
+// write() latches duty and enable, applied from then until the next read.
+//
+// The simulated drive (what the real H-bridge drive does, so firmware sees the same thing):
+//  - kReady while powered; the e-stop cuts motor power, so it clears kReady and kEnabled.
+//  - enable held for enable_delay -> kEnabled; releasing enable disables at once.
+//  - disabled bridge = all switches open: the motor floats. Current decays through the
+//    freewheel path with L/R and there is no braking torque. (sim::Plant's U = 0 would be
+//    shorted terminals, i.e. back-EMF braking, which this drive never does.)
+//  - faults are sticky: kFault + fault bits, bridge off, until enable is released and raised.
+//  - its own overcurrent trip (hardware protection, independent of the firmware's limit).
+// Fault-injection and patient hooks are plain setters, safe to call between cycles from the
+// loop's thread (not thread-safe).
+#include <array>
+#include <cstdint>
+#include <memory>
+
+#include "hal/plant/plant_sensors.h"
+#include "hal/robot_hardware.h"
+#include "sim/params/robot_params.h"
+#include "sim/plant/plant.h"
+
+namespace llrr::hal {
+
+struct PlantHardwareConfig {
+  sim::RobotParams robot{};
+  sim::PlantOptions options{};
+  double supply_V = 24.0;
+  // gear_ratio of each is overwritten from robot.drives[j].gear_ratio by the constructor.
+  std::array<plant::EncoderModel, kJointCount> encoders{};
+  double current_resolution_A = 0.01;
+  double current_noise_A = 0.0;  // standard deviation of additive Gaussian sensor noise
+  std::uint64_t noise_seed = 1;
+  TimeNs enable_delay_ns = 5'000'000;
+  double drive_trip_current_A = 18.0;  // the drive's own protection; <= 0 disables it
+  sim::Vec3 initial_q_rad = sim::Vec3::Zero();
+};
+
+class PlantHardware final : public RobotHardware {
+ public:
+  explicit PlantHardware(const PlantHardwareConfig& config);
+
+  // Non-real-time: puts the plant at rest at initial_q_rad, drives disabled, hooks cleared.
+  // The plant's time origin is the `now` of the first read() after start(). Never fails.
+  bool start() override;
+  // Non-real-time: disables every drive. Idempotent.
+  void stop() override;
+  // Real-time, non-blocking (it computes, it never waits): integrates the plant to `now`
+  // (ns, the caller's clock), then samples all three drives at `now`. Every joint is fresh
+  // unless its feedback is being dropped by a hook. Always kOk.
+  IoStatus read(TimeNs now, Feedback& out) noexcept override;
+  // Real-time, non-blocking: latches duty (clamped to [-1, 1], non-finite -> 0) and enable
+  // for each drive. `deadline` is ignored: delivery is instantaneous. Always kOk.
+  IoStatus write(TimeNs now, TimeNs deadline, const Command& cmd) noexcept override;
+  const char* name() const noexcept override { return "plant"; }
+  const char* error() const noexcept override { return ""; }
+
+  // --- hooks (fault injection and the patient); joint index 0..2, out-of-range ignored ---
+  // Adds `counts` to a joint's reported encoder count from now on (a slipped/glitched encoder).
+  void inject_encoder_offset(std::size_t joint, std::int32_t counts) noexcept;
+  // Holds the reported count at its current value (true) or releases it (false).
+  void freeze_encoder(std::size_t joint, bool frozen) noexcept;
+  // The drive reports these fault bits (sticky) and opens its bridge, as a real fault would.
+  void set_drive_fault(std::size_t joint, std::uint16_t bits) noexcept;
+  // The current sensor reads `current_A` regardless of the real current; NaN releases it.
+  void force_current_reading(std::size_t joint, double current_A) noexcept;
+  // The drive's feedback stops arriving (fresh = false, old sample time) while true.
+  void drop_feedback(std::size_t joint, bool dropped) noexcept;
+  void set_estop(bool pressed) noexcept;
+  // External joint torque (the patient's own effort), N m, + in the +q direction.
+  void set_external_torque(std::size_t joint, double torque_Nm) noexcept;
+
+  // Ground truth, for tests and tools only (the firmware never sees it).
+  const sim::Plant& plant() const noexcept { return *plant_; }
+  const PlantHardwareConfig& config() const noexcept { return config_; }
+  // Terminal voltage applied during the last plant step (open bridge: the back-EMF).
+  double applied_voltage_V(std::size_t joint) const noexcept { return applied_V_[joint]; }
+  bool bridge_on(std::size_t joint) const noexcept { return drives_[joint].enabled; }
+
+ private:
+  struct DriveState {
+    bool request = false;        // enable requested in the last write
+    bool enabled = false;        // bridge on
+    TimeNs request_since_ns = 0; // when the current enable request began
+    std::uint16_t faults = 0;
+    float duty = 0.0f;
+    // hooks
+    std::int32_t encoder_offset = 0;
+    bool frozen = false;
+    std::int32_t frozen_counts = 0;
+    double forced_current_A = 0.0;
+    bool current_forced = false;
+    bool dropped = false;
+    JointFeedback last{};
+  };
+
+  void integrate_to(double t_s) noexcept;
+  void update_drive_states(TimeNs now) noexcept;
+
+  PlantHardwareConfig config_;
+  std::unique_ptr<sim::Plant> plant_;  // built once in the constructor; never reallocated
+  std::array<DriveState, kJointCount> drives_{};
+  std::array<double, kJointCount> applied_V_{};
+  sim::Vec3 tau_ext_Nm_ = sim::Vec3::Zero();
+  plant::NoiseSource noise_;
+  bool estop_ = false;
+  bool has_epoch_ = false;
+  TimeNs epoch_ns_ = 0;
+};
+
+}  // namespace llrr::hal

@@ -1,0 +1,148 @@
+#include "hal/socketcan/can_socket.h"
+
+#include <linux/can.h>
+#include <linux/can/error.h>
+#include <linux/can/raw.h>
+#include <net/if.h>
+#include <poll.h>
+#include <sys/ioctl.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <vector>
+
+namespace llrr::hal {
+
+CanSocket::~CanSocket() { close(); }
+
+void CanSocket::close() noexcept {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    fd_ = -1;
+  }
+}
+
+bool CanSocket::open(const std::string& iface, std::span<const std::uint32_t> rx_ids, int rcvbuf_bytes) {
+  close();
+  auto fail = [this, &iface](const std::string& what) {
+    error_ = "CAN interface '" + iface + "': " + what + ": " + std::strerror(errno);
+    close();
+    return false;
+  };
+  if (iface.empty() || iface.size() >= IFNAMSIZ) {
+    error_ = "CAN interface name '" + iface + "' is empty or too long";
+    return false;
+  }
+  fd_ = ::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
+  if (fd_ < 0) return fail("socket(PF_CAN, SOCK_RAW, CAN_RAW) failed (kernel without CAN support?)");
+
+  std::vector<can_filter> filters;
+  filters.reserve(rx_ids.size());
+  for (std::uint32_t id : rx_ids) filters.push_back(can_filter{id & CAN_SFF_MASK, CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG});
+  if (!filters.empty() &&
+      ::setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FILTER, filters.data(),
+                   static_cast<socklen_t>(filters.size() * sizeof(can_filter))) < 0) {
+    return fail("setting receive filters failed");
+  }
+  const can_err_mask_t err_mask = CAN_ERR_TX_TIMEOUT | CAN_ERR_LOSTARB | CAN_ERR_CRTL | CAN_ERR_PROT |
+                                  CAN_ERR_TRX | CAN_ERR_ACK | CAN_ERR_BUSOFF | CAN_ERR_BUSERROR |
+                                  CAN_ERR_RESTARTED;
+  if (::setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof(err_mask)) < 0) {
+    return fail("enabling error frames failed");
+  }
+  if (::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &rcvbuf_bytes, sizeof(rcvbuf_bytes)) < 0) {
+    return fail("setting SO_RCVBUF failed");
+  }
+  const int on = 1;
+  if (::setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof(on)) < 0) {
+    return fail("enabling SO_TIMESTAMPNS failed");
+  }
+  if (::setsockopt(fd_, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof(on)) < 0) {
+    return fail("enabling SO_RXQ_OVFL failed");
+  }
+  ifreq ifr{};
+  std::memcpy(ifr.ifr_name, iface.c_str(), iface.size() + 1);
+  if (::ioctl(fd_, SIOCGIFINDEX, &ifr) < 0) return fail("no such interface");
+  sockaddr_can addr{};
+  addr.can_family = AF_CAN;
+  addr.can_ifindex = ifr.ifr_ifindex;
+  if (::bind(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) < 0) return fail("bind failed");
+  error_.clear();
+  return true;
+}
+
+CanIo CanSocket::send(const RawCanFrame& frame) noexcept {
+  can_frame f{};
+  f.can_id = frame.extended ? ((frame.id & CAN_EFF_MASK) | CAN_EFF_FLAG) : (frame.id & CAN_SFF_MASK);
+  if (frame.remote) f.can_id |= CAN_RTR_FLAG;
+  f.len = frame.len > 8 ? 8 : frame.len;
+  std::memcpy(f.data, frame.data, f.len);
+  const ssize_t n = ::send(fd_, &f, sizeof(f), MSG_DONTWAIT);
+  if (n == static_cast<ssize_t>(sizeof(f))) {
+    ++stats_.tx_frames;
+    return CanIo::kDone;
+  }
+  if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == ENOBUFS)) {
+    ++stats_.tx_would_block;
+    return CanIo::kWouldBlock;
+  }
+  ++stats_.tx_errors;
+  return CanIo::kError;
+}
+
+CanIo CanSocket::receive(RawCanFrame& frame) noexcept {
+  can_frame f{};
+  iovec iov{&f, sizeof(f)};
+  alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t))];
+  msghdr msg{};
+  msg.msg_iov = &iov;
+  msg.msg_iovlen = 1;
+  msg.msg_control = control;
+  msg.msg_controllen = sizeof(control);
+  const ssize_t n = ::recvmsg(fd_, &msg, MSG_DONTWAIT);
+  if (n < 0) {
+    if (errno == EAGAIN || errno == EWOULDBLOCK) return CanIo::kWouldBlock;
+    ++stats_.rx_errors;
+    return CanIo::kError;
+  }
+  if (n != static_cast<ssize_t>(sizeof(f))) {
+    ++stats_.rx_errors;
+    return CanIo::kError;
+  }
+  frame = RawCanFrame{};
+  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+    if (c->cmsg_level != SOL_SOCKET) continue;
+    if (c->cmsg_type == SO_TIMESTAMPNS) {
+      timespec ts{};
+      std::memcpy(&ts, CMSG_DATA(c), sizeof(ts));
+      frame.rx_time_ns = static_cast<TimeNs>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+    } else if (c->cmsg_type == SO_RXQ_OVFL) {
+      std::uint32_t drops = 0;
+      std::memcpy(&drops, CMSG_DATA(c), sizeof(drops));
+      // The kernel reports a running total; count what is new since the last frame.
+      if (drops > last_drop_count_) stats_.rx_overflows += drops - last_drop_count_;
+      last_drop_count_ = drops;
+    }
+  }
+  frame.error = (f.can_id & CAN_ERR_FLAG) != 0;
+  frame.extended = (f.can_id & CAN_EFF_FLAG) != 0;
+  frame.remote = (f.can_id & CAN_RTR_FLAG) != 0;
+  frame.id = frame.error ? (f.can_id & CAN_ERR_MASK) : frame.extended ? (f.can_id & CAN_EFF_MASK) : (f.can_id & CAN_SFF_MASK);
+  frame.len = f.len > 8 ? 8 : f.len;
+  std::memcpy(frame.data, f.data, frame.len);
+  ++stats_.rx_frames;
+  if (frame.error) ++stats_.error_frames;
+  return CanIo::kDone;
+}
+
+bool CanSocket::wait_readable(TimeNs timeout_ns) noexcept {
+  if (timeout_ns < 0) timeout_ns = 0;
+  pollfd p{fd_, POLLIN, 0};
+  const timespec ts{static_cast<time_t>(timeout_ns / 1'000'000'000), static_cast<long>(timeout_ns % 1'000'000'000)};
+  const int r = ::ppoll(&p, 1, &ts, nullptr);
+  return r > 0 && (p.revents & POLLIN) != 0;
+}
+
+}  // namespace llrr::hal

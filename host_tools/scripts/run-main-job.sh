@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# The README's main job: every llrr-sim scenario of the paper into one output folder,
+# a summary line each, and where the plots are.
+#   host_tools/scripts/run-main-job.sh [OUT_DIR]      (default: <repo>/out)
+#   LLRR_BIN_DIR=build/debug/bin host_tools/scripts/run-main-job.sh
+# Binaries come from build/release/bin (`cmake --workflow --preset release`) unless
+# LLRR_BIN_DIR says otherwise.
+set -euo pipefail
+
+repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+bin_dir="${LLRR_BIN_DIR:-$repo/build/release/bin}"
+out_dir="${1:-$repo/out}"
+
+llrr_sim="$bin_dir/llrr-sim"
+if [[ ! -x "$llrr_sim" ]]; then
+  echo "run-main-job: $llrr_sim not found; build first: cmake --workflow --preset release" >&2
+  echo "  (or point LLRR_BIN_DIR at another build's bin/ folder)" >&2
+  exit 1
+fi
+mkdir -p "$out_dir"
+out_dir="$(cd "$out_dir" && pwd)"
+
+echo "== llrr-sim scenarios (Gam et al., section 3) -> $out_dir"
+plots=()
+for scenario in paper-fig4 paper-fig5-horizontal paper-fig5-hanging passive; do
+  "$llrr_sim" run --scenario "$scenario" --out "$out_dir"
+  plots+=("$out_dir/$scenario.png")
+done
+echo "== plots:"
+printf '   %s\n' "${plots[@]}"
+
+# --- later sessions (firmware, ...) are appended below this line ---

@@ -1,0 +1,12 @@
+# Host tools: the plotting helper, the scenario library and the llrr-sim command itself.
+llrr_add_test(NAME llrr_plot_tests SOURCES plot_test.cpp LIBS llrr_plot LABELS host_tools)
+
+llrr_add_test(NAME llrr_scenario_tests SOURCES scenario_test.cpp independent_model.cpp
+              LIBS llrr_sim LABELS host_tools sim)
+
+# Drives the built binary through popen, so it must exist before the tests run.
+llrr_add_test(NAME llrr_sim_cli_tests
+              SOURCES cli_dynamics_test.cpp cli_run_test.cpp cli_errors_test.cpp cli_support.cpp
+                      independent_model.cpp
+              LIBS llrr_sim nlohmann_json::nlohmann_json LABELS host_tools TIMEOUT 600)
+add_dependencies(llrr_sim_cli_tests llrr-sim)

@@ -1,0 +1,112 @@
+// Bad arguments are refused: non-zero exit, stderr names the argument, nothing written.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <ostream>
+
+#include "cli_support.h"
+
+namespace llrr::test {
+namespace {
+
+struct BadRun {
+  const char* case_name;
+  const char* args;  // appended after `run --out DIR`
+  const char* names;  // must appear in stderr
+};
+
+// Shown by gtest instead of a byte dump of the struct.
+void PrintTo(const BadRun& c, std::ostream* os) { *os << "run --out DIR " << c.args; }
+
+class LlrrSimRejects : public ::testing::TestWithParam<BadRun> {};
+
+TEST_P(LlrrSimRejects, WithAClearErrorAndNoOutput) {
+  const BadRun& c = GetParam();
+  const auto dir = fresh_dir(std::string("bad_") + c.case_name);
+  const CliResult r = run_llrr_sim(cat({"run --out ", dir.string(), " ", c.args}));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find(c.names), std::string::npos) << "stderr: " << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_TRUE(std::filesystem::is_empty(dir)) << "something was written to " << dir;
+}
+
+const BadRun kBadRuns[] = {
+    {"unknown_scenario", "--scenario paper-fig9", "--scenario"},
+    {"missing_scenario", "", "--scenario"},
+    {"negative_duration", "--scenario paper-fig4 --duration=-1", "--duration"},
+    {"zero_duration", "--scenario paper-fig4 --duration 0", "--duration"},
+    {"text_duration", "--scenario paper-fig4 --duration 2s", "--duration"},
+    {"inf_duration", "--scenario paper-fig4 --duration inf", "--duration"},
+    {"fractional_ms_duration", "--scenario paper-fig4 --duration 0.0105", "--duration"},
+    {"dt_not_dividing_1ms", "--scenario paper-fig4 --dt 3e-4", "--dt"},
+    {"dt_above_1ms", "--scenario paper-fig4 --dt 2e-3", "--dt"},
+    {"zero_dt", "--scenario paper-fig4 --dt 0", "--dt"},
+    {"q0_two_values", "--scenario passive --q0 1,2", "--q0"},
+    {"q0_four_values", "--scenario passive --q0 1,2,3,4", "--q0"},
+    {"q0_empty_element", "--scenario passive --q0 1,,3", "--q0"},
+    {"q0_not_a_number", "--scenario passive --q0 1,x,3", "--q0"},
+    {"q0_nan", "--scenario passive --q0 1,nan,3", "--q0"},
+    {"q0_inf", "--scenario passive --q0 1,2,-inf", "--q0"},
+    {"voltages_two_values", "--scenario paper-fig4 --voltages 10,5", "--voltages"},
+    {"voltages_trailing_junk", "--scenario paper-fig4 --voltages 10,5,3V", "--voltages"},
+    {"voltages_without_motors", "--scenario passive --voltages 1,2,3", "--voltages"},
+    {"missing_params_file", "--scenario paper-fig4 --params /nonexistent/robot.yaml", "--params"},
+};
+
+INSTANTIATE_TEST_SUITE_P(BadArguments, LlrrSimRejects, ::testing::ValuesIn(kBadRuns),
+                         [](const auto& param_info) { return std::string(param_info.param.case_name); });
+
+TEST(LlrrSimRejectsOut, AnOutDirThatCannotBeCreated) {
+  const auto dir = fresh_dir("bad_out");
+  const auto blocker = dir / "a_file";
+  std::ofstream(blocker) << "not a directory\n";
+  const CliResult r = run_llrr_sim(cat({"run --scenario paper-fig4 --out ", (blocker / "sub").string()}));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
+  const CliResult r2 = run_llrr_sim(cat({"run --scenario paper-fig4 --out ", blocker.string()}));
+  EXPECT_NE(r2.exit_code, 0);
+  EXPECT_NE(r2.err.find("--out"), std::string::npos) << r2.err;
+  EXPECT_EQ(read_file(blocker), "not a directory\n");
+}
+
+TEST(LlrrSimRejectsParams, AMalformedParamsFile) {
+  const auto dir = fresh_dir("bad_params");
+  const auto yaml = dir / "robot.yaml";
+  std::ofstream(yaml) << "links: [this is: not {valid\n";
+  const auto out = dir / "out";
+  const CliResult r = run_llrr_sim(cat({"run --scenario paper-fig4 --out ", out.string(), " --params ", yaml.string()}));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("--params"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(yaml.string()), std::string::npos) << "should name the file: " << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out / "paper-fig4.csv"));
+}
+
+TEST(LlrrSimRejectsDynamics, MalformedStateLists) {
+  const struct {
+    const char* args;
+    const char* names;
+  } cases[] = {
+      {"dynamics --q 1,2 --qd 0,0,0", "--q"},
+      {"dynamics --q 0,0,0 --qd a,0,0", "--qd"},
+      {"dynamics --q 0,0,nan --qd 0,0,0", "--q"},
+      {"dynamics --q 0,0,0", "--qd"},
+      {"dynamics --q 0,0,0 --qd 0,0,0 --params /nonexistent/robot.yaml", "--params"},
+  };
+  for (const auto& c : cases) {
+    const CliResult r = run_llrr_sim(c.args);
+    EXPECT_NE(r.exit_code, 0) << c.args;
+    EXPECT_NE(r.err.find(c.names), std::string::npos) << c.args << " -> " << r.err;
+    EXPECT_TRUE(r.out.empty()) << c.args << " -> " << r.out;
+  }
+}
+
+TEST(LlrrSimHelp, ListsEveryScenario) {
+  const CliResult r = run_llrr_sim("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* name : {"paper-fig4", "paper-fig5-horizontal", "paper-fig5-hanging", "passive"}) {
+    EXPECT_NE(r.out.find(name), std::string::npos) << name;
+  }
+}
+
+}  // namespace
+}  // namespace llrr::test

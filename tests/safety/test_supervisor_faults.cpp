@@ -1,0 +1,503 @@
+// One test per supervised fault: detection latency in cycles, the verdict (output blocked,
+// drives disabled or a controlled stop), the record (code, joint, time, value), latching
+// with the condition gone, and reset refused while the condition persists.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "firmware/safety/supervisor.h"
+#include "tests/safety/synthetic_world.h"
+
+namespace llrr::firmware {
+namespace {
+
+using test::kCountsPerRad;
+using test::kPeriod_ns;
+using test::SyntheticWorld;
+
+// Immediate disable: this very verdict blocks the output and drops the enable bits.
+void expect_immediate_disable(const SupervisorVerdict& v, FaultCode code) {
+  EXPECT_TRUE(v.new_fault);
+  EXPECT_EQ(v.fault, code) << fault_name(v.fault);
+  EXPECT_FALSE(v.output_allowed);
+  EXPECT_FALSE(v.drives_enabled);
+  EXPECT_FALSE(v.begin_controlled_stop);
+  EXPECT_EQ(v.state, SafetyState::kFault);
+}
+
+void expect_controlled_stop(const SupervisorVerdict& v, FaultCode code) {
+  EXPECT_TRUE(v.new_fault);
+  EXPECT_EQ(v.fault, code) << fault_name(v.fault);
+  EXPECT_TRUE(v.begin_controlled_stop);
+  EXPECT_TRUE(v.drives_enabled);
+  EXPECT_TRUE(v.output_allowed);  // the soft-stop reference must reach the drives
+  EXPECT_EQ(v.state, SafetyState::kStopping);
+}
+
+// The fault stays latched for `cycles` with no new fault and the drives off.
+void expect_latched(SyntheticWorld& w, int cycles) {
+  for (int i = 0; i < cycles; ++i) {
+    const SupervisorVerdict v = w.step();
+    ASSERT_EQ(v.state, SafetyState::kFault) << "cycle " << i;
+    ASSERT_FALSE(v.drives_enabled);
+    ASSERT_FALSE(v.output_allowed);
+  }
+  EXPECT_TRUE(w.sup.latched());
+  EXPECT_FALSE(w.sup.request_enable());
+  EXPECT_FALSE(w.sup.request_run());
+}
+
+TEST(SupervisorFault, EncoderJumpDisablesAtOnceAndLatches) {
+  SyntheticWorld w;
+  ASSERT_TRUE(w.run());
+  w.qd_rad_s << 0.0, 0.5, 0.0;
+  w.steps(10);
+  ASSERT_FALSE(w.sup.latched());
+  const double jump_rad = 0.08;  // above the 0.05 rad per-sample plausibility limit
+  w.count_offset[1] = static_cast<std::int32_t>(std::lround(jump_rad * kCountsPerRad));
+  const SupervisorVerdict v = w.step();
+  expect_immediate_disable(v, FaultCode::kEncoderJump);
+  const FaultRecord r = w.sup.first_fault();
+  EXPECT_EQ(r.code, FaultCode::kEncoderJump);
+  EXPECT_EQ(r.joint, 1);
+  EXPECT_EQ(r.t_ns, w.now_ns);
+  // The recorded step is the glitch plus one cycle of real motion.
+  EXPECT_NEAR(r.value, jump_rad + 0.5e-3, 2.0 / kCountsPerRad);
+
+  w.qd_rad_s.setZero();
+  expect_latched(w, 100);
+  EXPECT_TRUE(w.sup.reset());  // a jump is an event: nothing persists
+  EXPECT_EQ(w.sup.state(), SafetyState::kDisabled);
+  EXPECT_FALSE(w.sup.latched());
+}
+
+TEST(SupervisorFault, EncoderStepBelowTheLimitAndCountWrapAreNotJumps) {
+  SyntheticWorld w;
+  ASSERT_TRUE(w.run());
+  w.count_offset[0] = static_cast<std::int32_t>(std::lround(0.045 * kCountsPerRad));
+  w.step();
+  EXPECT_FALSE(w.sup.latched());
+  // Counts that wrap past INT32_MAX while the joint moves are a small step, not a jump.
+  SyntheticWorld w2;
+  w2.count_offset[2] = std::numeric_limits<std::int32_t>::max() - 200;
+  ASSERT_TRUE(w2.run());
+  w2.qd_rad_s << 0.0, 0.0, 1.0;  // ~194 counts per cycle: wraps within 2 cycles
+  for (int i = 0; i < 20; ++i) ASSERT_FALSE(w2.step().new_fault) << i;
+  EXPECT_LT(w2.fb.joints[2].encoder_counts, 0);  // it did wrap
+}
+
+TEST(SupervisorFault, FrozenEncoderDetectedWithin20CyclesWhileTheReferenceMoves) {
+  SyntheticWorld w;
+  ASSERT_TRUE(w.run());
+  w.qd_rad_s << 0.3, 0.0, 0.0;  // reference follows: |qd_ref| = 0.3 > 0.05 rad/s
+  w.steps(30);
+  w.freeze(0);
+  const int n = w.cycles_until_fault(100);
+  ASSERT_GT(n, 0);
+  // Unchanged for frozen_encoder_cycles consecutive samples: the 20th frozen sample.
+  EXPECT_EQ(n, w.limits.frozen_encoder_cycles);
+  expect_immediate_disable(w.verdict, FaultCode::kEncoderFrozen);
+  EXPECT_EQ(w.sup.first_fault().joint, 0);
+  w.qd_rad_s.setZero();
+  expect_latched(w, 50);
+  EXPECT_TRUE(w.sup.reset());
+}
+
+TEST(SupervisorFault, FrozenEncoderNotFlaggedWhenTheJointShouldRestOrMovesSlowly) {
+  SyntheticWorld w;
+  ASSERT_TRUE(w.run());
+  // Reference slower than frozen_min_ref_speed: unchanged counts are expected.
+  w.qd_rad_s << 0.04, 0.0, 0.0;
+  w.freeze(0);
+  w.reference_is_truth = true;
+  for (int i = 0; i < 500; ++i) ASSERT_FALSE(w.step().new_fault) << i;
+  // Slow true motion just above the threshold changes the counts less than once a cycle
+  // (0.06 rad/s is ~0.74 counts/ms); that is not a frozen encoder.
+  w.frozen[0] = false;
+  w.qd_rad_s << 0.06, -0.06, 0.06;
+  for (int i = 0; i < 2000; ++i) ASSERT_FALSE(w.step().new_fault) << i;
+}
+
+TEST(SupervisorFault, StaleFeedbackDetectedAfterTheTimeout) {
+  SyntheticWorld w;
+  ASSERT_TRUE(w.run());
+  const hal::TimeNs last_ns = w.now_ns;
+  w.dropped[2] = true;
+  const int n = w.cycles_until_fault(100);
+  ASSERT_GT(n, 0);
+  // First cycle at which now - last sample exceeds the 3 ms timeout.
+  const hal::TimeNs expected_ns = last_ns + w.limits.stale_timeout_ns + kPeriod_ns;
+  EXPECT_EQ(w.now_ns, expected_ns);
+  expect_immediate_disable(w.verdict, FaultCode::kStaleFeedback);
+  EXPECT_EQ(w.sup.first_fault().joint, 2);
+  // Reset is refused while the drive stays silent, accepted once it talks again.
+  EXPECT_FALSE(w.sup.reset());
+  w.dropped[2] = false;
+  expect_latched(w, 5);
+  EXPECT_TRUE(w.sup.reset());
+}
+
+TEST(SupervisorFault, DriveFaultBitDisablesAtOnce) {
+  SyntheticWorld w;
+  ASSERT_TRUE(w.run());
+  w.drive_faults[1] = hal::drive_fault::kOvertemperature;
+  const SupervisorVerdict v = w.step();
+  expect_immediate_disable(v, FaultCode::kDriveFault);
+  EXPECT_EQ(w.sup.first_fault().joint, 1);
+  EXPECT_EQ(w.sup.first_fault().value, static_cast<double>(hal::drive_fault::kOvertemperature));
+  expect_latched(w, 50);
+  // The drive keeps its sticky bits until re-enabled, so reset must not wait for them; the
+  // enable sequence is where they are checked again (here the rising enable clears them).
+  ASSERT_NE(w.drive_faults[1], 0);
+  EXPECT_TRUE(w.sup.reset());
+  EXPECT_TRUE(w.enable());
+}
+
+TEST(SupervisorFault, DriveThatDropsItsEnableIsADriveFault) {
+  SyntheticWorld w;
+  ASSERT_TRUE(w.run());
+  w.drive_refuses_enable[0] = true;
+  w.drive_enabled[0] = false;  // e.g. the drive reset itself
+  const SupervisorVerdict v = w.step();
+  expect_immediate_disable(v, FaultCode::kDriveFault);
+  EXPECT_EQ(w.sup.first_fault().joint, 0);
+}
+
+TEST(SupervisorFault, PersistentDriveFaultMakesTheEnableSequenceTimeOut) {
+  SyntheticWorld w;
+  w.drive_refuses_enable[2] = true;
+  w.step();
+  ASSERT_TRUE(w.sup.request_enable());
+  const hal::TimeNs requested_ns = w.now_ns;
+  const int n = w.cycles_until_fault(1000);
+  ASSERT_GT(n, 0);
+  // The sequence starts at the first update after the request and gives up once more than
+  // enable_timeout has passed.
+  EXPECT_EQ(w.now_ns, requested_ns + kPeriod_ns + w.limits.enable_timeout_ns + kPeriod_ns);
+  expect_immediate_disable(w.verdict, FaultCode::kDriveEnableTimeout);
+  EXPECT_EQ(w.sup.first_fault().joint, 2);
+}
+
+TEST(SupervisorFault, OvercurrentDisablesAtOnceAndBlocksResetWhilePresent) {
+  SyntheticWorld w;
+  ASSERT_TRUE(w.run());
+  w.current_A[0] = 9.5f;  // near, not above the 10 A limit: an advisory only
+  EXPECT_FALSE(w.step().new_fault);
+  EXPECT_NE(w.sup.advisories() & advisory::kCurrentNearLimit, 0u);
+  w.current_A[0] = -10.5f;
+  const SupervisorVerdict v = w.step();
+  expect_immediate_disable(v, FaultCode::kOvercurrent);
+  EXPECT_EQ(w.sup.first_fault().joint, 0);
+  EXPECT_FLOAT_EQ(static_cast<float>(w.sup.first_fault().value), -10.5f);
+  w.step();
+  EXPECT_FALSE(w.sup.reset());
+  w.current_A[0] = 0.0f;
+  expect_latched(w, 20);
+  EXPECT_TRUE(w.sup.reset());
+}
+
+TEST(SupervisorFault, NanCurrentIsAnOvercurrent) {
+  SyntheticWorld w;
+  ASSERT_TRUE(w.run());
+  w.current_A[2] = std::numeric_limits<float>::quiet_NaN();
+  expect_immediate_disable(w.step(), FaultCode::kOvercurrent);
+}
+
+TEST(SupervisorFault, SoftLimitStartsAControlledStopThenLatchesFault) {
+  SyntheticWorld w;
+  ASSERT_TRUE(w.run());
+  const double v_rad_s = 0.5;
+  w.qd_rad_s << 0.0, v_rad_s, 0.0;
+  const double q0 = w.q_rad[1];
+  const int n = w.cycles_until_fault(5000);
+  ASSERT_GT(n, 0);
+  // First cycle beyond soft_max (each step moves v * 1 ms).
+  const int expected = static_cast<int>(std::floor((w.limits.joints[1].soft_max_rad - q0) /
+                                                   (v_rad_s * test::kPeriod_s))) + 1;
+  EXPECT_NEAR(n, expected, 1);  // rounding of the accumulated position
+  EXPECT_GT(w.q_rad[1], w.limits.joints[1].soft_max_rad);
+  expect_controlled_stop(w.verdict, FaultCode::kSoftLimit);
+  EXPECT_TRUE(w.sup.latched());
+  EXPECT_EQ(w.sup.first_fault().joint, 1);
+
+  // The soft stop brings the joint to rest; the stop ends at stop_time_s, then FAULT.
+  w.qd_rad_s.setZero();
+  const int stop_cycles = static_cast<int>(std::lround(w.limits.stop_time_s / test::kPeriod_s));
+  for (int i = 1; i < stop_cycles; ++i) {
+    const SupervisorVerdict v = w.step();
+    ASSERT_EQ(v.state, SafetyState::kStopping) << i;
+    ASSERT_FALSE(v.begin_controlled_stop) << "begins once only";
+    ASSERT_TRUE(v.drives_enabled);
+    ASSERT_FALSE(v.new_fault) << "still beyond the soft limit, but recorded once";
+  }
+  EXPECT_FALSE(w.sup.reset()) << "reset only from FAULT";
+  const SupervisorVerdict end = w.step();
+  EXPECT_EQ(end.state, SafetyState::kFault);
+  EXPECT_FALSE(end.drives_enabled);
+  expect_latched(w, 20);
+  EXPECT_TRUE(w.sup.reset());
+  // Still outside the soft limit: enabling is refused until the limb is moved back.
+  w.step();
+  EXPECT_FALSE(w.sup.request_enable());
+  w.q_rad[1] = 0.5;
+  w.step();
+  EXPECT_TRUE(w.sup.request_enable());
+}
+
+TEST(SupervisorFault, ControlledStopEndsEarlyWhenTheSoftStopHasFinished) {
+  SyntheticWorld w;
+  ASSERT_TRUE(w.run());
+  // The estimate (not the counts, which would be a jump) says the hip is beyond soft_max.
+  w.estimate_is_truth = false;
+  w.estimate.q_rad << 1.01, 0.0, 0.0;
+  w.reference_is_truth = false;
+  w.reference.q_rad = w.estimate.q_rad;
+  expect_controlled_stop(w.step(), FaultCode::kSoftLimit);
+  w.stop_finished = true;
+  EXPECT_EQ(w.step().state, SafetyState::kFault);
+}
+
+TEST(SupervisorFault, PredictedHardLimitBreachDisablesBeforeTheLimit) {
+  SyntheticWorld w;
+  ASSERT_TRUE(w.run());
+  // Fast enough that where the joint would coast to, q + qd * brake_time, passes the hard
+  // limit before the soft limit is even reached.
+  const double v_rad_s = 2.9;  // below the 3 rad/s velocity limit
+  w.qd_rad_s << v_rad_s, 0.0, 0.0;
+  const JointSafetyLimits& l = w.limits.joints[0];
+  const int n = w.cycles_until_fault(2000);
+  ASSERT_GT(n, 0);
+  expect_immediate_disable(w.verdict, FaultCode::kHardLimitPredicted);
+  // The first cycle where the prediction passes hard_max, not a cycle later.
+  EXPECT_GT(w.q_rad[0] + v_rad_s * l.brake_time_s, l.hard_max_rad);
+  EXPECT_LE(w.q_rad[0] - v_rad_s * test::kPeriod_s + v_rad_s * l.brake_time_s,
+            l.hard_max_rad + 1e-9);
+  EXPECT_LT(w.q_rad[0], l.soft_max_rad);
+  EXPECT_NEAR(w.sup.first_fault().value, w.q_rad[0] + v_rad_s * l.brake_time_s, 1e-9);
+}
+
+TEST(SupervisorFault, AControlledStopThatFailsIsCutBeforeTheHardLimit) {
+  SyntheticWorld w;
+  ASSERT_TRUE(w.run());
+  const double v_rad_s = 0.5;
+  w.qd_rad_s << 0.0, 0.0, v_rad_s;
+  ASSERT_GT(w.cycles_until_fault(5000), 0);
+  expect_controlled_stop(w.verdict, FaultCode::kSoftLimit);
+  // The joint keeps going (the stop is not obeyed): cut off where it would coast past the
+  // hard limit, i.e. before q + qd * brake_time > hard_max.
+  const JointSafetyLimits& l = w.limits.joints[2];
+  ASSERT_GT(w.cycles_until_fault(5000), 0);
+  expect_immediate_disable(w.verdict, FaultCode::kHardLimitPredicted);
+  EXPECT_LT(w.q_rad[2], l.hard_max_rad);
+  EXPECT_GT(w.q_rad[2] + v_rad_s * l.brake_time_s, l.hard_max_rad);
+  EXPECT_EQ(w.sup.first_fault().code, FaultCode::kSoftLimit);
+}
+
+TEST(SupervisorFault, HardLimitDisablesAtTheFirstSampleBeyond) {
+  SafetyLimits limits;
+  for (auto& j : limits.joints) j.brake_time_s = 0.0;  // no prediction: test the limit itself
+  limits.stop_time_s = 10.0;                            // the soft stop is still going on
+  SyntheticWorld w(limits);
+  ASSERT_TRUE(w.run());
+  const double v_rad_s = 0.8;
+  w.qd_rad_s << 0.0, 0.0, -v_rad_s;
+  const double q0 = w.q_rad[2];
+  bool seen_hard = false;
+  long hard_cycle = 0;
+  for (int i = 1; i < 5000 && !seen_hard; ++i) {
+    const SupervisorVerdict v = w.step();
+    if (v.new_fault && v.fault == FaultCode::kHardLimit) {
+      seen_hard = true;
+      hard_cycle = i;
+      expect_immediate_disable(v, FaultCode::kHardLimit);
+    } else {
+      ASSERT_GE(w.q_rad[2], w.limits.joints[2].hard_min_rad) << "breach not flagged";
+    }
+  }
+  ASSERT_TRUE(seen_hard);
+  const long expected = static_cast<long>(std::floor((q0 - w.limits.joints[2].hard_min_rad) /
+                                                     (v_rad_s * test::kPeriod_s))) + 1;
+  EXPECT_NEAR(static_cast<double>(hard_cycle), static_cast<double>(expected), 1.0);
+  EXPECT_LT(w.sup.faults()[w.sup.fault_count() - 1].value, w.limits.joints[2].hard_min_rad);
+  EXPECT_EQ(w.sup.first_fault().code, FaultCode::kSoftLimit);  // it had warned first
+  // Reset refused while the joint rests beyond the hard limit.
+  w.qd_rad_s.setZero();
+  expect_latched(w, 10);
+  EXPECT_FALSE(w.sup.reset());
+  w.q_rad[2] = 0.0;
+  w.step();
+  EXPECT_TRUE(w.sup.reset());
+}
+
+TEST(SupervisorFault, VelocityLimitStopsAndOverspeedDisables) {
+  SyntheticWorld w;
+  ASSERT_TRUE(w.run());
+  w.qd_rad_s << 0.0, 3.1, 0.0;
+  expect_controlled_stop(w.step(), FaultCode::kVelocityLimit);
+  EXPECT_EQ(w.sup.first_fault().joint, 1);
+  // The stop does not decelerate, the joint runs away: escalate to immediate disable.
+  w.qd_rad_s << 0.0, 4.6, 0.0;
+  const SupervisorVerdict v = w.step();
+  EXPECT_TRUE(v.new_fault);
+  EXPECT_EQ(v.fault, FaultCode::kOverspeed);
+  EXPECT_EQ(v.state, SafetyState::kFault);
+  EXPECT_FALSE(v.drives_enabled);
+  EXPECT_FALSE(v.output_allowed);
+  EXPECT_EQ(w.sup.first_fault().code, FaultCode::kVelocityLimit);
+}
+
+TEST(SupervisorFault, TrackingErrorFromAResistingPatientIsAProtectiveStop) {
+  SyntheticWorld w;
+  ASSERT_TRUE(w.run());
+  // The reference moves on at 0.4 rad/s; the patient resists and the knee only yields at
+  // 0.1 rad/s, so the error grows by 0.3 mrad per cycle.
+  w.reference_is_truth = false;
+  w.reference.q_rad = w.q_rad;
+  w.reference.qd_rad_s << 0.0, 0.4, 0.0;
+  w.qd_rad_s << 0.0, 0.1, 0.0;
+  const double max_e = w.limits.joints[1].tracking_error_max_rad;
+  int n = -1;
+  for (int i = 1; i < 1000 && n < 0; ++i) {
+    w.reference.q_rad[1] += 0.4 * test::kPeriod_s;
+    if (w.step().new_fault) n = i;
+  }
+  ASSERT_GT(n, 0);
+  // First cycle at which the error exceeds the limit (allow one cycle of rounding).
+  const int expected = static_cast<int>(std::floor(max_e / (0.3 * test::kPeriod_s))) + 1;
+  EXPECT_NEAR(n, expected, 1);
+  expect_controlled_stop(w.verdict, FaultCode::kTrackingError);
+  EXPECT_EQ(w.sup.first_fault().joint, 1);
+  EXPECT_GT(w.sup.first_fault().value, max_e);
+  // The stop ends in a latched FAULT.
+  w.qd_rad_s.setZero();
+  w.steps(static_cast<int>(std::lround(w.limits.stop_time_s / test::kPeriod_s)));
+  expect_latched(w, 10);
+  EXPECT_TRUE(w.sup.reset());
+}
+
+TEST(SupervisorFault, AJointHeldPerfectlyStillAgainstAMovingReferenceReadsAsFrozen) {
+  // Documented limitation (README): raw counts cannot tell a frozen encoder from a joint that
+  // is blocked outright, so a block trips kEncoderFrozen (immediate disable, the patient is
+  // released) long before the tracking error grows. Safe side, but a different reaction.
+  SyntheticWorld w;
+  ASSERT_TRUE(w.run());
+  w.reference_is_truth = false;
+  w.reference.q_rad = w.q_rad;
+  w.reference.qd_rad_s << 0.0, 0.4, 0.0;
+  int n = -1;
+  for (int i = 1; i < 1000 && n < 0; ++i) {
+    w.reference.q_rad[1] += 0.4 * test::kPeriod_s;
+    if (w.step().new_fault) n = i;
+  }
+  EXPECT_EQ(n, w.limits.frozen_encoder_cycles);
+  EXPECT_EQ(w.verdict.fault, FaultCode::kEncoderFrozen);
+}
+
+TEST(SupervisorFault, EstopDisablesInEveryStateAndBlocksReset) {
+  for (int start = 0; start < 3; ++start) {
+    SyntheticWorld w;
+    if (start == 0) {
+      w.step();
+    } else if (start == 1) {
+      ASSERT_TRUE(w.enable());
+    } else {
+      ASSERT_TRUE(w.run());
+    }
+    w.estop = true;
+    const SupervisorVerdict v = w.step();
+    expect_immediate_disable(v, FaultCode::kEstop);
+    EXPECT_EQ(w.sup.first_fault().joint, -1);
+    EXPECT_EQ(w.sup.first_fault().t_ns, w.now_ns);
+    w.step();
+    EXPECT_FALSE(w.sup.reset()) << "refused while pressed";
+    w.estop = false;
+    expect_latched(w, 30);
+    EXPECT_TRUE(w.sup.reset());
+  }
+  // The loop's own e-stop input counts too.
+  SyntheticWorld w;
+  ASSERT_TRUE(w.run());
+  w.estop_input = true;
+  expect_immediate_disable(w.step(), FaultCode::kEstop);
+}
+
+TEST(SupervisorFault, OverrunsFaultAtTheNthConsecutive) {
+  SyntheticWorld w;
+  ASSERT_TRUE(w.run());
+  const int n_max = w.limits.max_consecutive_overruns;
+  for (int k = 1; k < n_max; ++k) {
+    w.consecutive_overruns = k;
+    ASSERT_FALSE(w.step().new_fault) << k;
+    EXPECT_NE(w.sup.advisories() & advisory::kOverrun, 0u);
+  }
+  w.consecutive_overruns = n_max;
+  expect_immediate_disable(w.step(), FaultCode::kOverruns);
+  EXPECT_EQ(w.sup.first_fault().value, static_cast<double>(n_max));
+  w.consecutive_overruns = n_max + 1;
+  w.step();
+  EXPECT_FALSE(w.sup.reset());
+  w.consecutive_overruns = 0;
+  expect_latched(w, 10);
+  EXPECT_TRUE(w.sup.reset());
+}
+
+TEST(SupervisorFault, OverrunsThatRecoverBeforeNAreNotAFault) {
+  SyntheticWorld w;
+  ASSERT_TRUE(w.run());
+  for (int rep = 0; rep < 50; ++rep) {
+    for (int k = 1; k < w.limits.max_consecutive_overruns; ++k) {
+      w.consecutive_overruns = k;
+      ASSERT_FALSE(w.step().new_fault);
+    }
+    w.consecutive_overruns = 0;
+    ASSERT_FALSE(w.step().new_fault);
+  }
+}
+
+TEST(SupervisorFault, NonFiniteOutputIsNeverPassed) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  for (int which = 0; which < 5; ++which) {
+    SyntheticWorld w;
+    ASSERT_TRUE(w.run());
+    w.output.voltage_V << 1.0, 2.0, 3.0;
+    if (which == 0) w.output.voltage_V[1] = nan;
+    if (which == 1) w.output.voltage_V[2] = -inf;
+    if (which == 2) w.output.non_finite = true;  // the controller zeroed it itself
+    if (which == 3) {
+      w.estimate_is_truth = false;
+      w.estimate.q_rad << 0.0, nan, 0.0;
+    }
+    if (which == 4) {
+      w.reference_is_truth = false;
+      w.reference.qd_rad_s << inf, 0.0, 0.0;
+    }
+    const SupervisorVerdict v = w.step();
+    expect_immediate_disable(v, FaultCode::kNonFiniteOutput);
+    if (which == 0 || which == 3) {
+      EXPECT_EQ(w.sup.first_fault().joint, 1);
+    }
+    if (which == 2) {
+      EXPECT_EQ(w.sup.first_fault().joint, -1);
+    }
+  }
+}
+
+TEST(SupervisorFault, SporadicLinkErrorsAreAbsorbedADeadBusIsAFault) {
+  SyntheticWorld w;
+  ASSERT_TRUE(w.run());
+  for (int i = 0; i < 1000; ++i) {
+    w.link_errors = (i % 5 == 0) ? 1u : 0u;  // one error frame every 5 ms
+    ASSERT_FALSE(w.step().new_fault) << i;
+  }
+  w.link_errors = 2;
+  const int n = w.cycles_until_fault(100);
+  // Only clean cycles drain the bucket: 2 errors a cycle fill it in budget / 2 cycles.
+  ASSERT_GT(n, 0);
+  EXPECT_LE(n, static_cast<int>(w.limits.bus_error_budget) / 2 + 1);
+  expect_immediate_disable(w.verdict, FaultCode::kBusError);
+}
+
+}  // namespace
+}  // namespace llrr::firmware

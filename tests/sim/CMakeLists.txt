@@ -1,0 +1,10 @@
+# Plant library: rigid dynamics vs a generic formulation, drives, friction, parameters.
+llrr_add_test(NAME test_sim
+  SOURCES test_rigid_model.cpp test_friction.cpp test_plant.cpp test_robot_params_yaml.cpp
+  LIBS llrr_sim
+  LABELS sim)
+# Own binary: it replaces the global operator new to count allocations.
+llrr_add_test(NAME test_sim_noalloc
+  SOURCES test_plant_noalloc.cpp
+  LIBS llrr_sim
+  LABELS sim)
