@@ -11,7 +11,9 @@ function(llrr_add_test)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
-  gtest_discover_tests(${T_NAME} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT}
+  # A list would be flattened into separate PROPERTIES arguments: escape its separators.
+  string(REPLACE ";" "\\;" _labels "${T_LABELS}")
+  gtest_discover_tests(${T_NAME} PROPERTIES LABELS "${_labels}" TIMEOUT ${T_TIMEOUT}
                        DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -1,5 +1,8 @@
 # Board: the in-process simulator. The controller runs against sim::Plant through the plant
 # backend, in virtual time (lockstep, deterministic, faster than real time).
+# Supine: the leg lies along the base x axis, so the hip holds the whole straight leg against
+# gravity (~18 A of the 20 A the motor draws stalled at 24 V): fine for CPM of the knee, but
+# the hip has no voltage left to lift the leg for gait; standing.yaml is the gait variant.
 # Schema: firmware/README.md. Angles are MODEL angles (sim/ convention), degrees in this file.
 board: sim
 robot: robot.yaml          # relative to this file; h-sim's robot description
@@ -43,6 +46,10 @@ limits:
           velocity_max_deg_s: 250, current_max_A: 15, tracking_error_max_deg: 8}
   ankle: {soft_min_deg: 60,   soft_max_deg: 120, hard_min_deg: 55,   hard_max_deg: 125,
           velocity_max_deg_s: 250, current_max_A: 10, tracking_error_max_deg: 8}
+  # Stiction can hold a light joint (the ankle) still for tens of ms while a slow reference
+  # creeps: a frozen-encoder verdict must outlast that (measured: ~60 ms on the ankle).
+  frozen_encoder_cycles: 100
+  frozen_min_ref_speed_deg_s: 5
   stale_timeout_ms: 3
   enable_timeout_ms: 200
   stop_time_s: 0.3

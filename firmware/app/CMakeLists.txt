@@ -10,8 +10,9 @@ target_include_directories(llrr_firmware_app PUBLIC ${LLRR_ROOT})
 target_link_libraries(llrr_firmware_app
   PUBLIC llrr_firmware llrr_hal_plant
   PRIVATE llrr_plot nlohmann_json::nlohmann_json llrr_warnings)
-# The SocketCAN backend slots in here once hal/socketcan/ builds a library of that name
-# (see backend_factory.cpp); the firmware library itself never knows.
+# The SocketCAN backend slots in here: link llrr_hal_socketcan PRIVATE, define
+# LLRR_HAVE_SOCKETCAN=1 and fill its branch in backend_factory.cpp. Nothing else changes:
+# the firmware library never knows which backend it runs on.
 if(TARGET llrr_hal_socketcan)
   target_link_libraries(llrr_firmware_app PRIVATE llrr_hal_socketcan)
   target_compile_definitions(llrr_firmware_app PRIVATE LLRR_HAVE_SOCKETCAN=1)

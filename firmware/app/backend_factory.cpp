@@ -3,6 +3,9 @@
 #include <cmath>
 
 #include "firmware/exercise/posture.h"
+#if defined(LLRR_HAVE_SOCKETCAN)
+#include "hal/socketcan/socketcan_hardware.h"
+#endif
 
 namespace llrr::firmware {
 
@@ -42,11 +45,15 @@ Backend make_backend(const BoardConfig& board) {
   }
   if (board.backend.type == "socketcan") {
 #if defined(LLRR_HAVE_SOCKETCAN)
-    // hal/socketcan/ provides the loader for backend.socketcan; wire it here when it lands.
-#endif
+    // The section was kept unread by the board loader; the backend's own visitor checks it.
+    sim::yaml::ConfigReader section = *board.backend.socketcan;
+    b.hardware = std::make_unique<hal::SocketcanHardware>(hal::load_socketcan_config(section, board.loop.rate_hz));
+    return b;
+#else
     throw BackendError(board.file + ": backend.type: socketcan: backend not built into this binary "
-                       "(hal/socketcan/ has no llrr_hal_socketcan library yet); use a board with "
+                       "(llrr-firmware is not linked with hal/socketcan yet); use a board with "
                        "backend.type: plant, e.g. boards/sim/board.yaml");
+#endif
   }
   throw BackendError(board.file + ": backend.type: '" + board.backend.type + "' is not a known backend");
 }

@@ -19,8 +19,10 @@ struct ComputedTorqueConfig {
   double coulomb_smoothing_rad_s = 0.01;
   // L di_des/dt term of the motor model (from the change of i_des over one period).
   bool inductance_feedforward = false;
-  // Inner PI current loop (current_loop.h). Off by default: see README.md for the comparison.
-  bool current_loop = false;
+  // Inner PI current loop (current_loop.h). On by default: on the full plant it tracks the
+  // seated gait 5x better at the ankle, whose tiny inertia exposes the L/R = 2.2 ms current
+  // lag (README.md, "Current loop: on or off").
+  bool current_loop = true;
   std::array<double, 3> current_kp_V_A{1.0, 1.0, 1.0};
   std::array<double, 3> current_ki_V_A_s{460.0, 460.0, 460.0};  // kp R / L: cancels the electrical pole
   std::array<double, 3> current_integrator_limit_V{4.0, 4.0, 4.0};

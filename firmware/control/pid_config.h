@@ -19,7 +19,7 @@ struct PidConfig {
   // filtered by its observer).
   double derivative_filter_Hz = 0.0;
   // Integrator clamp, V: a hard bound on what the integral can ever contribute.
-  std::array<double, 3> integrator_limit_V{20.0, 20.0, 10.0};
+  std::array<double, 3> integrator_limit_V{24.0, 24.0, 12.0};  // supine, the hip weight alone needs 22 V
   // Back-calculation gain, 1/s: while saturated the integral is pulled back by
   // kt (u_sat - u_unsat) so it stops winding up; ~1/Ti is the usual choice.
   double anti_windup_gain_1_s = 20.0;

@@ -26,7 +26,8 @@ void visit_estimator_config(llrr::sim::yaml::ConfigReader& r, EstimatorConfig& c
     c.zero_offset_counts[j] = static_cast<std::int32_t>(offsets[j]);
     c.direction[j] = static_cast<int>(dirs[j]);
   }
-  r.number("velocity_bandwidth_Hz", c.velocity_bandwidth_Hz, 1.0, 200.0, "Hz");
+  // The discrete loop (zeta = 1) loses stability near 125 Hz at 1 kHz: keep a margin.
+  r.number("velocity_bandwidth_Hz", c.velocity_bandwidth_Hz, 1.0, 100.0, "Hz");
   r.number("velocity_damping", c.velocity_damping, 0.5, 2.0);
   r.numbers("torque_constant_Nm_A", c.torque_constant_Nm_A, 1e-4, 10.0, "N m/A");
   r.finish();

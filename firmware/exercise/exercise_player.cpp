@@ -21,9 +21,11 @@ void ExercisePlayer::plan_soft_start(const Vec3& q_start_rad, const ExerciseLimi
   const double farthest = (first - q_start_rad).cwiseAbs().maxCoeff();
   start_ = SegmentPlan(q_start_rad);
   start_s_ = 0.0;
-  // A NaN pose gives a NaN distance: the plan then starts with NaN and validation refuses it.
-  if (!(farthest > 0.0)) return;
-  start_s_ = std::max(limits.start_min_duration_s, min_jerk_duration_for_mean_speed(farthest, limits.start_speed_rad_s));
+  if (q_start_rad.allFinite() && farthest == 0.0) return;  // already there
+  // A non-finite measured pose gets a (non-finite) soft start too, so validation refuses it.
+  start_s_ = std::max(limits.start_min_duration_s,
+                      min_jerk_duration_for_mean_speed(farthest, limits.start_speed_rad_s));
+  if (!(start_s_ > 0.0) || !std::isfinite(start_s_)) start_s_ = 1.0;
   start_.append_move(first, start_s_);
 }
 

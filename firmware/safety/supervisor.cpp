@@ -376,6 +376,7 @@ SupervisorVerdict Supervisor::update(const SupervisorInput& in) noexcept {
       kAlways | (armed_at_start || enabling ? kPowered : 0u) | (armed_at_start ? kArmed : 0u);
   bool immediate = false;
   bool controlled = false;
+  bool from_measured = false;
   std::array<std::uint32_t, kSlots> fresh_edges{};
   for (std::size_t s = 0; s < kSlots; ++s) {
     fresh_edges[s] = present_[s] & raisable & ~recorded_[s];
@@ -391,6 +392,7 @@ SupervisorVerdict Supervisor::update(const SupervisorInput& in) noexcept {
         immediate = true;
       } else {
         controlled = true;
+        if (code == FC::kTrackingError) from_measured = true;
       }
     }
   }
@@ -412,6 +414,7 @@ SupervisorVerdict Supervisor::update(const SupervisorInput& in) noexcept {
       stop_started_ns_ = in.now_ns;
       stop_started_cycle_ = counters_.cycles;
       v.begin_controlled_stop = true;
+      v.stop_from_measured = from_measured;
     } else if (state_ != SafetyState::kStopping) {
       enter_fault();
     }

@@ -85,6 +85,10 @@ struct SupervisorVerdict {
   bool drives_enabled = false;     // enable bits to send
   bool output_allowed = false;     // pass the controller output; else zero duty
   bool begin_controlled_stop = false;  // switch the reference to a soft stop now
+  // With begin_controlled_stop: the stop must come to rest from the *measured* state, not
+  // continue from the reference's (a tracking error means the patient is resisting the
+  // reference: going on towards it would push against them).
+  bool stop_from_measured = false;
   bool new_fault = false;
   FaultCode fault = FaultCode::kNone;  // the first fault raised this cycle
   SafetyState state = SafetyState::kDisabled;  // after this cycle

@@ -72,7 +72,8 @@ Sample1 PeriodicSpline::eval(double phase) const noexcept {
   }
   const Piece& p = piece_[lo];
   const double dx = x - p.x0;
-  return {p.a + dx * (p.b + dx * (p.c + dx * p.d)), p.b + dx * (2.0 * p.c + dx * 3.0 * p.d), 2.0 * p.c + 6.0 * p.d * dx};
+  return {p.a + dx * (p.b + dx * (p.c + dx * p.d)), p.b + dx * (2.0 * p.c + dx * 3.0 * p.d),
+          2.0 * p.c + 6.0 * p.d * dx};
 }
 
 }  // namespace llrr::firmware

@@ -26,6 +26,7 @@ void CanSocket::close() noexcept {
 
 bool CanSocket::open(const std::string& iface, std::span<const std::uint32_t> rx_ids, int rcvbuf_bytes) {
   close();
+  last_drop_count_ = 0;
   auto fail = [this, &iface](const std::string& what) {
     error_ = "CAN interface '" + iface + "': " + what + ": " + std::strerror(errno);
     close();
@@ -74,6 +75,10 @@ bool CanSocket::open(const std::string& iface, std::span<const std::uint32_t> rx
 }
 
 CanIo CanSocket::send(const RawCanFrame& frame) noexcept {
+  if (fd_ < 0) {
+    ++stats_.tx_errors;
+    return CanIo::kError;
+  }
   can_frame f{};
   f.can_id = frame.extended ? ((frame.id & CAN_EFF_MASK) | CAN_EFF_FLAG) : (frame.id & CAN_SFF_MASK);
   if (frame.remote) f.can_id |= CAN_RTR_FLAG;
@@ -93,6 +98,7 @@ CanIo CanSocket::send(const RawCanFrame& frame) noexcept {
 }
 
 CanIo CanSocket::receive(RawCanFrame& frame) noexcept {
+  if (fd_ < 0) return CanIo::kError;
   can_frame f{};
   iovec iov{&f, sizeof(f)};
   alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t))];
@@ -107,7 +113,7 @@ CanIo CanSocket::receive(RawCanFrame& frame) noexcept {
     ++stats_.rx_errors;
     return CanIo::kError;
   }
-  if (n != static_cast<ssize_t>(sizeof(f))) {
+  if (n != static_cast<ssize_t>(sizeof(f)) || (msg.msg_flags & (MSG_TRUNC | MSG_CTRUNC)) != 0) {
     ++stats_.rx_errors;
     return CanIo::kError;
   }
@@ -121,8 +127,8 @@ CanIo CanSocket::receive(RawCanFrame& frame) noexcept {
     } else if (c->cmsg_type == SO_RXQ_OVFL) {
       std::uint32_t drops = 0;
       std::memcpy(&drops, CMSG_DATA(c), sizeof(drops));
-      // The kernel reports a running total; count what is new since the last frame.
-      if (drops > last_drop_count_) stats_.rx_overflows += drops - last_drop_count_;
+      // The kernel reports a running uint32 total; unsigned difference survives its wrap.
+      stats_.rx_overflows += static_cast<std::uint32_t>(drops - last_drop_count_);
       last_drop_count_ = drops;
     }
   }
@@ -137,12 +143,20 @@ CanIo CanSocket::receive(RawCanFrame& frame) noexcept {
   return CanIo::kDone;
 }
 
-bool CanSocket::wait_readable(TimeNs timeout_ns) noexcept {
+namespace {
+// One bounded ppoll; EINTR just ends the wait early (callers loop on their own deadline).
+bool wait_for(int fd, short events, TimeNs timeout_ns) noexcept {
+  if (fd < 0) return false;
   if (timeout_ns < 0) timeout_ns = 0;
-  pollfd p{fd_, POLLIN, 0};
+  pollfd p{fd, events, 0};
   const timespec ts{static_cast<time_t>(timeout_ns / 1'000'000'000), static_cast<long>(timeout_ns % 1'000'000'000)};
   const int r = ::ppoll(&p, 1, &ts, nullptr);
-  return r > 0 && (p.revents & POLLIN) != 0;
+  return r > 0 && (p.revents & events) != 0;
 }
+}  // namespace
+
+bool CanSocket::wait_readable(TimeNs timeout_ns) noexcept { return wait_for(fd_, POLLIN, timeout_ns); }
+
+bool CanSocket::wait_writable(TimeNs timeout_ns) noexcept { return wait_for(fd_, POLLOUT, timeout_ns); }
 
 }  // namespace llrr::hal

@@ -57,8 +57,11 @@ class CanSocket {
   CanIo send(const RawCanFrame& frame) noexcept;
   // Real-time, never blocks: takes one received frame if there is one.
   CanIo receive(RawCanFrame& frame) noexcept;
-  // Real-time: waits at most timeout_ns for a frame to become readable (poll). Bounded.
+  // Real-time: waits (wall clock) at most timeout_ns (<= 0: just polls) for a frame to
+  // become readable. Returns false on timeout, signal or a closed socket.
   bool wait_readable(TimeNs timeout_ns) noexcept;
+  // Real-time: the same for room in the TX queue (after a kWouldBlock send).
+  bool wait_writable(TimeNs timeout_ns) noexcept;
 
   const CanSocketStats& stats() const noexcept { return stats_; }
   const char* error() const noexcept { return error_.c_str(); }

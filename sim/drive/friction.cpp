@@ -16,6 +16,17 @@ inline double sign(double x) noexcept { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 :
 void solve_with_friction(const Mat3& M, const Vec3& tau_Nm, const Vec3& qd_rad_s,
                          const std::array<DriveParams, kJointCount>& drives, double band_rad_s, double relax_s,
                          FrictionSolution& out) noexcept {
+  // Common case, every joint slipping: one solve, no stick bookkeeping.
+  if (std::fabs(qd_rad_s[0]) >= band_rad_s && std::fabs(qd_rad_s[1]) >= band_rad_s &&
+      std::fabs(qd_rad_s[2]) >= band_rad_s) {
+    for (Eigen::Index j = 0; j < 3; ++j) {
+      const DriveParams& d = drives[static_cast<std::size_t>(j)];
+      out.friction_Nm[j] = -(d.coulomb_friction_Nm * sign(qd_rad_s[j]) + d.viscous_friction_Nm_s * qd_rad_s[j]);
+    }
+    out.qdd_rad_s2 = solve_spd3(M, tau_Nm + out.friction_Nm);
+    out.held_mask = 0;
+    return;
+  }
   std::array<Mode, kJointCount> mode{};
   std::array<double, kJointCount> break_sign{};
   Vec3 target = Vec3::Zero();

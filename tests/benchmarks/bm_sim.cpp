@@ -101,6 +101,7 @@ void BM_Simulate10s(benchmark::State& state) {
   state.counters["rtf"] = benchmark::Counter(kDuration_s * static_cast<double>(state.iterations()),
                                              benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_Simulate10s)->Unit(benchmark::kMillisecond);
+// Real time: "faster than real time" is about the wall clock.
+BENCHMARK(BM_Simulate10s)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

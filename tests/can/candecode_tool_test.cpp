@@ -19,15 +19,15 @@ const std::string kRoot = LLRR_SOURCE_DIR;
 const std::string kTool = std::string(LLRR_BIN_DIR) + "/llrr-candecode";
 const std::string kSample = kRoot + "/tests/can/data/sample.log";
 
-struct Run {
+struct ToolRun {
   int rc = -1;
   std::string out;
   std::string err;
 };
 
-Run run(const std::string& args) {
+ToolRun run(const std::string& args) {
   const fs::path err_file = fs::temp_directory_path() / ("llrr_candecode_err_" + std::to_string(::getpid()));
-  Run r;
+  ToolRun r;
   FILE* p = ::popen((kTool + " " + args + " 2>" + err_file.string()).c_str(), "r");
   if (p == nullptr) return r;
   char buf[4096];
@@ -55,13 +55,15 @@ std::set<std::string> keys(const nlohmann::json& j) {
 }
 
 TEST(CanDecode, JsonFramesOfTheSampleLog) {
-  const Run r = run("--json " + kSample);
+  const ToolRun r = run("--json " + kSample);
   ASSERT_EQ(r.rc, 0) << r.err;
   const auto frames = json_lines(r.out);
   ASSERT_EQ(frames.size(), 16u) << "every frame is reported, decodable or not";
   const std::set<std::string> exact{"t", "iface", "id", "frame", "signals"};
   for (const auto& f : frames) {
-    if (!f["frame"].is_null()) EXPECT_EQ(keys(f), exact) << f.dump();
+    if (!f["frame"].is_null()) {
+      EXPECT_EQ(keys(f), exact) << f.dump();
+    }
     EXPECT_EQ(f["iface"], "vcan0");
   }
 
@@ -152,7 +154,7 @@ TEST(CanDecode, JsonFramesOfTheSampleLog) {
 }
 
 TEST(CanDecode, TextOutputAndStdin) {
-  const Run r = run("- < " + kSample);
+  const ToolRun r = run("- < " + kSample);
   ASSERT_EQ(r.rc, 0) << r.err;
   EXPECT_NE(r.out.find("1700000000.001200 vcan0 181 FEEDBACK_HIP encoder_counts=1000 counts current=1.5 A"),
             std::string::npos)
@@ -162,7 +164,7 @@ TEST(CanDecode, TextOutputAndStdin) {
 
 TEST(CanDecode, MalformedLinesAreReportedWithTheirNumbers) {
   const std::string log = kRoot + "/tests/can/data/malformed.log";
-  const Run r = run("--json " + log);
+  const ToolRun r = run("--json " + log);
   EXPECT_EQ(r.rc, 1 << 8) << "exit status 1 when lines were malformed";
   EXPECT_EQ(json_lines(r.out).size(), 2u);
   for (int line : {2, 3, 4, 6, 8}) {
@@ -181,14 +183,14 @@ TEST(CanDecode, BoardFileSetsTheIds) {
   std::ofstream(dir / "board.yaml") << "backend:\n  socketcan:\n    can: can.yaml\n";
   std::ofstream(dir / "x.log") << "(1.0) vcan0 185#E80300DC0503002A\n(2.0) vcan0 181#E80300DC0503002A\n";
   for (const char* board : {"can.yaml", "board.yaml"}) {
-    const Run r = run("--json --board " + (dir / board).string() + " " + (dir / "x.log").string());
+    const ToolRun r = run("--json --board " + (dir / board).string() + " " + (dir / "x.log").string());
     ASSERT_EQ(r.rc, 0) << r.err;
     const auto frames = json_lines(r.out);
     ASSERT_EQ(frames.size(), 2u);
     EXPECT_EQ(frames[0]["frame"], "FEEDBACK_HIP") << board;
     EXPECT_EQ(frames[1]["undecodable"], "unknown id") << board;
   }
-  const Run bad = run("--board " + (dir / "missing.yaml").string() + " " + (dir / "x.log").string());
+  const ToolRun bad = run("--board " + (dir / "missing.yaml").string() + " " + (dir / "x.log").string());
   EXPECT_EQ(bad.rc, 2 << 8);
   fs::remove_all(dir);
 }

@@ -28,7 +28,8 @@ Walk walk(ReferenceSource& src, double t0, double t1, std::size_t joint, double 
     const Reference r = src.sample(t);
     w.max_speed = std::max(w.max_speed, std::abs(r.qd_rad_s[joint]));
     const double dq = r.q_rad[joint] - prev.q_rad[joint];
-    w.max_pos_step_error = std::max(w.max_pos_step_error, std::abs(dq - 0.5 * dt * (r.qd_rad_s[joint] + prev.qd_rad_s[joint])));
+    w.max_pos_step_error =
+        std::max(w.max_pos_step_error, std::abs(dq - 0.5 * dt * (r.qd_rad_s[joint] + prev.qd_rad_s[joint])));
     const double dv = r.qd_rad_s[joint] - prev.qd_rad_s[joint];
     w.max_vel_step_error =
         std::max(w.max_vel_step_error, std::abs(dv - 0.5 * dt * (r.qdd_rad_s2[joint] + prev.qdd_rad_s2[joint])));

@@ -66,7 +66,8 @@ TEST(ExerciseRefusal, OutsideTheRangeOfMotion) {
   const std::string file = write_temp("deep-knee.yaml", cpm_with("to_deg: 60", "to_deg: 125"));
   const std::string msg = refusal(load_exercise(file), default_exercise_limits(kSupine));
   EXPECT_THAT(msg, AllOf(HasSubstr("deep-knee.yaml"), HasSubstr("knee reaches 125.0° flexion"),
-                         HasSubstr("model q2 = -2.182 rad"), HasSubstr("at t = 4.167 s"), HasSubstr("position soft limit q2 in [-2.094, 0.035] rad"),
+                         HasSubstr("model q2 = -2.182 rad"), HasSubstr("at t = 4.167 s"),
+                         HasSubstr("position soft limit q2 in [-2.094, 0.035] rad"),
                          HasSubstr("knee flexion -2.0° to 120.0° in the supine posture"),
                          HasSubstr("during the exercise")));
 }
@@ -76,8 +77,11 @@ TEST(ExerciseRefusal, TooFast) {
   limits.joint[1].max_velocity_rad_s = 60.0 * kDeg;
   // 30 deg/s mean peaks at 56.25 deg/s: fits 60 deg/s. 40 deg/s mean peaks at 75: refused.
   EXPECT_NO_THROW(compile_exercise(load_exercise_string(kCpm, "ok.yaml"), kSupine, limits, kNeutral));
-  const std::string msg = refusal(load_exercise_string(cpm_with("speed_deg_s: 30", "speed_deg_s: 40"), "fast.yaml"), limits);
-  EXPECT_THAT(msg, AllOf(HasSubstr("exercise 'test' (fast.yaml)"), HasSubstr("knee speed"),
+  const std::string msg =
+      refusal(load_exercise_string(cpm_with("speed_deg_s: 30", "speed_deg_s: 40"), "fast.yaml"), limits);
+  // Peak 1.875 x 40 = 75 deg/s at mid-sweep (60 deg / 40 deg/s = 1.5 s a sweep).
+  EXPECT_THAT(msg, AllOf(HasSubstr("exercise 'test' (fast.yaml)"), HasSubstr("knee speed 75.0 °/s"),
+                         HasSubstr("at t = 0.750 s"),
                          HasSubstr("exceeds the velocity limit 60.0 °/s (1.047 rad/s)"),
                          HasSubstr("CPM sweep peaks at 1.875 x speed_deg_s")));
 }
@@ -96,6 +100,8 @@ TEST(ExerciseRefusal, SoftStartFromAPoseOutsideTheLimits) {
   const Vec3 nan_start(std::nan(""), 0.0, 1.5);
   EXPECT_THAT(refusal(load_exercise_string(kCpm, "s.yaml"), default_exercise_limits(kSupine), nan_start),
               HasSubstr("not finite"));
+  // Also when the exercise itself would not depend on the measured pose (gait).
+  EXPECT_THAT(refusal(load_exercise("gait"), default_exercise_limits(kSupine), nan_start), HasSubstr("not finite"));
 }
 
 TEST(ExerciseRefusal, SoftStartTooFast) {

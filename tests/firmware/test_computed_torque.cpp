@@ -3,6 +3,7 @@
 // plus the drive's rotor inertia and friction; the voltage is the motor model's inverse.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -49,6 +50,7 @@ TEST(ComputedTorque, ZeroErrorTorqueIsInverseDynamicsPlusDrive) {
       ComputedTorqueConfig cfg;
       cfg.rotor_inertia = rotor;
       cfg.friction_compensation = fric;
+      cfg.current_loop = false;  // the pure motor-model inverse; the loop is tested below
       ComputedTorqueController ct(cfg, 1e6, p);  // no saturation: compare raw voltages
       for (const Case& c : random_cases(50)) {
         JointState s;
@@ -102,6 +104,33 @@ TEST(ComputedTorque, PdActsThroughTheInertiaMatrix) {
                              Vec3(cfg.kd_1_s[0], cfg.kd_1_s[1], cfg.kd_1_s[2]).cwiseProduct(ed)) +
                          fric_delta;
   for (int j = 0; j < 3; ++j) EXPECT_NEAR(ct.torque_Nm()[j] - tau0[j], expected[j], 1e-9);
+}
+
+// The current loop adds kp (i_des - i) + ki sum(i_des - i) dt (clamped) to the feedforward.
+TEST(ComputedTorque, CurrentLoopAddsPiOnCurrentError) {
+  const sim::RobotParams p;
+  ComputedTorqueConfig on;
+  on.current_loop = true;
+  ComputedTorqueConfig off = on;
+  off.current_loop = false;
+  ComputedTorqueController a(on, 1e6, p), b(off, 1e6, p);
+  const Case c = random_cases(1)[0];
+  JointState s;
+  s.q_rad = c.q;
+  s.qd_rad_s = c.qd;
+  s.current_A = Vec3(0.5, -1.0, 0.2);
+  const Reference r{c.q, c.qd, c.qdd};
+  double integral[3] = {0, 0, 0};
+  for (int k = 0; k < 20; ++k) {  // long enough to reach the clamp
+    const Vec3 ua = a.update(s, r, kDt).voltage_V, ub = b.update(s, r, kDt).voltage_V;
+    for (int j = 0; j < 3; ++j) {
+      const auto J = static_cast<std::size_t>(j);
+      const double err = b.current_des_A()[j] - s.current_A[j];
+      EXPECT_NEAR(ua[j] - ub[j], on.current_kp_V_A[J] * err + integral[j], 1e-9) << "k " << k << " j " << j << " err " << err;
+      const double lim = on.current_integrator_limit_V[J];
+      integral[j] = std::clamp(integral[j] + kDt * on.current_ki_V_A_s[J] * err, -lim, lim);
+    }
+  }
 }
 
 TEST(ComputedTorque, SaturatesAndRejectsNonFinite) {

@@ -112,7 +112,9 @@ Figures run(JointController& ctrl, const sim::PlantOptions& opts, const RefFn& r
 // Peak feedforward voltage of a reference: the computed-torque law at zero error, unclamped.
 // Above the supply, the motion is infeasible for any controller.
 Vec3 peak_feedforward_V(const RefFn& ref, double duration_s) {
-  ComputedTorqueController ct(ComputedTorqueConfig{}, 1e9, sim::RobotParams{});
+  ComputedTorqueConfig cfg;
+  cfg.current_loop = false;  // the model's voltage only
+  ComputedTorqueController ct(cfg, 1e9, sim::RobotParams{});
   Vec3 peak = Vec3::Zero();
   for (double t = 0.0; t < duration_s; t += kDt) {
     const Reference r = ref(t);

@@ -218,6 +218,7 @@ TEST(SupervisorFault, SoftLimitStartsAControlledStopThenLatchesFault) {
   EXPECT_NEAR(n, expected, 1);  // rounding of the accumulated position
   EXPECT_GT(w.q_rad[1], w.limits.joints[1].soft_max_rad);
   expect_controlled_stop(w.verdict, FaultCode::kSoftLimit);
+  EXPECT_FALSE(w.verdict.stop_from_measured);
   EXPECT_TRUE(w.sup.latched());
   EXPECT_EQ(w.sup.first_fault().joint, 1);
 
@@ -367,6 +368,7 @@ TEST(SupervisorFault, TrackingErrorFromAResistingPatientIsAProtectiveStop) {
   const int expected = static_cast<int>(std::floor(max_e / (0.3 * test::kPeriod_s))) + 1;
   EXPECT_NEAR(n, expected, 1);
   expect_controlled_stop(w.verdict, FaultCode::kTrackingError);
+  EXPECT_TRUE(w.verdict.stop_from_measured) << "do not push on towards the reference";
   EXPECT_EQ(w.sup.first_fault().joint, 1);
   EXPECT_GT(w.sup.first_fault().value, max_e);
   // The stop ends in a latched FAULT.

@@ -10,6 +10,7 @@
 #include "sim/dynamics/kinematics.h"
 #include "sim/dynamics/newton_euler.h"
 #include "sim/dynamics/rigid_model.h"
+#include "sim/dynamics/spd_solve.h"
 
 namespace llrr::sim {
 namespace {
@@ -155,6 +156,19 @@ TEST(RigidModel, ConventionsOfTheIssue) {
   // M33 is the foot's inertia about the ankle, m3 (a3^2 + l3^2 / 12), in every configuration
   // (the rod's own rotational inertia included).
   EXPECT_NEAR(model.mass_matrix(Vec3(0.3, 1.0, -2.0))(2, 2), 0.25 * (0.165 * 0.165 + 0.33 * 0.33 / 12.0), 1e-15);
+}
+
+TEST(SpdSolve, MatchesEigenLlt) {
+  Random rnd(9);
+  for (int k = 0; k < kSamples; ++k) {
+    const RigidModel model(rnd.params());
+    Mat3 M = model.mass_matrix(rnd.vec(-4.0, 4.0));
+    if (k % 3 == 0) M.row(1).setZero(), M.col(1).setZero(), M(1, 1) = 1.0;  // as the stiction solver does
+    const Vec3 b = rnd.vec(-10.0, 10.0);
+    const Vec3 x = solve_spd3(M, b);
+    EXPECT_LT(max_abs(x - M.llt().solve(b)), 1e-9 * std::max(1.0, max_abs(x)));
+    EXPECT_LT(max_abs(M * x - b), 1e-12 * std::max(1.0, max_abs(b)));
+  }
 }
 
 }  // namespace

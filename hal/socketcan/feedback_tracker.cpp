@@ -1,0 +1,109 @@
+#include "hal/socketcan/feedback_tracker.h"
+
+#include "hal/can_protocol/sequence.h"
+
+namespace llrr::hal {
+
+void FeedbackTracker::reset() noexcept {
+  joints_ = {};
+  latest_sent_ = 0;
+  sent_any_ = false;
+  require_operational_ = false;
+  stats_ = {};
+}
+
+void FeedbackTracker::command_sent(std::uint8_t sequence) noexcept {
+  latest_sent_ = sequence;
+  sent_any_ = true;
+  for (Joint& j : joints_) {
+    j.answered = false;
+    j.answer_rx_ns = 0;
+  }
+}
+
+void FeedbackTracker::on_feedback(const FeedbackMessage& m, TimeNs rx_time_ns) noexcept {
+  const auto idx = static_cast<std::size_t>(m.joint);
+  if (idx >= kJointCount) return;
+  Joint& j = joints_[idx];
+  if (!sent_any_) {
+    // Nothing asked for it: an answer to another controller's (or a previous run's) command.
+    ++stats_.stale;
+    return;
+  }
+  switch (judge_sample(latest_sent_, j.have_sample, j.last_answered, m.sequence)) {
+    case SampleVerdict::kDuplicate: ++stats_.duplicate; return;
+    case SampleVerdict::kStale: ++stats_.stale; return;
+    case SampleVerdict::kFresh: break;
+  }
+  j.sample.encoder_counts =
+      j.have_sample ? extend_encoder_counts(j.sample.encoder_counts, m.encoder_counts) : m.encoder_counts;
+  j.sample.current_A = m.current_A;
+  j.sample.status = m.status;
+  j.sample.faults = m.faults;
+  j.have_sample = true;
+  j.last_answered = m.sequence;
+  j.answered = true;
+  j.fresh_pending = true;
+  j.answer_rx_ns = rx_time_ns;
+  ++stats_.fresh;
+}
+
+void FeedbackTracker::on_emcy(const EmcyMessage& m) noexcept {
+  const auto idx = static_cast<std::size_t>(m.joint);
+  if (idx >= kJointCount) return;
+  ++stats_.emcy;
+  // An EMCY usually overtakes the feedback that shows the fault; latch it so the very next
+  // read reports it. Only the drive's own "error reset" EMCY clears it again.
+  joints_[idx].emcy_faults = m.faults;
+}
+
+void FeedbackTracker::on_heartbeat(const HeartbeatMessage& m) noexcept {
+  const auto idx = static_cast<std::size_t>(m.joint);
+  if (idx >= kJointCount) return;
+  ++stats_.heartbeats;
+  Joint& j = joints_[idx];
+  if (require_operational_ && j.nmt == NmtState::kOperational && m.state != NmtState::kOperational) {
+    ++stats_.not_operational;
+  }
+  j.heard = true;
+  j.nmt = m.state;
+}
+
+bool FeedbackTracker::all_answered() const noexcept {
+  for (const Joint& j : joints_) {
+    if (!j.answered) return false;
+  }
+  return true;
+}
+
+int FeedbackTracker::close_read(TimeNs now_ns, Feedback& out) noexcept {
+  int fresh = 0;
+  for (std::size_t i = 0; i < kJointCount; ++i) {
+    Joint& j = joints_[i];
+    JointFeedback f = j.sample;
+    if (j.fresh_pending) {
+      j.fresh_pending = false;
+      j.misses = 0;
+      j.sample.sample_time_ns = now_ns;
+      f.sample_time_ns = now_ns;
+      f.fresh = true;
+      ++fresh;
+    } else {
+      if (j.misses < timeout_cycles_) {
+        ++j.misses;
+        if (j.misses == timeout_cycles_) ++stats_.timeouts;
+      }
+      f.fresh = false;
+    }
+    f.faults = static_cast<std::uint16_t>(f.faults | j.emcy_faults);
+    if (f.faults != 0) f.status = static_cast<std::uint16_t>(f.status | status::kFault);
+    // A drive we cannot hear, or one that left OPERATIONAL, follows no command: it is
+    // neither ready nor enabled as far as the controller may assume.
+    const bool not_following = j.misses >= timeout_cycles_ || (require_operational_ && j.nmt != NmtState::kOperational);
+    if (not_following) f.status = static_cast<std::uint16_t>(f.status & status::kFault);
+    out.joints[i] = f;
+  }
+  return fresh;
+}
+
+}  // namespace llrr::hal

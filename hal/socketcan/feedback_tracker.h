@@ -1,0 +1,83 @@
+#pragma once
+// What the SocketCAN backend knows about each drive, from the frames it received: the
+// latest accepted sample, sequence checks, the per-drive feedback timeout, EMCY-latched
+// faults and the NMT state from heartbeats. Pure logic, no socket: unit-testable anywhere.
+// Real-time safe: fixed-size state, no allocation, no exceptions.
+#include <array>
+#include <cstdint>
+
+#include "hal/can_protocol/messages.h"
+#include "hal/types.h"
+
+namespace llrr::hal {
+
+struct TrackerStats {
+  std::uint64_t fresh = 0;       // samples accepted
+  std::uint64_t stale = 0;       // answers to an older command (late): ignored
+  std::uint64_t duplicate = 0;   // the same answer again: ignored
+  std::uint64_t emcy = 0;
+  std::uint64_t heartbeats = 0;
+  std::uint64_t timeouts = 0;    // a drive went N cycles without fresh feedback (edge count)
+  std::uint64_t not_operational = 0;  // a heartbeat left OPERATIONAL while running (edges)
+};
+
+class FeedbackTracker {
+ public:
+  // `timeout_cycles`: reads in a row without a fresh sample after which a drive is "lost".
+  explicit FeedbackTracker(int timeout_cycles = 3) noexcept : timeout_cycles_(timeout_cycles) {}
+
+  // Forgets everything (a new session).
+  void reset() noexcept;
+  // From now on a heartbeat outside OPERATIONAL means the drive does not follow commands.
+  void require_operational(bool on) noexcept { require_operational_ = on; }
+
+  // A command with `sequence` went out: answers to it are fresh, to anything older stale.
+  void command_sent(std::uint8_t sequence) noexcept;
+  std::uint8_t latest_sent() const noexcept { return latest_sent_; }
+
+  // Frame handlers (already decoded and valid). `rx_time_ns` is the kernel receive time.
+  void on_feedback(const FeedbackMessage& m, TimeNs rx_time_ns) noexcept;
+  void on_emcy(const EmcyMessage& m) noexcept;
+  void on_heartbeat(const HeartbeatMessage& m) noexcept;
+
+  // Every drive has answered the latest command.
+  bool all_answered() const noexcept;
+  bool answered(std::size_t joint) const noexcept { return joints_[joint].answered; }
+
+  // Closes one read(): fills `out.joints` (fresh where answered since the previous close,
+  // sample_time_ns = `now_ns` for those; the last sample otherwise), counts misses and
+  // marks a drive lost (status 0: neither ready nor enabled) after timeout_cycles misses.
+  // Returns how many joints were fresh.
+  int close_read(TimeNs now_ns, Feedback& out) noexcept;
+
+  // Kernel receive time of joint's accepted answer to the latest command (0 if none).
+  TimeNs answer_rx_time_ns(std::size_t joint) const noexcept { return joints_[joint].answer_rx_ns; }
+  bool lost(std::size_t joint) const noexcept { return joints_[joint].misses >= timeout_cycles_; }
+  bool heard(std::size_t joint) const noexcept { return joints_[joint].heard; }
+  NmtState nmt_state(std::size_t joint) const noexcept { return joints_[joint].nmt; }
+  const JointFeedback& last(std::size_t joint) const noexcept { return joints_[joint].sample; }
+  const TrackerStats& stats() const noexcept { return stats_; }
+
+ private:
+  struct Joint {
+    JointFeedback sample{};      // last accepted, counts extended to int32
+    bool have_sample = false;
+    std::uint8_t last_answered = 0;
+    bool answered = false;       // answered the latest command
+    bool fresh_pending = false;  // answered since the last close_read
+    TimeNs answer_rx_ns = 0;
+    int misses = 0;
+    std::uint16_t emcy_faults = 0;
+    bool heard = false;          // any heartbeat since reset
+    NmtState nmt = NmtState::kBootUp;
+  };
+
+  int timeout_cycles_;
+  bool require_operational_ = false;
+  std::uint8_t latest_sent_ = 0;
+  bool sent_any_ = false;
+  std::array<Joint, kJointCount> joints_{};
+  TrackerStats stats_{};
+};
+
+}  // namespace llrr::hal

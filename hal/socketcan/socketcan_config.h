@@ -1,0 +1,43 @@
+#pragma once
+// Settings of the SocketCAN backend: the board file's backend.socketcan section plus the
+// bus description it points to (can.yaml). Plain struct with defaults, loaded and
+// range-checked by one visitor. Not real-time: loading allocates and throws.
+//
+//   backend:
+//     type: socketcan
+//     socketcan:
+//       iface: vcan0              # CAN network interface
+//       can: can.yaml             # bus description, relative to the board file
+//       feedback_wait_ms: 0.5     # read(): longest wait for the last command's answers
+//       start_timeout_ms: 1000    # start(): longest wait for each handshake step
+//       tx_retry_budget: 0.5      # write(): fraction of (deadline - now) spent retrying a full TX queue
+#include <string>
+
+#include "hal/can_protocol/can_config.h"
+#include "hal/types.h"
+
+namespace llrr::sim::yaml {
+class ConfigReader;
+}
+
+namespace llrr::hal {
+
+struct SocketcanConfig {
+  std::string iface = "vcan0";
+  std::string can_file;  // resolved path of can.yaml ("" = CanConfig defaults, for tests)
+  CanConfig can{};
+  double rate_hz = 1000.0;  // the loop's rate: the command period the drives answer at
+  // read() waits at most this long (wall clock) for the answers to the last command. On the
+  // monotonic clock it must leave room for the cycle's compute time; default half a period.
+  TimeNs feedback_wait_ns = 500'000;
+  TimeNs start_timeout_ns = 1'000'000'000;
+  double tx_retry_budget = 0.5;
+  int rcvbuf_bytes = 1 << 20;
+};
+
+// The visitor: reads backend.socketcan (`r`; its file() is the board file, against which a
+// relative `can` resolves), loads can.yaml, and calls r.finish(). `rate_hz` is the board's
+// loop.rate_hz. Throws sim::yaml::ConfigError naming file, key, value and range.
+SocketcanConfig load_socketcan_config(sim::yaml::ConfigReader& r, double rate_hz);
+
+}  // namespace llrr::hal

@@ -1,0 +1,281 @@
+#include "host_tools/drive_emu/emulated_drives.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "hal/can_protocol/emcy_codes.h"
+
+namespace llrr::tools {
+namespace {
+
+constexpr double kDefaultGlitchRad = 10.0 * std::numbers::pi / 180.0;
+
+std::uint16_t lowest_bit(std::uint16_t bits) noexcept {
+  return static_cast<std::uint16_t>(bits & (~bits + 1u));
+}
+
+}  // namespace
+
+EmulatedDrives::EmulatedDrives(const EmulatorConfig& config)
+    : config_(config),
+      protocol_(config.can),
+      plant_(std::make_unique<hal::PlantHardware>(config.plant)),
+      period_ns_(static_cast<hal::TimeNs>(std::llround(1e9 / config.rate_hz))),
+      silence_done_(config.faults.silence.size(), false),
+      fault_done_(config.faults.drive_faults.size(), false),
+      glitch_done_(config.faults.encoder_glitches.size(), false),
+      rng_(config.faults.seed) {
+  plant_->start();
+  // Fixes the plant's time origin at 0 and gives the first sample (drives disabled).
+  plant_->read(0, last_fb_);
+}
+
+double EmulatedDrives::emulated_time_s() const noexcept {
+  return static_cast<double>(stats_.cycles) / config_.rate_hz;
+}
+
+bool EmulatedDrives::transmitting(std::size_t j) const noexcept {
+  return !stopped_answering_ && !drives_[j].silent;
+}
+
+bool EmulatedDrives::drop_this() noexcept {
+  // SplitMix64: the same seed gives the same drops, whatever the timing.
+  rng_ += 0x9E3779B97F4A7C15ull;
+  std::uint64_t z = rng_;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  const double u = static_cast<double>(z >> 11) * 0x1.0p-53;
+  return u * 100.0 < config_.faults.drop_feedback_pct;
+}
+
+void EmulatedDrives::heartbeat(std::size_t j, hal::TimeNs now_ns, std::vector<hal::CanFrame>& out) {
+  drives_[j].next_heartbeat_ns = now_ns + static_cast<hal::TimeNs>(config_.can.heartbeat_period_ms) * 1'000'000;
+  if (!transmitting(j)) return;
+  hal::CanFrame f;
+  if (protocol_.encode_heartbeat({static_cast<hal::Joint>(j), drives_[j].nmt}, f) == hal::EncodeResult::kOk) {
+    out.push_back(f);
+    ++stats_.heartbeats;
+  }
+}
+
+void EmulatedDrives::set_state(std::size_t j, hal::NmtState s, hal::TimeNs now_ns, std::vector<hal::CanFrame>& out) {
+  const bool changed = drives_[j].nmt != s;
+  drives_[j].nmt = s;
+  if (s != hal::NmtState::kOperational) {
+    // Leaving OPERATIONAL opens the bridge: the drive follows commands only there.
+    drives_[j].enable_requested = false;
+    last_cmd_.joints[j] = hal::JointCommand{};
+    plant_->write(plant_t_ns_, plant_t_ns_ + period_ns_, last_cmd_);
+  }
+  if (changed) heartbeat(j, now_ns, out);
+}
+
+void EmulatedDrives::boot(hal::TimeNs now_ns, std::vector<hal::CanFrame>& out) {
+  for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+    drives_[j].nmt = hal::NmtState::kBootUp;
+    heartbeat(j, now_ns, out);  // the boot-up message
+    set_state(j, hal::NmtState::kPreOperational, now_ns, out);
+  }
+}
+
+void EmulatedDrives::on_nmt(const hal::NmtMessage& m, hal::TimeNs now_ns, std::vector<hal::CanFrame>& out) {
+  ++stats_.nmt;
+  for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+    if (m.node_id != 0 && m.node_id != config_.can.drives[j].node_id) continue;
+    switch (m.command) {
+      case hal::NmtCommand::kStart: set_state(j, hal::NmtState::kOperational, now_ns, out); break;
+      case hal::NmtCommand::kStop: set_state(j, hal::NmtState::kStopped, now_ns, out); break;
+      case hal::NmtCommand::kEnterPreOperational: set_state(j, hal::NmtState::kPreOperational, now_ns, out); break;
+      case hal::NmtCommand::kResetNode:
+      case hal::NmtCommand::kResetCommunication:
+        drives_[j].nmt = hal::NmtState::kBootUp;
+        heartbeat(j, now_ns, out);
+        set_state(j, hal::NmtState::kPreOperational, now_ns, out);
+        break;
+    }
+  }
+}
+
+void EmulatedDrives::apply_injections(double t_s) {
+  const FaultPlan& p = config_.faults;
+  constexpr double kEps = 1e-9;
+  for (std::size_t i = 0; i < p.silence.size(); ++i) {
+    if (silence_done_[i] || t_s + kEps < p.silence[i].t_s) continue;
+    silence_done_[i] = true;
+    drives_[static_cast<std::size_t>(p.silence[i].joint)].silent = true;
+    injections_.push_back({p.silence[i].spec, p.silence[i].joint, stats_.cycles, t_s});
+  }
+  for (std::size_t i = 0; i < p.drive_faults.size(); ++i) {
+    if (fault_done_[i] || t_s + kEps < p.drive_faults[i].t_s) continue;
+    fault_done_[i] = true;
+    plant_->set_drive_fault(static_cast<std::size_t>(p.drive_faults[i].joint), hal::drive_fault::kInternal);
+    injections_.push_back({p.drive_faults[i].spec, p.drive_faults[i].joint, stats_.cycles, t_s});
+  }
+  for (std::size_t i = 0; i < p.encoder_glitches.size(); ++i) {
+    if (glitch_done_[i] || t_s + kEps < p.encoder_glitches[i].t_s) continue;
+    glitch_done_[i] = true;
+    const auto j = static_cast<std::size_t>(p.encoder_glitches[i].joint);
+    std::int32_t counts = p.encoder_glitches[i].counts;
+    if (counts == 0) {
+      const auto& e = config_.plant.encoders[j];
+      const double per_rad = static_cast<double>(e.counts_per_motor_rev) * config_.plant.robot.drives[j].gear_ratio /
+                             (2.0 * std::numbers::pi);
+      counts = static_cast<std::int32_t>(std::lround(kDefaultGlitchRad * per_rad));
+    }
+    plant_->inject_encoder_offset(j, counts);
+    injections_.push_back({p.encoder_glitches[i].spec, p.encoder_glitches[i].joint, stats_.cycles, t_s});
+  }
+  if (p.stop_answering_s && !stopped_answering_ && t_s + kEps >= *p.stop_answering_s) {
+    stopped_answering_ = true;
+    injections_.push_back({"stop-answering", -1, stats_.cycles, t_s});
+  }
+}
+
+void EmulatedDrives::refresh_faults(std::vector<hal::CanFrame>& out) {
+  const double t_s = emulated_time_s();
+  const double inhibit_s = 1e-3 * config_.can.emcy_inhibit_ms;
+  for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+    Drive& d = drives_[j];
+    d.faults = last_fb_.joints[j].faults;
+    if (d.faults == d.emcy_faults || t_s - d.last_emcy_t_s < inhibit_s - 1e-12) continue;
+    hal::EmcyMessage m;
+    m.joint = static_cast<hal::Joint>(j);
+    m.faults = d.faults;
+    m.error_register = hal::error_register_for(d.faults);
+    const auto fresh_bits = static_cast<std::uint16_t>(d.faults & ~d.emcy_faults);
+    m.error_code = d.faults == 0 ? hal::emcy_code::kErrorReset
+                                 : hal::emcy_code_for(lowest_bit(fresh_bits != 0 ? fresh_bits : d.faults));
+    d.emcy_faults = d.faults;
+    d.last_emcy_t_s = t_s;
+    hal::CanFrame f;
+    if (transmitting(j) && protocol_.encode_emcy(m, f) == hal::EncodeResult::kOk) {
+      out.push_back(f);
+      ++stats_.emcys;
+    }
+  }
+}
+
+void EmulatedDrives::on_command(const hal::CommandMessage& m, hal::TimeNs now_ns, std::vector<hal::CanFrame>& out) {
+  ++stats_.commands;
+  last_command_ns_ = now_ns;
+  bool any_operational = false;
+  hal::Command cmd = m.command;
+  for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+    if (drives_[j].nmt == hal::NmtState::kOperational) {
+      any_operational = true;
+    } else {
+      cmd.joints[j] = hal::JointCommand{};
+    }
+    drives_[j].enable_requested = cmd.joints[j].enable;
+  }
+  if (!any_operational) return;  // PDOs are only processed in OPERATIONAL
+
+  apply_injections(emulated_time_s());
+  ++stats_.cycles;
+  CommandRecord rec;
+  rec.cycle = stats_.cycles;
+  rec.sequence = m.sequence;
+  for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+    if (cmd.joints[j].enable) rec.enable_mask = static_cast<std::uint8_t>(rec.enable_mask | (1u << j));
+    rec.max_abs_duty = std::max(rec.max_abs_duty, std::fabs(cmd.joints[j].duty));
+  }
+  commands_.push_back(rec);
+
+  // Lockstep: this command drives the plant for exactly one period, then the drives sample.
+  last_cmd_ = cmd;
+  plant_->write(plant_t_ns_, plant_t_ns_ + period_ns_, cmd);
+  plant_t_ns_ += period_ns_;
+  plant_->read(plant_t_ns_, last_fb_);
+  refresh_faults(out);
+
+  const bool dropping = config_.faults.drop_feedback_pct > 0.0 &&
+                        emulated_time_s() - 1.0 / config_.rate_hz + 1e-9 >= config_.faults.drop_from_s;
+  for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+    if (drives_[j].nmt != hal::NmtState::kOperational) continue;
+    if (!transmitting(j)) {
+      ++stats_.feedback_silenced;
+      continue;
+    }
+    const hal::JointFeedback& s = last_fb_.joints[j];
+    hal::FeedbackMessage fm;
+    fm.joint = static_cast<hal::Joint>(j);
+    fm.encoder_counts = s.encoder_counts;
+    // The wire carries +-32.767 A; a drive saturates its report rather than go silent.
+    fm.current_A = std::clamp(s.current_A, -32.767f, 32.767f);
+    fm.status = s.status;
+    fm.faults = s.faults;
+    fm.sequence = m.sequence;
+    hal::CanFrame f;
+    if (protocol_.encode_feedback(fm, f) != hal::EncodeResult::kOk) continue;
+    if (dropping && drop_this()) {
+      ++stats_.feedback_dropped;
+      continue;
+    }
+    if (config_.faults.delay_feedback_ms > 0.0) {
+      delayed_.push_back({now_ns + static_cast<hal::TimeNs>(std::llround(config_.faults.delay_feedback_ms * 1e6)), f});
+    } else {
+      out.push_back(f);
+    }
+    ++stats_.feedback_sent;
+  }
+}
+
+void EmulatedDrives::on_frame(const hal::CanFrame& f, hal::TimeNs now_ns, std::vector<hal::CanFrame>& out) {
+  ++stats_.frames_in;
+  hal::DecodedFrame d;
+  if (protocol_.decode(f, d) != hal::DecodeResult::kOk) {
+    ++stats_.malformed_in;
+    return;
+  }
+  switch (d.type.kind) {
+    case hal::FrameKind::kCommand: on_command(d.command, now_ns, out); break;
+    case hal::FrameKind::kNmt: on_nmt(d.nmt, now_ns, out); break;
+    default: break;  // SYNC, other drives' frames: nothing for a drive to do
+  }
+}
+
+void EmulatedDrives::tick(hal::TimeNs now_ns, std::vector<hal::CanFrame>& out) {
+  while (!delayed_.empty() && delayed_.front().due_ns <= now_ns) {
+    if (!stopped_answering_) out.push_back(delayed_.front().frame);
+    delayed_.pop_front();
+  }
+  for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+    if (now_ns >= drives_[j].next_heartbeat_ns) heartbeat(j, now_ns, out);
+  }
+  if (config_.command_timeout_ns > 0 && stats_.commands > 0 &&
+      now_ns - last_command_ns_ > config_.command_timeout_ns) {
+    bool tripped = false;
+    for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+      Drive& d = drives_[j];
+      if (d.nmt != hal::NmtState::kOperational || !d.enable_requested ||
+          (d.faults & hal::drive_fault::kCommandTimeout) != 0) {
+        continue;
+      }
+      plant_->set_drive_fault(j, hal::drive_fault::kCommandTimeout);
+      injections_.push_back({std::string("command-timeout:") + hal::kJointNames[j], static_cast<int>(j),
+                             stats_.cycles, emulated_time_s()});
+      tripped = true;
+    }
+    if (tripped) {
+      // Sample at the same plant time (no integration) so the faults show, and announce them.
+      plant_->read(plant_t_ns_, last_fb_);
+      refresh_faults(out);
+    }
+  }
+}
+
+hal::TimeNs EmulatedDrives::next_due_ns() const noexcept {
+  hal::TimeNs t = drives_[0].next_heartbeat_ns;
+  for (const Drive& d : drives_) t = std::min(t, d.next_heartbeat_ns);
+  if (!delayed_.empty()) t = std::min(t, delayed_.front().due_ns);
+  if (config_.command_timeout_ns > 0 && stats_.commands > 0) {
+    bool armed = false;
+    for (const Drive& d : drives_) armed = armed || (d.enable_requested && (d.faults & hal::drive_fault::kCommandTimeout) == 0);
+    if (armed) t = std::min(t, last_command_ns_ + config_.command_timeout_ns + 1);
+  }
+  return t;
+}
+
+}  // namespace llrr::tools

@@ -1,0 +1,72 @@
+#include "host_tools/drive_emu/fault_plan.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace llrr::tools {
+namespace {
+
+double parse_number(const std::string& text, const std::string& spec, const char* what) {
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(v) || v < 0.0) {
+    throw std::invalid_argument("'" + spec + "': " + what + " '" + text + "' is not a non-negative number");
+  }
+  return v;
+}
+
+}  // namespace
+
+int parse_joint_name(const std::string& name) {
+  if (name == "hip" || name == "0") return 0;
+  if (name == "knee" || name == "1") return 1;
+  if (name == "ankle" || name == "2") return 2;
+  throw std::invalid_argument("unknown joint '" + name + "' (hip, knee or ankle)");
+}
+
+TimedJointFault parse_joint_at(const std::string& spec, bool time_required, bool counts_allowed) {
+  TimedJointFault f;
+  f.spec = spec;
+  std::string rest = spec;
+  const auto at = rest.find('@');
+  if (at == std::string::npos) {
+    if (time_required) throw std::invalid_argument("'" + spec + "': expected JOINT@T");
+    f.joint = parse_joint_name(rest);
+    return f;
+  }
+  f.joint = parse_joint_name(rest.substr(0, at));
+  std::string t = rest.substr(at + 1);
+  const auto colon = t.find(':');
+  if (colon != std::string::npos) {
+    if (!counts_allowed) throw std::invalid_argument("'" + spec + "': no :COUNTS for this fault");
+    const std::string c = t.substr(colon + 1);
+    std::size_t used = 0;
+    long long v = 0;
+    try {
+      v = std::stoll(c, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != c.size() || v == 0 || v < -(1LL << 23) || v > (1LL << 23)) {
+      throw std::invalid_argument("'" + spec + "': COUNTS '" + c + "' must be a non-zero integer within +-2^23");
+    }
+    f.counts = static_cast<std::int32_t>(v);
+    t = t.substr(0, colon);
+  }
+  f.t_s = parse_number(t, spec, "time");
+  return f;
+}
+
+void parse_drop(const std::string& spec, FaultPlan& plan) {
+  const auto at = spec.find('@');
+  plan.drop_feedback_pct = parse_number(spec.substr(0, at), spec, "percentage");
+  if (plan.drop_feedback_pct > 100.0) throw std::invalid_argument("'" + spec + "': percentage above 100");
+  plan.drop_from_s = at == std::string::npos ? 0.0 : parse_number(spec.substr(at + 1), spec, "time");
+}
+
+}  // namespace llrr::tools

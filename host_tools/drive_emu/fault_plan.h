@@ -1,0 +1,35 @@
+#pragma once
+// llrr-drive-emu's fault injection, parsed once from the command line. Times T are seconds
+// of EMULATED time: commands answered / loop rate, counted from the first command after NMT
+// start (so host or VM timing noise never moves a fault). Not real-time.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace llrr::tools {
+
+struct TimedJointFault {
+  std::string spec;    // as given
+  int joint = 0;       // 0 hip, 1 knee, 2 ankle
+  double t_s = 0.0;
+  std::int32_t counts = 0;  // encoder glitch only; 0 = the default (10 deg of joint angle)
+};
+
+struct FaultPlan {
+  double drop_feedback_pct = 0.0;  // --drop-feedback PCT[@T]: each feedback frame dropped with PCT %
+  double drop_from_s = 0.0;
+  std::uint64_t seed = 1;          // --seed: the drop sequence is a pure function of it
+  double delay_feedback_ms = 0.0;  // --delay-feedback-ms MS: every feedback frame sent MS later (wall)
+  std::vector<TimedJointFault> silence;           // --silence JOINT[@T]
+  std::vector<TimedJointFault> drive_faults;      // --drive-fault JOINT@T
+  std::vector<TimedJointFault> encoder_glitches;  // --encoder-glitch JOINT@T[:COUNTS]
+  std::optional<double> stop_answering_s;         // --stop-answering T (or --stop-answering@T)
+};
+
+// Each throws std::invalid_argument naming the spec and the accepted form.
+TimedJointFault parse_joint_at(const std::string& spec, bool time_required, bool counts_allowed);
+void parse_drop(const std::string& spec, FaultPlan& plan);
+int parse_joint_name(const std::string& name);  // hip|knee|ankle or 0..2
+
+}  // namespace llrr::tools

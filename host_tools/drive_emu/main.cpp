@@ -1,0 +1,113 @@
+// llrr-drive-emu: the three LLRR drives, with the simulated leg behind them, on a CAN
+// interface, so the firmware's closed loop runs over a real SocketCAN stack (vcan).
+// Options and their meaning: host_tools/drive_emu/README.md.
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "host_tools/drive_emu/emulator_config.h"
+#include "host_tools/drive_emu/emulator_runner.h"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop.store(true); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace llrr::tools;
+  // "--stop-answering@T" is how the issue spells it; CLI11 wants "--stop-answering T".
+  std::vector<std::string> args(argv, argv + argc);
+  std::vector<std::string> fixed;
+  for (const std::string& a : args) {
+    if (a.rfind("--stop-answering@", 0) == 0) {
+      fixed.push_back("--stop-answering");
+      fixed.push_back(a.substr(std::strlen("--stop-answering@")));
+    } else {
+      fixed.push_back(a);
+    }
+  }
+  std::vector<char*> argv2;
+  for (std::string& a : fixed) argv2.push_back(a.data());
+
+  CLI::App app{"llrr-drive-emu: the three LLRR drives and the simulated leg on a CAN interface"};
+  std::string iface = "vcan0", board;
+  std::string drop;
+  double delay_ms = 0.0, idle_s = 0.0, command_timeout_ms = -1.0;
+  double stop_answering_s = -1.0;
+  std::uint64_t seed = 1;
+  std::vector<std::string> silence, drive_faults, glitches;
+  bool quiet = false;
+  app.add_option("--iface", iface, "CAN interface")->capture_default_str();
+  app.add_option("--board", board, "board file, e.g. boards/vcan-bench/board.yaml")->required();
+  app.add_option("--drop-feedback", drop, "PCT[@T]: drop PCT % of feedback frames (from emulated time T)");
+  app.add_option("--delay-feedback-ms", delay_ms, "send every feedback frame MS ms later (wall clock)")
+      ->check(CLI::Range(0.0, 10000.0));
+  app.add_option("--silence", silence, "JOINT[@T]: that drive sends nothing from T on (repeatable)");
+  app.add_option("--drive-fault", drive_faults, "JOINT@T: that drive latches an internal fault (repeatable)");
+  app.add_option("--encoder-glitch", glitches,
+                 "JOINT@T[:COUNTS]: the encoder count jumps by COUNTS (default 10 deg of joint angle)");
+  app.add_option("--stop-answering", stop_answering_s, "T: from T on no drive sends anything (also --stop-answering@T)")
+      ->check(CLI::Range(0.0, 1e9));
+  app.add_option("--seed", seed, "seed of the feedback drops")->capture_default_str();
+  app.add_option("--command-timeout-ms", command_timeout_ms,
+                 "override can.yaml command_timeout_ms (wall clock); 0 disables it")
+      ->check(CLI::Range(0.0, 100000.0));
+  app.add_option("--exit-after-idle", idle_s, "exit once no frame arrived for S s after the first command")
+      ->check(CLI::Range(0.0, 1e6));
+  app.add_flag("--quiet", quiet, "no summary on exit");
+  EmulatorConfig config;
+  try {
+    app.parse(static_cast<int>(argv2.size()), argv2.data());
+    config = emulator_config_from_board(board);
+    FaultPlan& p = config.faults;
+    if (!drop.empty()) parse_drop(drop, p);
+    p.seed = seed;
+    p.delay_feedback_ms = delay_ms;
+    for (const auto& s : silence) p.silence.push_back(parse_joint_at(s, false, false));
+    for (const auto& s : drive_faults) p.drive_faults.push_back(parse_joint_at(s, true, false));
+    for (const auto& s : glitches) p.encoder_glitches.push_back(parse_joint_at(s, true, true));
+    if (stop_answering_s >= 0.0) p.stop_answering_s = stop_answering_s;
+    if (command_timeout_ms >= 0.0) config.command_timeout_ns = static_cast<llrr::hal::TimeNs>(command_timeout_ms * 1e6);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "llrr-drive-emu: %s\n", e.what());
+    return 1;
+  }
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  EmulatedDrives drives(config);
+  RunnerOptions ro;
+  ro.iface = iface;
+  ro.exit_after_idle_s = idle_s;
+  ro.stop = &g_stop;
+  const RunnerResult r = run_emulator(drives, ro);
+  if (!r.ok) {
+    std::fprintf(stderr, "llrr-drive-emu: %s\n", r.error.c_str());
+    return 2;
+  }
+  if (!quiet) {
+    const EmulatorStats& s = drives.stats();
+    std::fprintf(stderr,
+                 "llrr-drive-emu: %llu commands, %llu cycles (%.3f s emulated), feedback sent %llu dropped %llu "
+                 "silenced %llu, heartbeats %llu, EMCY %llu, malformed in %llu, send failures %llu\n",
+                 static_cast<unsigned long long>(s.commands), static_cast<unsigned long long>(s.cycles),
+                 drives.emulated_time_s(), static_cast<unsigned long long>(s.feedback_sent),
+                 static_cast<unsigned long long>(s.feedback_dropped), static_cast<unsigned long long>(s.feedback_silenced),
+                 static_cast<unsigned long long>(s.heartbeats), static_cast<unsigned long long>(s.emcys),
+                 static_cast<unsigned long long>(s.malformed_in), static_cast<unsigned long long>(r.send_failures));
+    for (const InjectionRecord& i : drives.injections()) {
+      std::fprintf(stderr, "llrr-drive-emu: injected %s at cycle %llu (t = %.3f s)\n", i.what.c_str(),
+                   static_cast<unsigned long long>(i.cycle), i.t_s);
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,111 @@
+// Firmware timing targets (issue 3 section 5):
+//  BM_ControlCycle      estimation + computed torque + supervisor for one cycle: <= 2 us.
+//  BM_ClosedLoopSecond  one simulated second, 1 kHz loop + plant at its 0.1 ms step, in
+//                       virtual time: >= 80x faster than real time (counter x_realtime).
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <string>
+
+#include "firmware/config/board_config.h"
+#include "firmware/control/controller_factory.h"
+#include "firmware/estimation/joint_estimator.h"
+#include "firmware/exercise/posture.h"
+#include "firmware/loop/control_cycle.h"
+#include "firmware/loop/control_loop.h"
+#include "firmware/loop/virtual_clock.h"
+#include "firmware/safety/supervisor.h"
+#include "hal/plant/plant_hardware.h"
+
+namespace {
+
+using namespace llrr::firmware;
+namespace hal = llrr::hal;
+
+// llrr_benchmarks has no LLRR_SOURCE_DIR: find the repository from this file's own path.
+std::string repo_root() {
+  const std::string f = __FILE__;
+  return f.substr(0, f.rfind("/tests/benchmarks/"));
+}
+const std::string kBoard = repo_root() + "/boards/sim/standing.yaml";
+
+// The firmware of one session, wired by hand the way firmware/app/session.cpp does it.
+struct Rig {
+  BoardConfig board = load_board_config(kBoard);
+  std::unique_ptr<hal::PlantHardware> plant;
+  JointEstimator estimator{board.estimator};
+  std::unique_ptr<JointController> controller = make_controller("computed-torque", board.controller, board.robot);
+  Supervisor supervisor;
+  std::unique_ptr<ControlCycle> cycle;
+
+  Rig() {
+    hal::PlantHardwareConfig c;
+    c.robot = board.robot;
+    c.options = board.backend.plant.options;
+    c.supply_V = board.supply_V;
+    for (std::size_t j = 0; j < 3; ++j) {
+      c.encoders[j].counts_per_motor_rev = board.encoders.counts_per_motor_rev;
+      c.encoders[j].zero_offset_counts = board.encoders.zero_offset_counts[j];
+      c.encoders[j].direction = board.encoders.direction[j];
+    }
+    c.enable_delay_ns = static_cast<hal::TimeNs>(board.backend.plant.enable_delay_s * 1e9);
+    c.initial_q_rad = Posture::from_name(board.posture)->to_model_rad(Vec3::Zero());
+    plant = std::make_unique<hal::PlantHardware>(c);
+    JointGeometry g;
+    for (std::size_t j = 0; j < 3; ++j) {
+      g.counts_per_joint_rad[j] =
+          estimator.config().counts_per_motor_rev * board.robot.drives[j].gear_ratio / (2.0 * 3.141592653589793);
+    }
+    supervisor.configure(board.limits, g);
+    CyclePlan plan;
+    plan.period_s = 1.0 / board.loop.rate_hz;
+    plan.supply_V = board.supply_V;
+    plan.duration_s = 1e9;  // hold: the lifecycle never ends on its own
+    cycle = std::make_unique<ControlCycle>(plan, estimator, *controller, supervisor, nullptr);
+  }
+};
+
+}  // namespace
+
+static void BM_ControlCycle(benchmark::State& state) {
+  Rig rig;
+  VirtualClock clock;
+  LoopOptions lo;
+  lo.max_cycles = 300;  // through enabling into ENABLED, holding the pose
+  ControlLoop loop(lo, clock, *rig.plant, *rig.cycle, nullptr, nullptr);
+  loop.run();
+  if (rig.supervisor.state() != SafetyState::kEnabled) state.SkipWithError("did not reach ENABLED");
+  hal::Feedback fb{};
+  rig.plant->read(clock.now(), fb);
+  hal::Command cmd{};
+  TelemetryRecord rec{};
+  double t = 0.3;
+  hal::TimeNs now = clock.now();
+  for (auto _ : state) {
+    // Feedback of a live cycle: fresh, stamped now (the supervisor checks staleness).
+    for (auto& j : fb.joints) j.sample_time_ns = now;
+    rig.cycle->step(t, now, 0.001, 0, fb, cmd, rec);
+    benchmark::DoNotOptimize(cmd);
+    t += 0.001;
+    now += 1'000'000;
+  }
+  if (rig.supervisor.state() != SafetyState::kEnabled) state.SkipWithError("left ENABLED while measuring");
+}
+BENCHMARK(BM_ControlCycle);
+
+static void BM_ClosedLoopSecond(benchmark::State& state) {
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto rig = std::make_unique<Rig>();
+    VirtualClock clock;
+    LoopOptions lo;
+    lo.max_cycles = 1000;  // one simulated second at 1 kHz
+    ControlLoop loop(lo, clock, *rig->plant, *rig->cycle, nullptr, nullptr);
+    state.ResumeTiming();
+    loop.run();
+    benchmark::DoNotOptimize(rig->plant->plant().state());
+  }
+  state.counters["x_realtime"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_ClosedLoopSecond)->Unit(benchmark::kMillisecond)->UseRealTime();

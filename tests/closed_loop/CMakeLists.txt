@@ -1,0 +1,16 @@
+# Closed-loop tests: the firmware against the plant backend through the session runner
+# (firmware/app/session.h). Labelled closed_loop; each file is its own executable so the
+# allocation counter (operator new override) stays in one binary.
+llrr_add_test(NAME test_closed_loop_acceptance SOURCES test_acceptance.cpp LIBS llrr_firmware_app
+              LABELS closed_loop TIMEOUT 600)
+llrr_add_test(NAME test_closed_loop_realtime SOURCES test_realtime_rules.cpp LIBS llrr_firmware_app
+              LABELS closed_loop)
+llrr_add_test(NAME test_closed_loop_refusals SOURCES test_refusals.cpp LIBS llrr_firmware_app nlohmann_json::nlohmann_json
+              LABELS closed_loop)
+add_dependencies(test_closed_loop_refusals llrr-firmware)
+
+# Colleagues' closed-loop suites (e.g. the fault tests) register themselves in *.cmake files here.
+file(GLOB _closed_loop_suites CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
+foreach(_suite IN LISTS _closed_loop_suites)
+  include(${_suite})
+endforeach()

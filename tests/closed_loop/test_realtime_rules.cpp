@@ -1,0 +1,120 @@
+// The cycle's real-time rules, proven on full sessions against the plant backend:
+// it never allocates, and telemetry never blocks it.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "firmware/app/session.h"
+
+namespace {
+
+// Counts operator new calls made by the armed thread (the loop), not by the telemetry writer.
+thread_local bool g_armed = false;
+std::atomic<std::uint64_t> g_allocations{0};
+
+void* counted_alloc(std::size_t n) {
+  if (g_armed) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+
+}  // namespace
+
+void* operator new(std::size_t n) { return counted_alloc(n); }
+void* operator new[](std::size_t n) { return counted_alloc(n); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  if (g_armed) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return std::malloc(n == 0 ? 1 : n);
+}
+void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept { return operator new(n, t); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace llrr::firmware {
+namespace {
+
+const std::string kBoard = std::string(LLRR_SOURCE_DIR) + "/boards/sim/board.yaml";
+const std::string kStanding = std::string(LLRR_SOURCE_DIR) + "/boards/sim/standing.yaml";
+
+// Arms the counter from cycle `from` on; it stays armed across the telemetry push and the
+// sleep until the loop returns (disarmed by the test).
+class ArmingHook final : public CycleHook {
+ public:
+  explicit ArmingHook(std::uint64_t from) : from_(from) {}
+  void before_cycle(std::uint64_t index, double) noexcept override {
+    if (index >= from_) g_armed = true;
+    ++cycles_;
+  }
+  void after_cycle(std::uint64_t) noexcept override {}
+  std::uint64_t cycles_ = 0;
+
+ private:
+  std::uint64_t from_;
+};
+
+TEST(CounterSelfTest, CountsAnAllocationOfTheArmedThread) {
+  g_allocations = 0;
+  g_armed = true;
+  auto* p = new int(3);
+  g_armed = false;
+  delete p;
+  EXPECT_EQ(g_allocations.load(), 1u);
+}
+
+void expect_no_allocation(const std::string& board, const std::string& exercise, const std::string& controller,
+                          const std::vector<std::string>& injections = {}) {
+  ArmingHook hook(5);  // the first cycles may touch lazily initialised library state
+  SessionOptions o;
+  o.board_path = board;
+  o.exercise = exercise;
+  o.controller = controller;
+  o.test_hook = &hook;
+  o.out_dir = ::testing::TempDir() + "llrr_noalloc_" + exercise + "_" + controller;  // CSV writer active too
+  o.plots = false;
+  for (const auto& s : injections) o.injections.push_back(parse_injection(s));
+  g_allocations = 0;
+  const SessionResult r = run_session(o);
+  g_armed = false;
+  EXPECT_GT(hook.cycles_, 1000u);
+  EXPECT_EQ(g_allocations.load(), 0u) << "operator new called inside the cycle (" << exercise << ", " << controller
+                                      << ")";
+  EXPECT_GT(r.tracking_samples, 0u) << r.reason;
+}
+
+TEST(RealtimeRules, CycleNeverAllocatesWithComputedTorque) { expect_no_allocation(kBoard, "cpm-knee", "computed-torque"); }
+TEST(RealtimeRules, CycleNeverAllocatesWithPid) { expect_no_allocation(kStanding, "gait", "pid"); }
+TEST(RealtimeRules, CycleNeverAllocatesWithImpedance) { expect_no_allocation(kStanding, "cpm-knee", "impedance"); }
+TEST(RealtimeRules, CycleNeverAllocatesThroughAFaultAndItsStop) {
+  expect_no_allocation(kBoard, "cpm-knee", "computed-torque", {"drive-fault:knee@2", "overruns:2@1"});
+}
+
+TEST(RealtimeRules, StalledTelemetryDropsAndCountsButNeverBlocksTheLoop) {
+  SessionOptions o;
+  o.board_path = kBoard;
+  o.exercise = "cpm-knee";
+  const SessionResult normal = run_session(o);
+  ASSERT_EQ(normal.end, SessionEnd::kCompleted) << normal.reason;
+  ASSERT_EQ(normal.telemetry_dropped, 0u);
+
+  o.edit_board = [](BoardConfig& b) { b.telemetry_ring_capacity = 16; };
+  o.stall_telemetry_consumer = true;
+  const SessionResult stalled = run_session(o);
+  ASSERT_EQ(stalled.end, SessionEnd::kCompleted) << stalled.reason;
+  EXPECT_EQ(stalled.telemetry_ring_capacity, 16u);
+  // The loop ran exactly as without the stall (same cycles, no overrun), the ring kept the
+  // first 16 records and every other one was dropped and counted.
+  EXPECT_EQ(stalled.cycles, normal.cycles);
+  EXPECT_EQ(stalled.overruns, 0u);
+  EXPECT_EQ(stalled.telemetry_written, 16u);
+  EXPECT_EQ(stalled.telemetry_dropped, stalled.cycles - 16u);
+  ASSERT_EQ(stalled.telemetry.size(), 16u);
+  EXPECT_DOUBLE_EQ(stalled.telemetry.front().t_s, 0.0);
+  EXPECT_DOUBLE_EQ(stalled.rms_error_deg[1], normal.rms_error_deg[1]);  // stats never depend on telemetry
+}
+
+}  // namespace
+}  // namespace llrr::firmware

@@ -1,0 +1,163 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "firmware/app/backend_factory.h"
+#include "firmware/app/injection.h"
+#include "firmware/config/board_config.h"
+#include "firmware/loop/cycle_stats.h"
+#include "firmware/loop/monotonic_clock.h"
+#include "firmware/loop/virtual_clock.h"
+#include "firmware/telemetry/spsc_ring.h"
+#include "firmware/telemetry/telemetry_csv.h"
+
+namespace llrr::firmware {
+namespace {
+
+const std::string kSimBoard = std::string(LLRR_SOURCE_DIR) + "/boards/sim/board.yaml";
+
+TEST(VirtualClock, SleepSetsTimeAndAdvanceChargesCompute) {
+  VirtualClock c(5);
+  EXPECT_EQ(c.now(), 5);
+  c.sleep_until(1000);
+  EXPECT_EQ(c.now(), 1000);
+  c.sleep_until(500);  // in the past: returns at once, time never goes back
+  EXPECT_EQ(c.now(), 1000);
+  c.advance(1500);
+  EXPECT_EQ(c.now(), 2500);
+}
+
+TEST(MonotonicClock, SleepsUntilAnAbsoluteTime) {
+  MonotonicClock c;
+  const hal::TimeNs t0 = c.now();
+  c.sleep_until(t0 + 2'000'000);
+  EXPECT_GE(c.now(), t0 + 2'000'000);
+}
+
+TEST(DurationHistogram, PercentilesAreBinEdgesAndMaxIsExact) {
+  DurationHistogram h;
+  for (int i = 1; i <= 100; ++i) h.add(i * 1'000 - 500);  // 0.5 us .. 99.5 us
+  EXPECT_EQ(h.count(), 100u);
+  EXPECT_EQ(h.percentile(0.5), 50'000);
+  EXPECT_EQ(h.percentile(0.99), 99'000);
+  EXPECT_EQ(h.max(), 99'500);
+  h.add(50'000'000);  // beyond the bins: overflow, still the exact max
+  EXPECT_EQ(h.percentile(1.0), 50'000'000);
+}
+
+TEST(SpscRing, FullRingDropsAndCountsWithoutBlocking) {
+  SpscRing<int> r(5);  // rounds up to 8
+  EXPECT_EQ(r.capacity(), 8u);
+  int pushed = 0;
+  for (int i = 0; i < 20; ++i) pushed += r.push(i) ? 1 : 0;
+  EXPECT_EQ(pushed, 8);
+  EXPECT_EQ(r.dropped(), 12u);
+  int v = -1;
+  for (int i = 0; i < 8; ++i) {
+    ASSERT_TRUE(r.pop(v));
+    EXPECT_EQ(v, i);  // FIFO, the oldest kept
+  }
+  EXPECT_FALSE(r.pop(v));
+}
+
+TEST(TelemetryCsv, HeaderNamesCarryUnits) {
+  const std::string h = telemetry_csv_header();
+  EXPECT_EQ(h.rfind("t_s,state,", 0), 0u);
+  for (const char* col : {"q_ref1_rad", "q3_rad", "qd2_rad_s", "i1_A", "u3_V", "duty2", "fault_bits"}) {
+    EXPECT_NE(h.find(col), std::string::npos) << col;
+  }
+}
+
+TEST(BoardConfig, SimBoardLoadsInSiUnits) {
+  const BoardConfig b = load_board_config(kSimBoard);
+  EXPECT_EQ(b.board, "sim");
+  EXPECT_EQ(b.backend.type, "plant");
+  EXPECT_DOUBLE_EQ(b.loop.rate_hz, 1000.0);
+  EXPECT_NEAR(b.limits.joints[1].soft_min_rad, -120.0 * 3.14159265358979 / 180.0, 1e-9);
+  EXPECT_DOUBLE_EQ(b.controller.supply_V, b.supply_V);
+  EXPECT_DOUBLE_EQ(b.estimator.gear_ratio[0], b.robot.drives[0].gear_ratio);
+}
+
+std::string board_with(const std::string& from, const std::string& to) {
+  std::ifstream in(kSimBoard);
+  std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  s.replace(at, from.size(), to);
+  const auto dir = std::filesystem::temp_directory_path() / "llrr_test_runtime";
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy_file(std::string(LLRR_SOURCE_DIR) + "/boards/sim/robot.yaml", dir / "robot.yaml",
+                             std::filesystem::copy_options::overwrite_existing);
+  const auto path = dir / "board.yaml";
+  std::ofstream(path) << s;
+  return path.string();
+}
+
+void expect_refused(const std::string& path, const std::vector<std::string>& parts) {
+  try {
+    load_board_config(path);
+    FAIL() << "accepted";
+  } catch (const sim::yaml::ConfigError& e) {
+    for (const auto& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+  }
+}
+
+TEST(BoardConfig, ErrorsNameFileKeyValueAndRange) {
+  expect_refused(board_with("rate_hz: 1000", "rate_hz: 5"), {"board.yaml", "loop.rate_hz", "5", "50"});
+  expect_refused(board_with("rate_hz: 1000", "rate_hz: 1000\n  rate_Hz: 2"), {"loop.rate_Hz", "unknown key"});
+  expect_refused(board_with("type: plant", "type: can"), {"backend.type", "can", "plant"});
+  expect_refused(board_with("direction: [1, 1, 1]", "direction: [1, 0, 1]"), {"encoders.direction"});
+  expect_refused(board_with("soft_min_deg: -120", "soft_min_deg: -130"), {"limits.knee.soft_min_deg"});
+}
+
+TEST(Backend, SocketcanIsABoardChoiceWithAClearErrorUntilBuilt) {
+  const std::string path =
+      board_with("  type: plant\n", "  type: socketcan\n  socketcan: {iface: vcan0, can: can.yaml}\n");
+  const BoardConfig b = load_board_config(path);
+  ASSERT_TRUE(b.backend.socketcan.has_value());
+  try {
+    make_backend(b);
+    FAIL() << "built a socketcan backend";
+  } catch (const BackendError& e) {
+    EXPECT_NE(std::string(e.what()).find("backend not built"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Injection, ParsesEveryForm) {
+  const Injection a = parse_injection("encoder-jump:knee@1.5");
+  EXPECT_EQ(a.kind, InjectionKind::kEncoderJump);
+  EXPECT_EQ(a.joint, 1);
+  EXPECT_DOUBLE_EQ(a.t_s, 1.5);
+  EXPECT_EQ(parse_injection("encoder-freeze:hip@0").joint, 0);
+  EXPECT_EQ(parse_injection("drive-fault:ankle@2").kind, InjectionKind::kDriveFault);
+  EXPECT_EQ(parse_injection("overcurrent:hip@2").kind, InjectionKind::kOvercurrent);
+  const Injection e = parse_injection("estop@3");
+  EXPECT_EQ(e.kind, InjectionKind::kEstop);
+  EXPECT_EQ(e.joint, -1);
+  const Injection o = parse_injection("overruns:7@0.25");
+  EXPECT_EQ(o.count, 7);
+  const PatientTorque p = parse_patient_torque("knee:-4.5@2");
+  EXPECT_EQ(p.joint, 1);
+  EXPECT_DOUBLE_EQ(p.torque_Nm, -4.5);
+  EXPECT_DOUBLE_EQ(p.t_s, 2.0);
+}
+
+TEST(Injection, RefusesBadSpecsClearly) {
+  for (const char* bad : {"encoder-jump:elbow@1", "encoder-jump:knee", "encoder-jump:knee@x", "estop:hip@1",
+                          "overruns:0@1", "overruns:2.5@1", "melt:knee@1", "drive-fault:knee@-1"}) {
+    try {
+      parse_injection(bad);
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(parse_patient_torque("knee:5"), std::invalid_argument);
+  EXPECT_THROW(parse_patient_torque("toe:5@1"), std::invalid_argument);
+  EXPECT_THROW(parse_patient_torque("knee:500@1"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace llrr::firmware
