@@ -11,10 +11,13 @@ function(llrr_add_test)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
-  # A list would be flattened into separate PROPERTIES arguments: escape its separators.
-  string(REPLACE ";" "\\;" _labels "${T_LABELS}")
-  gtest_discover_tests(${T_NAME} PROPERTIES LABELS "${_labels}" TIMEOUT ${T_TIMEOUT}
-                       DISCOVERY_TIMEOUT 60)
+  set(_props TIMEOUT ${T_TIMEOUT})
+  if(T_LABELS)
+    # A list would be flattened into separate PROPERTIES arguments: escape its separators.
+    string(REPLACE ";" "\\;" _labels "${T_LABELS}")
+    list(APPEND _props LABELS "${_labels}")
+  endif()
+  gtest_discover_tests(${T_NAME} PROPERTIES ${_props} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 if(LLRR_BUILD_TESTS)

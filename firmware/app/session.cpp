@@ -30,13 +30,15 @@ constexpr double kEncoderJumpRad = 10.0 * std::numbers::pi / 180.0;
 class SessionHook final : public CycleHook {
  public:
   SessionHook(const SessionOptions& o, const BoardConfig& board, hal::PlantHardware* plant, VirtualClock* vclock,
-              hal::TimeNs period_ns)
-      : board_(board), plant_(plant), vclock_(vclock), period_ns_(period_ns), user_(o.test_hook) {
+              hal::TimeNs period_ns, Supervisor* supervisor)
+      : board_(board), plant_(plant), vclock_(vclock), period_ns_(period_ns), user_(o.test_hook),
+        probe_(o.probe), supervisor_(supervisor) {
     for (const Injection& i : o.injections) injections_.push_back({i, false, 0.0});
     for (const PatientTorque& p : o.patient_torques) torques_.push_back({p, false});
   }
 
   void before_cycle(std::uint64_t index, double t_s) noexcept override {
+    t_s_ = t_s;
     if (user_ != nullptr) user_->before_cycle(index, t_s);
     for (auto& p : injections_) {
       if (p.applied || t_s + 1e-9 < p.injection.t_s) continue;
@@ -64,6 +66,11 @@ class SessionHook final : public CycleHook {
       }
     }
     if (user_ != nullptr) user_->after_cycle(index);
+  }
+
+  void cycle_done(std::uint64_t index) noexcept override {
+    if (user_ != nullptr) user_->cycle_done(index);
+    if (probe_ != nullptr) probe_->cycle_done(index, t_s_, *supervisor_, plant_);
   }
 
   struct Pending {
@@ -102,6 +109,9 @@ class SessionHook final : public CycleHook {
   VirtualClock* vclock_;
   hal::TimeNs period_ns_;
   CycleHook* user_;
+  SessionProbe* probe_;
+  Supervisor* supervisor_;
+  double t_s_ = 0.0;  // this cycle's loop time, for the probe
   MonotonicClock wall_;
   std::vector<Pending> injections_;
   std::vector<PendingTorque> torques_;
@@ -236,6 +246,9 @@ SessionResult run_session(const SessionOptions& o) {
   for (std::size_t j = 0; j < 3; ++j) {
     geometry.counts_per_joint_rad[j] = static_cast<double>(board.encoders.counts_per_motor_rev) *
                                        board.robot.drives[j].gear_ratio / (2.0 * std::numbers::pi);
+    // h-safety: the motor model behind the frozen-encoder back-EMF cross-check.
+    const sim::DriveParams& d = board.robot.drives[j];
+    geometry.motors[j] = MotorModel{d.resistance_Ohm, d.inductance_H, d.back_emf_V_s, d.gear_ratio};
   }
   if (!supervisor.configure(board.limits, geometry)) {
     return refuse("the supervisor refused the board's limits (inconsistent or non-finite)");
@@ -271,7 +284,7 @@ SessionResult run_session(const SessionOptions& o) {
   if (o.stall_telemetry_consumer) telemetry->set_paused(true);
 
   const hal::TimeNs period_ns = static_cast<hal::TimeNs>(std::llround(1e9 * period_s));
-  SessionHook hook(o, board, backend.plant, r.realtime ? nullptr : &vclock, period_ns);
+  SessionHook hook(o, board, backend.plant, r.realtime ? nullptr : &vclock, period_ns, &supervisor);
   LoopOptions lopt;
   lopt.rate_hz = board.loop.rate_hz;
   lopt.max_cycles = max_cycles;
@@ -279,6 +292,10 @@ SessionResult run_session(const SessionOptions& o) {
 
   // The writer thread starts first so it does not inherit the loop's real-time priority.
   telemetry->start();
+  // On the real clock, setting up took real time that the simulated limb would have spent
+  // falling with its drives off; put the simulated limb back at rest so the session starts
+  // where the exercise was planned from (the plant's time origin is the loop's first read).
+  if (backend.plant != nullptr && r.realtime) backend.plant->start();
   if (r.realtime) {
     RealtimeRequest rq;
     rq.fifo_priority = board.loop.fifo_priority;

@@ -19,7 +19,22 @@
 #include "firmware/safety/supervisor.h"
 #include "firmware/telemetry/telemetry_record.h"
 
+namespace llrr::hal {
+class PlantHardware;
+}  // namespace llrr::hal
+
 namespace llrr::firmware {
+
+// For tests (h-safety's closed-loop fault tests): sees the session's supervisor and, on the
+// plant backend (else null), the plant: ground truth, and its hooks to end an injected
+// condition. Called at the end of every cycle, on the loop thread between cycles, so it may
+// issue supervisor requests (reset()). Real-time rules apply.
+class SessionProbe {
+ public:
+  virtual ~SessionProbe() = default;
+  virtual void cycle_done(std::uint64_t index, double t_s, Supervisor& supervisor,
+                          hal::PlantHardware* plant) noexcept = 0;
+};
 
 struct SessionOptions {
   std::string board_path;          // e.g. LLRR_SOURCE_DIR "/boards/sim/board.yaml"
@@ -36,6 +51,8 @@ struct SessionOptions {
   std::function<void(BoardConfig&)> edit_board;
   // For tests: called inside every cycle (real-time rules apply), after the session's own hook.
   CycleHook* test_hook = nullptr;
+  // For tests: ground truth and the supervisor, after every cycle (see SessionProbe).
+  SessionProbe* probe = nullptr;
   // For tests: the telemetry consumer takes nothing until the loop has ended.
   bool stall_telemetry_consumer = false;
 };

@@ -40,8 +40,6 @@ void visit_plant(ConfigReader r, PlantBackendConfig& c) {
     std::array<double, 3> q0_deg{};
     r.required_numbers("initial_q_deg", q0_deg, -360.0, 360.0, "deg");
     c.initial_q_rad = std::array<double, 3>{q0_deg[0] * kDeg, q0_deg[1] * kDeg, q0_deg[2] * kDeg};
-  } else {
-    (void)r.has("initial_q_deg");
   }
   r.finish();
 }

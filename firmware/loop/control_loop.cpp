@@ -62,7 +62,9 @@ bool ControlLoop::run() noexcept {
     } else {
       stats_.consecutive_overruns = 0;
     }
-    if (cycle_.done()) return true;
+    const bool done = cycle_.done();
+    if (hook_ != nullptr) hook_->cycle_done(k);
+    if (done) return true;
   }
 }
 

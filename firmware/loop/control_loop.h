@@ -24,6 +24,8 @@ class CycleHook {
   // After the write, before the cycle's end time is taken (so time a hook spends counts as
   // the cycle's compute time: that is how stalls are injected) and the telemetry push.
   virtual void after_cycle(std::uint64_t index) noexcept = 0;
+  // Last thing of the cycle, after the overrun check, statistics and telemetry push.
+  virtual void cycle_done(std::uint64_t /*index*/) noexcept {}
 };
 
 struct LoopOptions {

@@ -83,6 +83,7 @@ bool Supervisor::configure(const SafetyLimits& limits, const JointGeometry& geom
     }
   }
   if (limits.max_consecutive_overruns < 1 || limits.frozen_encoder_cycles < 1 ||
+      !(std::isfinite(limits.frozen_min_motion_rad) && limits.frozen_min_motion_rad >= 0.0) ||
       !(std::isfinite(limits.frozen_min_ref_speed_rad_s) &&
         limits.frozen_min_ref_speed_rad_s >= 0.0) ||
       limits.stale_timeout_ns <= 0 || limits.enable_timeout_ns <= 0 ||
@@ -96,6 +97,10 @@ bool Supervisor::configure(const SafetyLimits& limits, const JointGeometry& geom
   }
   limits_ = limits;
   geometry_ = geometry;
+  const FrozenEncoderDetector::Settings fs{limits.frozen_encoder_cycles,
+                                           limits.frozen_min_ref_speed_rad_s,
+                                           limits.frozen_min_motion_rad};
+  for (std::size_t j = 0; j < hal::kJointCount; ++j) frozen_[j].configure(fs, geometry.motors[j]);
   drives_.set_timeout(limits.enable_timeout_ns);
   configured_ = true;
   return true;
@@ -170,7 +175,7 @@ bool Supervisor::reset() noexcept {
   first_fault_ = FaultRecord{};
   fault_bits_ = 0;
   recorded_ = {};
-  frozen_cycles_ = {};
+  for (auto& f : frozen_) f.reset();
   ++counters_.resets;
   return true;
 }
@@ -248,6 +253,11 @@ void Supervisor::observe(const SupervisorInput& in) noexcept {
     present(FC::kNonFiniteOutput, kRobotSlot, std::numeric_limits<double>::quiet_NaN());
   }
 
+  const double dt_s =
+      have_prev_now_ ? 1e-9 * static_cast<double>(in.now_ns - prev_now_ns_) : 0.0;
+  prev_now_ns_ = in.now_ns;
+  have_prev_now_ = true;
+
   bool within_soft = true;
   bool any_stale = false;
   for (std::size_t j = 0; j < hal::kJointCount; ++j) {
@@ -321,23 +331,23 @@ void Supervisor::observe(const SupervisorInput& in) noexcept {
           present(FC::kEncoderJump, j, step_rad);
         }
       }
-      if (armed() && std::fabs(in.reference.qd_rad_s[ji]) > limits_.frozen_min_ref_speed_rad_s &&
-          have_sample_[j] && f.encoder_counts == frozen_counts_[j]) {
-        ++frozen_cycles_[j];
-      } else {
-        frozen_cycles_[j] = 0;
-        frozen_counts_[j] = f.encoder_counts;
-      }
       last_counts_[j] = f.encoder_counts;
       last_sample_ns_[j] = f.sample_time_ns;
       have_sample_[j] = true;
     } else {
       any_stale = true;
-      // A cycle without a sample neither proves nor disproves motion, but must not let a
-      // frozen window restart when the reference slows for a moment in between.
     }
-    if (frozen_cycles_[j] >= limits_.frozen_encoder_cycles) {
-      present(FC::kEncoderFrozen, j, static_cast<double>(frozen_cycles_[j]));
+    if (armed()) {
+      frozen_[j].update(f.fresh, f.encoder_counts, in.reference.qd_rad_s[ji],
+                        in.state.current_A[ji], applied_V_[ji], dt_s);
+    } else {
+      frozen_[j].reset();
+    }
+    if (frozen_[j].frozen()) {
+      // The value is the travel the back-EMF saw (rad), or the unchanged cycles without a model.
+      present(FC::kEncoderFrozen, j,
+              frozen_[j].cross_checked() ? frozen_[j].back_emf_motion_rad()
+                                         : static_cast<double>(frozen_[j].unchanged_cycles()));
     }
     if (!have_sample_[j] || in.now_ns - last_sample_ns_[j] > limits_.stale_timeout_ns) {
       present(FC::kStaleFeedback, j, age_s(in.now_ns, j));
@@ -444,6 +454,14 @@ SupervisorVerdict Supervisor::update(const SupervisorInput& in) noexcept {
   bool non_finite = false;
   for (std::uint32_t b : present_) non_finite = non_finite || (b & fault_bit(FC::kNonFiniteOutput)) != 0;
   v.output_allowed = armed() && armed_at_start && v.drives_enabled && !non_finite;
+  // What the drives apply until the next update: the output, or zero duty (shorted terminals)
+  // on bridges known to be on; unknown otherwise (an open bridge shows the back-EMF).
+  const bool bridges_on = v.drives_enabled && armed_at_start && armed();
+  for (Eigen::Index j = 0; j < 3; ++j) {
+    applied_V_[j] = !bridges_on ? std::numeric_limits<double>::quiet_NaN()
+                    : v.output_allowed ? in.output.voltage_V[j]
+                                       : 0.0;
+  }
   v.state = state_;
   return v;
 }

@@ -6,11 +6,13 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 
 #include "firmware/control/control_types.h"
 #include "firmware/safety/drive_enable.h"
 #include "firmware/safety/fault_codes.h"
 #include "firmware/safety/fault_log.h"
+#include "firmware/safety/frozen_encoder.h"
 #include "hal/types.h"
 
 namespace llrr::firmware {
@@ -41,6 +43,9 @@ struct SafetyLimits {
   int max_consecutive_overruns = 5;
   int frozen_encoder_cycles = 20;       // unchanged counts while |qd_ref| is clearly nonzero
   double frozen_min_ref_speed_rad_s = 0.05;
+  // ...and the back-EMF shows the joint moved more than this meanwhile (frozen_encoder.h):
+  // a joint that really stands still (stiction, a patient holding it) is not an encoder fault.
+  double frozen_min_motion_rad = 0.005;
   hal::TimeNs stale_timeout_ns = 3'000'000;  // no fresh sample for this long
   hal::TimeNs enable_timeout_ns = 200'000'000;
   double stop_time_s = 0.3;              // a controlled stop must finish within this
@@ -57,6 +62,9 @@ struct JointGeometry {
   // Motor-side counts per radian of joint motion (lines * 4 * gear ratio / 2 pi); the sign
   // does not matter to the checks.
   std::array<double, hal::kJointCount> counts_per_joint_rad{};
+  // The drive train for the frozen-encoder back-EMF cross-check (robot description's drives).
+  // Left at zero, unchanged counts alone decide (see frozen_encoder.h).
+  std::array<MotorModel, hal::kJointCount> motors{};
 };
 
 // Everything the supervisor looks at in one cycle.
@@ -189,8 +197,12 @@ class Supervisor {
   std::array<bool, hal::kJointCount> have_sample_{};
   std::array<std::int32_t, hal::kJointCount> last_counts_{};
   std::array<hal::TimeNs, hal::kJointCount> last_sample_ns_{};
-  std::array<std::int32_t, hal::kJointCount> frozen_counts_{};
-  std::array<int, hal::kJointCount> frozen_cycles_{};
+  std::array<FrozenEncoderDetector, hal::kJointCount> frozen_{};
+  // Terminal voltage applied over the period that ends at the next update (model sign; NaN
+  // while the bridges are not known to be on), for the back-EMF cross-check.
+  Vec3 applied_V_ = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+  hal::TimeNs prev_now_ns_ = 0;
+  bool have_prev_now_ = false;
   std::uint32_t bus_bucket_ = 0;
 
   // This cycle's conditions (present_) and those already recorded while continuously present

@@ -87,6 +87,8 @@ class SocketcanHardware final : public RobotHardware {
   // kernel receive timestamp), for every command all three drives answered.
   const LatencyHistogram& round_trip() const noexcept { return round_trip_; }
   const SocketcanConfig& config() const noexcept { return config_; }
+  // Sequence of the last command sent (answers carrying it are fresh).
+  std::uint8_t last_sequence() const noexcept { return sequence_; }
 
  private:
   bool send_command(const Command& cmd, TimeNs budget_ns) noexcept;

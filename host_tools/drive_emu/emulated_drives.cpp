@@ -27,6 +27,13 @@ EmulatedDrives::EmulatedDrives(const EmulatorConfig& config)
       glitch_done_(config.faults.encoder_glitches.size(), false),
       rng_(config.faults.seed) {
   plant_->start();
+  // A drive silenced from time 0 is one that never came up: not even its boot-up message.
+  for (std::size_t i = 0; i < config_.faults.silence.size(); ++i) {
+    if (config_.faults.silence[i].t_s > 0.0) continue;
+    silence_done_[i] = true;
+    drives_[static_cast<std::size_t>(config_.faults.silence[i].joint)].silent = true;
+    injections_.push_back({config_.faults.silence[i].spec, config_.faults.silence[i].joint, 0, 0.0});
+  }
   // Fixes the plant's time origin at 0 and gives the first sample (drives disabled).
   plant_->read(0, last_fb_);
 }
@@ -181,7 +188,6 @@ void EmulatedDrives::on_command(const hal::CommandMessage& m, hal::TimeNs now_ns
     if (cmd.joints[j].enable) rec.enable_mask = static_cast<std::uint8_t>(rec.enable_mask | (1u << j));
     rec.max_abs_duty = std::max(rec.max_abs_duty, std::fabs(cmd.joints[j].duty));
   }
-  commands_.push_back(rec);
 
   // Lockstep: this command drives the plant for exactly one period, then the drives sample.
   last_cmd_ = cmd;
@@ -211,8 +217,10 @@ void EmulatedDrives::on_command(const hal::CommandMessage& m, hal::TimeNs now_ns
     if (protocol_.encode_feedback(fm, f) != hal::EncodeResult::kOk) continue;
     if (dropping && drop_this()) {
       ++stats_.feedback_dropped;
+      rec.dropped_mask = static_cast<std::uint8_t>(rec.dropped_mask | (1u << j));
       continue;
     }
+    rec.sent_mask = static_cast<std::uint8_t>(rec.sent_mask | (1u << j));
     if (config_.faults.delay_feedback_ms > 0.0) {
       delayed_.push_back({now_ns + static_cast<hal::TimeNs>(std::llround(config_.faults.delay_feedback_ms * 1e6)), f});
     } else {
@@ -220,6 +228,7 @@ void EmulatedDrives::on_command(const hal::CommandMessage& m, hal::TimeNs now_ns
     }
     ++stats_.feedback_sent;
   }
+  commands_.push_back(rec);
 }
 
 void EmulatedDrives::on_frame(const hal::CanFrame& f, hal::TimeNs now_ns, std::vector<hal::CanFrame>& out) {

@@ -39,6 +39,8 @@ struct CommandRecord {
   std::uint8_t sequence = 0;
   std::uint8_t enable_mask = 0;  // bit j: joint j enable requested
   float max_abs_duty = 0.0f;
+  std::uint8_t dropped_mask = 0;  // bit j: joint j's answer dropped by --drop-feedback
+  std::uint8_t sent_mask = 0;     // bit j: joint j's answer sent (or queued when delayed)
 };
 
 struct InjectionRecord {

@@ -40,8 +40,8 @@ namespace {
 const std::string kBoard = std::string(LLRR_SOURCE_DIR) + "/boards/sim/board.yaml";
 const std::string kStanding = std::string(LLRR_SOURCE_DIR) + "/boards/sim/standing.yaml";
 
-// Arms the counter from cycle `from` on; it stays armed across the telemetry push and the
-// sleep until the loop returns (disarmed by the test).
+// Arms the counter for the whole of every cycle from `from` on: read, estimate, control,
+// supervise, write, overrun check, statistics, telemetry push.
 class ArmingHook final : public CycleHook {
  public:
   explicit ArmingHook(std::uint64_t from) : from_(from) {}
@@ -50,6 +50,7 @@ class ArmingHook final : public CycleHook {
     ++cycles_;
   }
   void after_cycle(std::uint64_t) noexcept override {}
+  void cycle_done(std::uint64_t) noexcept override { g_armed = false; }
   std::uint64_t cycles_ = 0;
 
  private:

@@ -18,13 +18,13 @@ namespace {
 const std::string kBin = std::string(LLRR_BIN_DIR) + "/llrr-firmware";
 const std::string kBoard = std::string(LLRR_SOURCE_DIR) + "/boards/sim/board.yaml";
 
-struct Run {
+struct CliRun {
   int exit_code = -1;
   std::string output;  // stdout + stderr
 };
 
-Run run_cli(const std::string& args) {
-  Run r;
+CliRun run_cli(const std::string& args) {
+  CliRun r;
   const std::string cmd = kBin + " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   if (p == nullptr) return r;
@@ -49,7 +49,7 @@ std::string write_exercise(const std::string& name, const std::string& text) {
 
 TEST(CliRefusals, GoodSessionExitsZeroAndWritesItsFiles) {
   const std::string out = temp_dir("good");
-  const Run r = run_cli("--board " + kBoard + " --exercise cpm-knee --out " + out + " --duration 1 --no-plots");
+  const CliRun r = run_cli("--board " + kBoard + " --exercise cpm-knee --out " + out + " --duration 1 --no-plots");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(std::filesystem::exists(out + "/telemetry.csv"));
   std::ifstream in(out + "/summary.json");
@@ -65,7 +65,7 @@ TEST(CliRefusals, GoodSessionExitsZeroAndWritesItsFiles) {
 
 void expect_refused_without_motion(const std::string& exercise_arg, const std::string& needle) {
   const std::string out = temp_dir(std::to_string(std::hash<std::string>{}(exercise_arg)));
-  const Run r = run_cli("--board " + kBoard + " --exercise " + exercise_arg + " --out " + out + " --no-plots");
+  const CliRun r = run_cli("--board " + kBoard + " --exercise " + exercise_arg + " --out " + out + " --no-plots");
   EXPECT_NE(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find(needle), std::string::npos) << r.output;
   // Nothing moved: no control cycle ever ran, so no drive was enabled and no duty sent.
@@ -108,7 +108,7 @@ TEST(CliRefusals, BadArgumentsExitNonZeroWithAMessage) {
       {"--board /no/such/board.yaml --exercise cpm-knee --out " + temp_dir("noboard"), "/no/such/board.yaml"},
   };
   for (const auto& [args, needle] : cases) {
-    const Run r = run_cli(args);
+    const CliRun r = run_cli(args);
     EXPECT_NE(r.exit_code, 0) << args << "\n" << r.output;
     EXPECT_NE(r.output.find(needle), std::string::npos) << args << "\n" << r.output;
   }

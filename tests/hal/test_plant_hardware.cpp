@@ -106,7 +106,9 @@ TEST(PlantHardware, DutyTimesSupplyDrivesTheJointAndDisabledBridgeFloats) {
   hw.read(t + 20 * kMs, fb);
   EXPECT_NEAR(fb.joints[1].current_A, 0.0f, 0.011f);
   const auto& d = cfg.robot.drives[1];
-  EXPECT_NEAR(hw.applied_voltage_V(1), d.back_emf_V_s * d.gear_ratio * hw.plant().state().qd_rad_s[1], 1e-3);
+  // (held at the back-EMF of the start of the last 0.1 ms step, while friction slows the joint)
+  const double emf_V = d.back_emf_V_s * d.gear_ratio * hw.plant().state().qd_rad_s[1];
+  EXPECT_NEAR(hw.applied_voltage_V(1), emf_V, 0.01 * std::fabs(emf_V));
   EXPECT_GT(std::fabs(hw.applied_voltage_V(1)), 0.1);
 }
 

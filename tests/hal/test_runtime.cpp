@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 
 #include "firmware/app/backend_factory.h"
@@ -86,7 +87,9 @@ std::string board_with(const std::string& from, const std::string& to) {
   const auto at = s.find(from);
   EXPECT_NE(at, std::string::npos) << from;
   s.replace(at, from.size(), to);
-  const auto dir = std::filesystem::temp_directory_path() / "llrr_test_runtime";
+  // One folder per edit: ctest runs these cases in parallel processes.
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("llrr_test_runtime_" + std::to_string(std::hash<std::string>{}(s)));
   std::filesystem::create_directories(dir);
   std::filesystem::copy_file(std::string(LLRR_SOURCE_DIR) + "/boards/sim/robot.yaml", dir / "robot.yaml",
                              std::filesystem::copy_options::overwrite_existing);
@@ -112,17 +115,17 @@ TEST(BoardConfig, ErrorsNameFileKeyValueAndRange) {
   expect_refused(board_with("soft_min_deg: -120", "soft_min_deg: -130"), {"limits.knee.soft_min_deg"});
 }
 
-TEST(Backend, SocketcanIsABoardChoiceWithAClearErrorUntilBuilt) {
+TEST(BoardConfig, SocketcanSectionIsKeptUnreadForItsBackend) {
   const std::string path =
-      board_with("  type: plant\n", "  type: socketcan\n  socketcan: {iface: vcan0, can: can.yaml}\n");
+      board_with("  type: plant\n", "  type: socketcan\n  socketcan: {iface: vcan0, can: can.yaml, bogus: 1}\n");
+  // The board loader accepts it (even `bogus`: that section is the backend loader's to check).
   const BoardConfig b = load_board_config(path);
+  EXPECT_EQ(b.backend.type, "socketcan");
   ASSERT_TRUE(b.backend.socketcan.has_value());
-  try {
-    make_backend(b);
-    FAIL() << "built a socketcan backend";
-  } catch (const BackendError& e) {
-    EXPECT_NE(std::string(e.what()).find("backend not built"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(b.backend.socketcan->has("iface"));
+  EXPECT_TRUE(b.backend.socketcan->has("bogus"));
+  // And a socketcan board without its section is refused by name.
+  expect_refused(board_with("  type: plant\n", "  type: socketcan\n"), {"backend.socketcan", "required"});
 }
 
 TEST(Injection, ParsesEveryForm) {

@@ -17,9 +17,20 @@ inline constexpr double kPeriod_s = 1e-3;
 // 4096 counts per motor revolution through a 19:1 gearbox.
 inline constexpr double kCountsPerRad = 4096.0 * 19.0 / (2.0 * 3.14159265358979323846);
 
-inline JointGeometry test_geometry() {
+// The drive train of sim::DriveParams' defaults.
+inline MotorModel test_motor() {
+  MotorModel m;
+  m.resistance_Ohm = 1.2;
+  m.inductance_H = 0.0026;
+  m.back_emf_V_s = 0.287;
+  m.gear_ratio = 19.0;
+  return m;
+}
+
+inline JointGeometry test_geometry(bool with_motor_model = true) {
   JointGeometry g;
   g.counts_per_joint_rad = {kCountsPerRad, kCountsPerRad, kCountsPerRad};
+  if (with_motor_model) g.motors = {test_motor(), test_motor(), test_motor()};
   return g;
 }
 
@@ -37,6 +48,9 @@ struct SyntheticWorld {
   bool reference_is_truth = true;
   Reference reference{};
   ControlOutput output{};
+  // The output voltage is what the motor physically needs, U = R i + Ke Kg qd (currents held
+  // constant), so the back-EMF tells the true motion. Off: `output` is sent as set.
+  bool motor_physics = true;
 
   // Drives and sensors.
   std::array<std::int32_t, 3> count_offset{};
@@ -60,8 +74,9 @@ struct SyntheticWorld {
   std::array<hal::TimeNs, 3> last_sample_ns{};
   SupervisorVerdict verdict{};
 
-  explicit SyntheticWorld(const SafetyLimits& l = SafetyLimits{}) : limits(l) {
-    configured = sup.configure(limits, test_geometry());
+  explicit SyntheticWorld(const SafetyLimits& l = SafetyLimits{}, bool with_motor_model = true)
+      : limits(l) {
+    configured = sup.configure(limits, test_geometry(with_motor_model));
   }
   bool configured = false;
 
@@ -107,6 +122,9 @@ struct SyntheticWorld {
     if (estimate_is_truth) {
       in.state.q_rad = q_rad;
       in.state.qd_rad_s = qd_rad_s;
+      for (Eigen::Index j = 0; j < 3; ++j) {
+        in.state.current_A[j] = static_cast<double>(current_A[static_cast<std::size_t>(j)]);
+      }
     } else {
       in.state = estimate;
     }
@@ -115,6 +133,13 @@ struct SyntheticWorld {
       in.reference.qd_rad_s = qd_rad_s;
     } else {
       in.reference = reference;
+    }
+    if (motor_physics) {
+      const MotorModel m = test_motor();
+      for (Eigen::Index j = 0; j < 3; ++j) {
+        output.voltage_V[j] = m.resistance_Ohm * static_cast<double>(current_A[static_cast<std::size_t>(j)]) +
+                              m.back_emf_V_s * m.gear_ratio * qd_rad_s[j];
+      }
     }
     in.output = output;
     in.consecutive_overruns = consecutive_overruns;

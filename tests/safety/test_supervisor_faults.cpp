@@ -90,18 +90,35 @@ TEST(SupervisorFault, EncoderStepBelowTheLimitAndCountWrapAreNotJumps) {
 TEST(SupervisorFault, FrozenEncoderDetectedWithin20CyclesWhileTheReferenceMoves) {
   SyntheticWorld w;
   ASSERT_TRUE(w.run());
-  w.qd_rad_s << 0.3, 0.0, 0.0;  // reference follows: |qd_ref| = 0.3 > 0.05 rad/s
+  w.qd_rad_s << 0.5, 0.0, 0.0;  // reference follows: |qd_ref| = 0.5 > 0.05 rad/s
+  w.current_A[0] = 2.0f;
   w.steps(30);
-  w.freeze(0);
+  w.freeze(0);  // the joint goes on moving, its counts do not
   const int n = w.cycles_until_fault(100);
   ASSERT_GT(n, 0);
-  // Unchanged for frozen_encoder_cycles consecutive samples: the 20th frozen sample.
+  // Unchanged for frozen_encoder_cycles consecutive samples (the 20th frozen sample), by which
+  // time the back-EMF shows 20 x 0.5 mrad = 10 mrad of travel, above the 5 mrad threshold.
   EXPECT_EQ(n, w.limits.frozen_encoder_cycles);
+  EXPECT_NEAR(w.sup.first_fault().value, 20 * 0.5e-3, 1e-6);
   expect_immediate_disable(w.verdict, FaultCode::kEncoderFrozen);
   EXPECT_EQ(w.sup.first_fault().joint, 0);
   w.qd_rad_s.setZero();
   expect_latched(w, 50);
   EXPECT_TRUE(w.sup.reset());
+}
+
+TEST(SupervisorFault, SlowlyMovingFrozenJointIsFlaggedOnceItHasTravelledTheThreshold) {
+  SyntheticWorld w;
+  ASSERT_TRUE(w.run());
+  w.qd_rad_s << 0.0, 0.0, 0.1;
+  w.steps(30);
+  w.freeze(2);
+  const int n = w.cycles_until_fault(500);
+  // 5 mrad of travel at 0.1 mrad per cycle: the first cycle beyond it (allow rounding).
+  const int expected = static_cast<int>(w.limits.frozen_min_motion_rad / 0.1e-3) + 1;
+  EXPECT_NEAR(n, expected, 1);
+  EXPECT_EQ(w.verdict.fault, FaultCode::kEncoderFrozen);
+  EXPECT_EQ(w.sup.first_fault().joint, 2);
 }
 
 TEST(SupervisorFault, FrozenEncoderNotFlaggedWhenTheJointShouldRestOrMovesSlowly) {
@@ -199,6 +216,7 @@ TEST(SupervisorFault, OvercurrentDisablesAtOnceAndBlocksResetWhilePresent) {
 
 TEST(SupervisorFault, NanCurrentIsAnOvercurrent) {
   SyntheticWorld w;
+  w.motor_physics = false;  // else the scripted voltage R * NaN would be non-finite too
   ASSERT_TRUE(w.run());
   w.current_A[2] = std::numeric_limits<float>::quiet_NaN();
   expect_immediate_disable(w.step(), FaultCode::kOvercurrent);
@@ -378,11 +396,30 @@ TEST(SupervisorFault, TrackingErrorFromAResistingPatientIsAProtectiveStop) {
   EXPECT_TRUE(w.sup.reset());
 }
 
-TEST(SupervisorFault, AJointHeldPerfectlyStillAgainstAMovingReferenceReadsAsFrozen) {
-  // Documented limitation (README): raw counts cannot tell a frozen encoder from a joint that
-  // is blocked outright, so a block trips kEncoderFrozen (immediate disable, the patient is
-  // released) long before the tracking error grows. Safe side, but a different reaction.
+TEST(SupervisorFault, AJointHeldStillAgainstAMovingReferenceIsATrackingErrorNotAFrozenEncoder) {
+  // Stiction or a patient holding the knee: the counts do not change, but neither does the
+  // back-EMF (U = R i), so the encoder is believed and the tracking error grows instead.
   SyntheticWorld w;
+  ASSERT_TRUE(w.run());
+  w.reference_is_truth = false;
+  w.reference.q_rad = w.q_rad;
+  w.reference.qd_rad_s << 0.0, 0.4, 0.0;
+  w.current_A[1] = 6.0f;  // the controller pushes
+  int n = -1;
+  for (int i = 1; i < 1000 && n < 0; ++i) {
+    w.reference.q_rad[1] += 0.4 * test::kPeriod_s;
+    if (w.step().new_fault) n = i;
+  }
+  const int expected = static_cast<int>(std::floor(w.limits.joints[1].tracking_error_max_rad /
+                                                   (0.4 * test::kPeriod_s))) + 1;
+  EXPECT_NEAR(n, expected, 1);
+  EXPECT_EQ(w.verdict.fault, FaultCode::kTrackingError);
+}
+
+TEST(SupervisorFault, WithoutAMotorModelUnchangedCountsAloneReadAsFrozen) {
+  // The documented fallback: no back-EMF cross-check, so a blocked joint trips the frozen
+  // check after frozen_encoder_cycles (immediate disable releases the patient: safe side).
+  SyntheticWorld w(SafetyLimits{}, /*with_motor_model=*/false);
   ASSERT_TRUE(w.run());
   w.reference_is_truth = false;
   w.reference.q_rad = w.q_rad;
@@ -462,6 +499,7 @@ TEST(SupervisorFault, NonFiniteOutputIsNeverPassed) {
   const double inf = std::numeric_limits<double>::infinity();
   for (int which = 0; which < 5; ++which) {
     SyntheticWorld w;
+    w.motor_physics = false;
     ASSERT_TRUE(w.run());
     w.output.voltage_V << 1.0, 2.0, 3.0;
     if (which == 0) w.output.voltage_V[1] = nan;

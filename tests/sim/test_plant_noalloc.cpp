@@ -12,25 +12,29 @@ namespace {
 std::atomic<long> g_news{0};
 }
 
-void* operator new(std::size_t n) {
+// noinline: GCC otherwise inlines the free() of a replaced delete next to a call of the
+// replaced new and warns of a mismatched pair (-Wmismatched-new-delete), which they are not.
+[[gnu::noinline]] void* operator new(std::size_t n) {
   g_news.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
   throw std::bad_alloc();
 }
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+[[gnu::noinline]] void* operator new[](std::size_t n) { return operator new(n); }
+[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete[](void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace llrr::sim {
 namespace {
 
+// The counter works (else the test below proves nothing). A direct call of the allocation
+// function, which unlike a new-expression the compiler may not elide.
 TEST(PlantNoAlloc, CounterSeesAllocations) {
   const long before = g_news.load();
-  auto* v = new std::vector<int>(100);  // the counter works (else the test below proves nothing)
-  delete v;
-  EXPECT_GE(g_news.load() - before, 2);
+  void* volatile p = ::operator new(64);
+  ::operator delete(p);
+  EXPECT_EQ(g_news.load() - before, 1);
 }
 
 TEST(PlantNoAlloc, StepDoesNotAllocate) {

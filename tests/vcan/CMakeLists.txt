@@ -4,6 +4,7 @@
 # the host has vcan). See README.md.
 
 llrr_add_test(NAME socketcan_smoke_test SOURCES socketcan_smoke_test.cpp LABELS vcan TIMEOUT 120)
+include(${CMAKE_CURRENT_SOURCE_DIR}/bench.cmake)  # h-socketcan: backend, emulator and bench tests
 
 # The inner ctest must not share Testing/ with the outer one, which is writing its
 # LastTest.log in the build root at the same moment; this folder pulls in every test of

@@ -1,0 +1,258 @@
+#pragma once
+// Shared harness of the closed-loop fault tests (fault_*.cpp): one session of the firmware
+// against the plant through run_session(), with a SessionProbe that logs the plant's ground
+// truth every cycle, ends the injected condition a little after the fault, then tries reset().
+// The expectations are the acceptance criteria, not figures read off a run.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "firmware/app/injection.h"
+#include "firmware/app/session.h"
+#include "firmware/safety/supervisor.h"
+#include "hal/plant/plant_hardware.h"
+
+namespace llrr::firmware::fault_test {
+
+inline const std::string kBoard = std::string(LLRR_SOURCE_DIR) + "/boards/sim/board.yaml";
+
+struct CycleTruth {
+  double t_s = 0.0;
+  SafetyState state = SafetyState::kDisabled;
+  bool latched = false;
+  std::array<double, 3> q_true_rad{};
+  std::array<bool, 3> bridge_on{};
+};
+
+struct Scenario {
+  std::string exercise = "cpm-knee";
+  std::vector<std::string> injections;
+  std::vector<std::string> patient_torques;
+  double duration_s = 0.0;
+  std::function<void(BoardConfig&)> edit_board;
+  // After the first latched fault: end the injected condition, then try reset() (twice: once
+  // while the condition may still be there, once after it was ended).
+  double early_reset_after_s = -1.0;  // < 0: no early attempt
+  double release_after_s = 0.03;
+  std::function<void(hal::PlantHardware&)> release;
+  double reset_after_s = 0.12;  // within the session's 0.2 s fault epilogue
+};
+
+class FaultProbe final : public SessionProbe {
+ public:
+  explicit FaultProbe(const Scenario& s) : s_(s) { truth.reserve(40000); }
+
+  void cycle_done(std::uint64_t /*index*/, double t_s, Supervisor& sup,
+                  hal::PlantHardware* plant) noexcept override {
+    if (sup.latched() && !t_latched_s) t_latched_s = t_s;
+    if (t_latched_s) {
+      const double since = t_s - *t_latched_s;
+      if (s_.early_reset_after_s >= 0.0 && !early_reset_tried && since >= s_.early_reset_after_s) {
+        early_reset = sup.reset();
+        early_reset_tried = true;
+      }
+      if (!released && since >= s_.release_after_s) {
+        released = true;
+        t_released_s = t_s;
+        if (s_.release && plant != nullptr) s_.release(*plant);
+      }
+      if (!reset_t_s && since >= s_.reset_after_s) {
+        reset_accepted = sup.reset();
+        reset_t_s = t_s;
+      }
+    }
+    if (truth.size() < truth.capacity() && plant != nullptr) {
+      CycleTruth c;
+      c.t_s = t_s;
+      c.state = sup.state();
+      c.latched = sup.latched();
+      for (std::size_t j = 0; j < 3; ++j) {
+        c.q_true_rad[j] = plant->plant().state().q_rad[static_cast<Eigen::Index>(j)];
+        c.bridge_on[j] = plant->bridge_on(j);
+      }
+      truth.push_back(c);
+    } else {
+      truth_overflow = true;
+    }
+  }
+
+  std::vector<CycleTruth> truth;
+  bool truth_overflow = false;
+  std::optional<double> t_latched_s;
+  bool early_reset_tried = false;
+  bool early_reset = false;
+  bool released = false;
+  double t_released_s = 0.0;
+  std::optional<double> reset_t_s;
+  bool reset_accepted = false;
+
+ private:
+  const Scenario& s_;
+};
+
+struct FaultRun {
+  SessionResult result;
+  std::vector<CycleTruth> truth;
+  SafetyLimits limits;
+  double period_s = 0.001;
+  std::optional<double> t_latched_s;
+  bool early_reset_tried = false, early_reset = false;
+  bool released = false;
+  double t_released_s = 0.0;
+  std::optional<double> reset_t_s;
+  bool reset_accepted = false;
+};
+
+inline FaultRun run_scenario(const Scenario& s) {
+  FaultRun out;
+  FaultProbe probe(s);
+  SessionOptions o;
+  o.board_path = kBoard;
+  o.exercise = s.exercise;
+  o.duration_s = s.duration_s;
+  o.plots = false;
+  for (const auto& i : s.injections) o.injections.push_back(parse_injection(i));
+  for (const auto& p : s.patient_torques) o.patient_torques.push_back(parse_patient_torque(p));
+  o.edit_board = [&](BoardConfig& b) {
+    if (s.edit_board) s.edit_board(b);
+    out.limits = b.limits;
+    out.period_s = 1.0 / b.loop.rate_hz;
+  };
+  o.probe = &probe;
+  out.result = run_session(o);
+  EXPECT_FALSE(probe.truth_overflow);
+  out.truth = std::move(probe.truth);
+  out.t_latched_s = probe.t_latched_s;
+  out.early_reset_tried = probe.early_reset_tried;
+  out.early_reset = probe.early_reset;
+  out.released = probe.released;
+  out.t_released_s = probe.t_released_s;
+  out.reset_t_s = probe.reset_t_s;
+  out.reset_accepted = probe.reset_accepted;
+  return out;
+}
+
+// The plant's true angles stay inside the hard limits in every cycle in which the firmware
+// had any bridge on, i.e. could push. Once every bridge is open the limb is moved by gravity
+// and the patient alone (the drives are back-drivable and float): only the bed and mechanical
+// end stops, which the plant does not model, keep it inside then. That excursion is measured
+// and recorded as a test property (unpowered_excursion_deg_<joint>), not asserted.
+inline void expect_never_past_hard_limits(const FaultRun& r) {
+  ASSERT_FALSE(r.truth.empty());
+  for (std::size_t j = 0; j < 3; ++j) {
+    const JointSafetyLimits& l = r.limits.joints[j];
+    double lo = INFINITY, hi = -INFINITY, beyond_unpowered = 0.0;
+    for (const CycleTruth& c : r.truth) {
+      const double q = c.q_true_rad[j];
+      if (c.bridge_on[0] || c.bridge_on[1] || c.bridge_on[2]) {
+        lo = std::fmin(lo, q);
+        hi = std::fmax(hi, q);
+      } else {
+        beyond_unpowered = std::fmax(beyond_unpowered,
+                                     std::fmax(l.hard_min_rad - q, q - l.hard_max_rad));
+      }
+    }
+    EXPECT_GE(lo, l.hard_min_rad) << hal::kJointNames[j] << " driven below its hard limit";
+    EXPECT_LE(hi, l.hard_max_rad) << hal::kJointNames[j] << " driven above its hard limit";
+    const double excursion_deg = beyond_unpowered * 180.0 / 3.14159265358979323846;
+    ::testing::Test::RecordProperty(std::string("unpowered_excursion_deg_") + hal::kJointNames[j],
+                                    std::to_string(excursion_deg));
+    if (excursion_deg > 0.0) {
+      std::printf("note: %s fell %.1f deg past its hard limit with every bridge open (no end stop "
+                  "or bed in the plant)\n", hal::kJointNames[j], excursion_deg);
+    }
+  }
+}
+
+struct Expectation {
+  FaultCode code = FaultCode::kNone;
+  int joint = -1;
+  int max_latency_cycles = 2;  // from the injection's cycle to the cycle that records it
+  bool controlled_stop = false;
+  bool reset_blocked_while_present = false;  // checked with Scenario::early_reset_after_s
+};
+
+// Detection, safe state, latch and reset, from the session's report, its telemetry and the
+// probe's ground truth. `t_cause_s`: when the condition began (the injection by default).
+inline void expect_fault_handled(const FaultRun& run, const Expectation& e,
+                                 std::optional<double> t_cause_s = std::nullopt) {
+  const SessionResult& r = run.result;
+  ASSERT_EQ(r.end, SessionEnd::kFault) << r.reason;
+  ASSERT_FALSE(r.faults.empty());
+  const SessionFault& f = r.faults.front();
+  EXPECT_EQ(f.code, e.code) << fault_name(f.code);
+  EXPECT_EQ(f.joint, e.joint);
+
+  // Detection latency.
+  double t0 = 0.0;
+  if (t_cause_s) {
+    t0 = *t_cause_s;
+  } else {
+    ASSERT_FALSE(r.injections.empty());
+    ASSERT_TRUE(r.injections.front().t_inject_s.has_value());
+    t0 = *r.injections.front().t_inject_s;
+  }
+  const double latency_cycles = (f.t_s - t0) / run.period_s;
+  EXPECT_GE(latency_cycles, -1e-6) << "a fault before its cause";
+  EXPECT_LE(latency_cycles, e.max_latency_cycles + 1e-6);
+  ::testing::Test::RecordProperty("detection_latency_cycles", std::to_string(latency_cycles));
+  ASSERT_TRUE(run.t_latched_s.has_value());
+  EXPECT_NEAR(*run.t_latched_s, f.t_s, 1e-9) << "the probe saw the latch in the fault's cycle";
+
+  // Safe state: immediate disable -> from the fault's cycle no duty, the next cycle every
+  // bridge open; a controlled stop -> the same once the stop is over (<= stop_time_s).
+  const double t_off_s =
+      f.t_s + (e.controlled_stop ? run.limits.stop_time_s + run.period_s : 0.0);
+  bool saw_fault_state = false;
+  for (const TelemetryRecord& t : r.telemetry) {
+    if (t.t_s + 1e-9 < f.t_s) continue;
+    const auto s = static_cast<SafetyState>(t.state);
+    if (!e.controlled_stop || t.t_s >= t_off_s - 1e-9) {
+      if (!run.reset_t_s || t.t_s < *run.reset_t_s - 1e-9) {
+        EXPECT_EQ(s, SafetyState::kFault) << "t = " << t.t_s;
+        saw_fault_state = true;
+      }
+      for (std::size_t j = 0; j < 3; ++j) EXPECT_EQ(t.duty[j], 0.0f) << "t = " << t.t_s << " j " << j;
+    } else {
+      EXPECT_TRUE(s == SafetyState::kStopping || s == SafetyState::kFault) << "t = " << t.t_s;
+    }
+  }
+  EXPECT_TRUE(saw_fault_state);
+  for (const CycleTruth& c : run.truth) {
+    if (c.t_s < t_off_s + run.period_s - 1e-9) continue;
+    for (std::size_t j = 0; j < 3; ++j) EXPECT_FALSE(c.bridge_on[j]) << "t = " << c.t_s << " j " << j;
+  }
+
+  // Latched with the condition gone, until the reset; the reset then succeeds.
+  ASSERT_TRUE(run.released) << "the session ended before the condition was ended";
+  ASSERT_TRUE(run.reset_t_s.has_value()) << "the session ended before the reset";
+  if (e.reset_blocked_while_present) {
+    EXPECT_TRUE(run.early_reset_tried);
+    EXPECT_FALSE(run.early_reset) << "reset accepted while the condition was still present";
+  }
+  bool latched_after_release = false;
+  for (const CycleTruth& c : run.truth) {
+    if (c.t_s + 1e-9 < f.t_s) continue;
+    if (c.t_s + 1e-9 < *run.reset_t_s) {
+      EXPECT_TRUE(c.latched) << "t = " << c.t_s;
+      if (c.t_s > run.t_released_s) latched_after_release = latched_after_release || c.latched;
+    }
+  }
+  EXPECT_TRUE(latched_after_release);
+  EXPECT_TRUE(run.reset_accepted) << "reset refused once the condition had gone";
+  for (const CycleTruth& c : run.truth) {
+    if (c.t_s + 1e-9 < *run.reset_t_s) continue;
+    EXPECT_EQ(c.state, SafetyState::kDisabled) << "t = " << c.t_s;
+    for (std::size_t j = 0; j < 3; ++j) EXPECT_FALSE(c.bridge_on[j]);
+  }
+
+  expect_never_past_hard_limits(run);
+}
+
+}  // namespace llrr::firmware::fault_test

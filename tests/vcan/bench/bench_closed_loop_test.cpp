@@ -1,0 +1,228 @@
+// The firmware session with the SocketCAN backend (boards/vcan-bench/board.yaml) against the
+// drive emulator over vcan: cpm-knee to the simulation's tracking targets, every injected
+// fault detected within its documented time (hal/socketcan/README.md) with the drives
+// commanded to zero and disabled and the fault latched, plus the round-trip measurement.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <set>
+
+#include "firmware/app/session.h"
+#include "hal/can_protocol/drive_protocol.h"
+#include "hal/socketcan/frame_convert.h"
+#include "tests/vcan/bench/bench_support.h"
+
+namespace llrr {
+namespace {
+
+using firmware::FaultCode;
+using firmware::SessionEnd;
+
+constexpr int kFeedbackTimeoutCycles = 3;  // boards/vcan-bench/can.yaml feedback_timeout_cycles
+
+firmware::SessionOptions session(double duration_s) {
+  firmware::SessionOptions o;
+  o.board_path = bench::kBenchBoard;
+  o.exercise = "cpm-knee";
+  o.controller = "computed-torque";
+  o.duration_s = duration_s;
+  o.plots = false;
+  o.keep_telemetry = false;
+  return o;
+}
+
+std::string describe(const firmware::SessionResult& r) {
+  std::string s = std::string(firmware::session_end_name(r.end)) + ": " + r.reason + "; faults:";
+  for (const auto& f : r.faults) {
+    s += std::string(" ") + firmware::fault_name(f.code) + "@" + std::to_string(f.t_s) + "(j" + std::to_string(f.joint) + ")";
+  }
+  return s;
+}
+
+TEST(BenchClosedLoop, CpmKneeTracksAsInSimulation) {
+  bench::Sniffer sniff;
+  ASSERT_TRUE(sniff.ok());
+  bench::EmulatorThread emu(bench::bench_emulator_config());
+  const firmware::SessionResult r = firmware::run_session(session(0.0));
+  emu.stop();
+  sniff.stop();
+  ASSERT_EQ(r.end, SessionEnd::kCompleted) << describe(r);
+  ASSERT_GT(r.tracking_samples, 4000u);
+  for (std::size_t j = 0; j < 3; ++j) {
+    EXPECT_LT(r.rms_error_deg[j], 0.5) << hal::kJointNames[j];
+    EXPECT_LT(r.max_error_deg[j], 1.5) << hal::kJointNames[j];
+  }
+  std::printf("tracking RMS deg: %.4f %.4f %.4f  max deg: %.4f %.4f %.4f\n", r.rms_error_deg[0], r.rms_error_deg[1],
+              r.rms_error_deg[2], r.max_error_deg[0], r.max_error_deg[1], r.max_error_deg[2]);
+
+  // Every command the loop sent was answered in lockstep: emulator cycles = loop cycles + the
+  // handshake command + the first read's poll + the shutdown commands (1 zero-duty + >= 1 disable).
+  const auto& cmds = emu.drives().commands();
+  EXPECT_GE(cmds.size(), r.cycles + 4);
+  EXPECT_LE(cmds.size(), r.cycles + 6);
+  EXPECT_EQ(emu.drives().stats().feedback_sent, 3 * cmds.size());
+
+  // Round trips from the sniffer's kernel timestamps: command -> last of its three answers.
+  const hal::DriveProtocol p(hal::load_can_config(LLRR_SOURCE_DIR "/boards/vcan-bench/can.yaml"));
+  std::vector<double> rtt_us;
+  hal::TimeNs cmd_t = 0, first_cmd = 0, last_cmd = 0;
+  int answers = 0;
+  std::uint8_t seq = 0;
+  std::uint64_t n_cmd = 0;
+  for (const hal::RawCanFrame& raw : sniff.frames()) {
+    hal::DecodedFrame d;
+    if (p.decode(hal::to_can_frame(raw), d) != hal::DecodeResult::kOk) continue;
+    if (d.type.kind == hal::FrameKind::kCommand) {
+      cmd_t = raw.rx_time_ns;
+      if (first_cmd == 0) first_cmd = cmd_t;
+      last_cmd = cmd_t;
+      seq = d.command.sequence;
+      answers = 0;
+      ++n_cmd;
+    } else if (d.type.kind == hal::FrameKind::kFeedback && d.feedback.sequence == seq && cmd_t != 0) {
+      if (++answers == 3) rtt_us.push_back(static_cast<double>(raw.rx_time_ns - cmd_t) * 1e-3);
+    }
+  }
+  ASSERT_GT(rtt_us.size(), 4000u);
+  std::sort(rtt_us.begin(), rtt_us.end());
+  const double p50 = rtt_us[rtt_us.size() / 2], p99 = rtt_us[rtt_us.size() * 99 / 100];
+  const double rate_hz = static_cast<double>(n_cmd - 1) / (static_cast<double>(last_cmd - first_cmd) * 1e-9);
+  std::printf("MEASURED vcan round trip (command -> 3rd feedback, kernel rx stamps, %zu cycles): p50 %.0f us, "
+              "p99 %.0f us, max %.0f us; achieved loop rate %.1f Hz (virtual time, flat out); sniffer overflows %llu\n",
+              rtt_us.size(), p50, p99, rtt_us.back(), rate_hz, static_cast<unsigned long long>(sniff.overflows()));
+  RecordProperty("rtt_p50_us", std::to_string(p50));
+  RecordProperty("rtt_p99_us", std::to_string(p99));
+  RecordProperty("loop_rate_hz", std::to_string(rate_hz));
+}
+
+// The first command cycle at or after `from` that has every drive disabled at zero duty,
+// checking every later one stays so (the fault is latched). 0 when there is none.
+std::uint64_t first_disabled_cycle(const std::vector<tools::CommandRecord>& cmds, std::uint64_t from) {
+  std::uint64_t found = 0;
+  for (const auto& c : cmds) {
+    if (c.cycle < from) continue;
+    const bool off = c.enable_mask == 0 && c.max_abs_duty == 0.0f;
+    if (found == 0 && off) found = c.cycle;
+    if (found != 0) {
+      EXPECT_TRUE(off) << "cycle " << c.cycle << " re-enabled after the fault";
+    }
+  }
+  return found;
+}
+
+bool enabled_at(const std::vector<tools::CommandRecord>& cmds, std::uint64_t cycle) {
+  for (const auto& c : cmds) {
+    if (c.cycle == cycle) return c.enable_mask == 0x7;
+  }
+  return false;
+}
+
+struct FaultCase {
+  const char* name;
+  void (*plan)(tools::FaultPlan&);
+  std::set<FaultCode> codes;  // the latched fault must be one of these
+  int joint;                  // -1: any
+  int max_cycles;             // documented: injection -> disabled command, in command cycles
+};
+
+constexpr double kInjectT = 0.6;  // s of emulated time: the exercise is running by then
+
+void run_fault_case(const FaultCase& fc) {
+  tools::EmulatorConfig cfg = bench::bench_emulator_config();
+  fc.plan(cfg.faults);
+  bench::EmulatorThread emu(cfg);
+  const firmware::SessionResult r = firmware::run_session(session(1.2));
+  emu.stop();
+  ASSERT_EQ(r.end, SessionEnd::kFault) << describe(r);
+  EXPECT_EQ(r.final_state, firmware::SafetyState::kFault) << "latched";
+  ASSERT_FALSE(r.faults.empty());
+  EXPECT_TRUE(fc.codes.count(r.faults.front().code) == 1) << describe(r);
+  if (fc.joint >= 0) {
+    EXPECT_EQ(r.faults.front().joint, fc.joint) << describe(r);
+  }
+  const auto& inj = emu.drives().injections();
+  ASSERT_FALSE(inj.empty());
+  const std::uint64_t n = inj.front().cycle;
+  const auto& cmds = emu.drives().commands();
+  ASSERT_TRUE(enabled_at(cmds, n)) << "the fault must hit a running session (cycle " << n << ")";
+  const std::uint64_t off = first_disabled_cycle(cmds, n);
+  ASSERT_NE(off, 0u) << "drives never commanded off";
+  EXPECT_LE(off - n, static_cast<std::uint64_t>(fc.max_cycles)) << describe(r);
+  std::printf("%s: injected at cycle %llu, drives commanded off at cycle %llu (+%llu cycles = %.1f ms); %s\n", fc.name,
+              static_cast<unsigned long long>(n), static_cast<unsigned long long>(off),
+              static_cast<unsigned long long>(off - n), static_cast<double>(off - n) * 1e3 / cfg.rate_hz,
+              describe(r).c_str());
+}
+
+const std::set<FaultCode> kSilentCodes{FaultCode::kDriveFault, FaultCode::kStaleFeedback};
+
+TEST(BenchFaults, OneDriveSilent) {
+  run_fault_case({"knee silent", [](tools::FaultPlan& p) { p.silence.push_back(tools::parse_joint_at("knee@0.6", false, false)); },
+                  kSilentCodes, 1, kFeedbackTimeoutCycles});
+}
+
+TEST(BenchFaults, BusSilent) {
+  run_fault_case({"bus silent", [](tools::FaultPlan& p) { p.stop_answering_s = kInjectT; }, kSilentCodes, -1,
+                  kFeedbackTimeoutCycles});
+}
+
+TEST(BenchFaults, DriveFault) {
+  run_fault_case({"ankle drive fault",
+                  [](tools::FaultPlan& p) { p.drive_faults.push_back(tools::parse_joint_at("ankle@0.6", true, false)); },
+                  {FaultCode::kDriveFault}, 2, 1});
+}
+
+TEST(BenchFaults, EncoderGlitch) {
+  run_fault_case({"knee encoder glitch",
+                  [](tools::FaultPlan& p) { p.encoder_glitches.push_back(tools::parse_joint_at("knee@0.6", true, true)); },
+                  {FaultCode::kEncoderJump}, 1, 1});
+}
+
+// Random feedback loss: isolated drops are survived; the first run of N drops in a row on
+// one drive (N = feedback_timeout_cycles) is a fault within N cycles of that run's start.
+TEST(BenchFaults, FeedbackLoss) {
+  tools::EmulatorConfig cfg = bench::bench_emulator_config();
+  tools::parse_drop("30@0.6", cfg.faults);
+  cfg.faults.seed = 7;
+  bench::EmulatorThread emu(cfg);
+  const firmware::SessionResult r = firmware::run_session(session(1.2));
+  emu.stop();
+  ASSERT_EQ(r.end, SessionEnd::kFault) << describe(r);
+  EXPECT_EQ(r.final_state, firmware::SafetyState::kFault);
+  ASSERT_FALSE(r.faults.empty());
+  EXPECT_TRUE(kSilentCodes.count(r.faults.front().code) == 1) << describe(r);
+  const auto& cmds = emu.drives().commands();
+  std::uint64_t first_drop = 0, run_start = 0;
+  std::array<int, 3> run{};
+  for (const auto& c : cmds) {
+    for (std::size_t j = 0; j < 3; ++j) {
+      if (c.dropped_mask & (1u << j)) {
+        if (first_drop == 0) first_drop = c.cycle;
+        if (++run[j] == kFeedbackTimeoutCycles && run_start == 0) run_start = c.cycle - kFeedbackTimeoutCycles + 1;
+      } else {
+        run[j] = 0;
+      }
+    }
+    if (run_start != 0) break;
+  }
+  ASSERT_NE(run_start, 0u) << "30% drops should give a run of 3 well within the session";
+  ASSERT_TRUE(enabled_at(cmds, first_drop));
+  const std::uint64_t off = first_disabled_cycle(cmds, first_drop);
+  ASSERT_NE(off, 0u);
+  EXPECT_LE(off, run_start + kFeedbackTimeoutCycles) << describe(r);
+  std::uint64_t dropped_before = 0;
+  for (const auto& c : cmds) {
+    if (c.cycle < run_start) {
+      dropped_before += static_cast<std::uint64_t>(__builtin_popcount(c.dropped_mask));
+    }
+  }
+  std::printf("feedback loss: first drop at cycle %llu (%llu answers dropped before the first run of %d), run from "
+              "cycle %llu, drives off at cycle %llu; %s\n",
+              static_cast<unsigned long long>(first_drop), static_cast<unsigned long long>(dropped_before),
+              kFeedbackTimeoutCycles, static_cast<unsigned long long>(run_start), static_cast<unsigned long long>(off),
+              describe(r).c_str());
+}
+
+}  // namespace
+}  // namespace llrr

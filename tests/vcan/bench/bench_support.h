@@ -1,0 +1,96 @@
+#pragma once
+// Shared by the SocketCAN bench tests (label vcan): the interface, the bench board, the
+// drive emulator in a thread, and a sniffer that records every frame with its kernel time.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "hal/socketcan/can_socket.h"
+#include "host_tools/drive_emu/emulator_config.h"
+#include "host_tools/drive_emu/emulator_runner.h"
+
+namespace llrr::bench {
+
+inline std::string vcan_iface() {
+  const char* env = std::getenv("LLRR_VCAN_IFACE");
+  return env != nullptr && *env != '\0' ? env : "vcan0";
+}
+
+inline const std::string kBenchBoard = LLRR_SOURCE_DIR "/boards/vcan-bench/board.yaml";
+
+// In virtual time the controller has no wall-clock cadence (it may wait 20 ms for a silent
+// drive), so the drives' wall-clock command timeout is set out of its way here; its own
+// behaviour is covered frame by frame in socketcan_logic_test.
+inline tools::EmulatorConfig bench_emulator_config() {
+  tools::EmulatorConfig c = tools::emulator_config_from_board(kBenchBoard);
+  c.command_timeout_ns = 2'000'000'000;
+  return c;
+}
+
+// llrr-drive-emu's core on the bench interface, in a thread, for the lifetime of the object.
+class EmulatorThread {
+ public:
+  explicit EmulatorThread(const tools::EmulatorConfig& config) : drives_(config) {
+    tools::RunnerOptions o;
+    o.iface = vcan_iface();
+    o.stop = &stop_;
+    thread_ = std::thread([this, o] { result_ = tools::run_emulator(drives_, o); });
+    // Its boot-up heartbeats go out at once; the backend also waits for periodic ones.
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ~EmulatorThread() { stop(); }
+  EmulatorThread(const EmulatorThread&) = delete;
+  EmulatorThread& operator=(const EmulatorThread&) = delete;
+
+  void stop() {
+    stop_.store(true);
+    if (thread_.joinable()) thread_.join();
+  }
+  // Only after stop().
+  const tools::EmulatedDrives& drives() const { return drives_; }
+  const tools::RunnerResult& result() const { return result_; }
+
+ private:
+  tools::EmulatedDrives drives_;
+  std::atomic<bool> stop_{false};
+  tools::RunnerResult result_;
+  std::thread thread_;
+};
+
+// Every frame on the interface, with its kernel receive time, until stop().
+class Sniffer {
+ public:
+  Sniffer() {
+    ok_ = socket_.open(vcan_iface(), {}, 32 << 20);
+    if (ok_) thread_ = std::thread([this] { loop(); });
+  }
+  ~Sniffer() { stop(); }
+  void stop() {
+    stop_.store(true);
+    if (thread_.joinable()) thread_.join();
+  }
+  bool ok() const { return ok_; }
+  const std::vector<hal::RawCanFrame>& frames() const { return frames_; }
+  std::uint64_t overflows() const { return socket_.stats().rx_overflows; }
+
+ private:
+  void loop() {
+    frames_.reserve(200'000);
+    while (!stop_.load()) {
+      socket_.wait_readable(10'000'000);
+      hal::RawCanFrame f;
+      while (socket_.receive(f) == hal::CanIo::kDone) frames_.push_back(f);
+    }
+  }
+  hal::CanSocket socket_;
+  bool ok_ = false;
+  std::atomic<bool> stop_{false};
+  std::vector<hal::RawCanFrame> frames_;
+  std::thread thread_;
+};
+
+}  // namespace llrr::bench

@@ -1,0 +1,134 @@
+// A session captured with can-utils `candump -L` (llrr-drive-emu as a child process, the
+// firmware session in-process) and decoded back by `llrr-candecode --json`: every frame in
+// the log accounted for, none undecodable, and each command answered by three feedbacks.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "firmware/app/session.h"
+#include "tests/vcan/bench/bench_support.h"
+
+namespace llrr {
+namespace {
+
+pid_t spawn(const std::vector<std::string>& argv, const std::string& out_file) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (!out_file.empty()) {
+      const int fd = ::open(out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (fd < 0 || ::dup2(fd, 1) < 0) ::_exit(126);
+    }
+    std::vector<char*> a;
+    for (const auto& s : argv) a.push_back(const_cast<char*>(s.c_str()));
+    a.push_back(nullptr);
+    ::execvp(a[0], a.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  if (::waitpid(pid, &status, 0) != pid) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+std::vector<std::string> lines_of(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> v;
+  for (std::string l; std::getline(in, l);) {
+    if (!l.empty()) v.push_back(l);
+  }
+  return v;
+}
+
+TEST(CandumpCapture, EverySessionFrameDecodesBack) {
+  const std::string dir = LLRR_BIN_DIR "/../tests/vcan/candump-capture";
+  ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
+  const std::string log = dir + "/session.log", json = dir + "/decoded.jsonl";
+  const pid_t dump = spawn({"candump", "-L", bench::vcan_iface()}, log);
+  ASSERT_GT(dump, 0);
+  const pid_t emu = spawn({LLRR_BIN_DIR "/llrr-drive-emu", "--iface", bench::vcan_iface(), "--board", bench::kBenchBoard,
+                           "--exit-after-idle", "1", "--command-timeout-ms", "2000"},
+                          "");
+  ASSERT_GT(emu, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // candump's socket is bound by then
+
+  firmware::SessionOptions o;
+  o.board_path = bench::kBenchBoard;
+  o.exercise = "cpm-knee";
+  o.duration_s = 1.0;
+  o.plots = false;
+  o.keep_telemetry = false;
+  const firmware::SessionResult r = firmware::run_session(o);
+  EXPECT_EQ(r.end, firmware::SessionEnd::kCompleted) << r.reason;
+  EXPECT_EQ(wait_exit(emu), 0) << "llrr-drive-emu ends by itself once the bus is idle";
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ::kill(dump, SIGINT);
+  wait_exit(dump);
+
+  const std::vector<std::string> logged = lines_of(log);
+  ASSERT_GT(logged.size(), 3 * r.cycles) << "the log holds every command and its answers";
+  const std::string cmd = std::string(LLRR_BIN_DIR "/llrr-candecode --json --board ") + bench::kBenchBoard + " " + log +
+                          " > " + json + " 2> " + dir + "/summary.txt";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const std::vector<std::string> decoded = lines_of(json);
+  ASSERT_EQ(decoded.size(), logged.size()) << "one JSON object per logged frame";
+
+  std::map<std::string, std::uint64_t> by_frame;
+  std::uint64_t undecodable = 0;
+  std::map<int, int> answers;  // sequence of the latest command -> feedbacks carrying it
+  int latest = -1;
+  std::uint64_t unanswered = 0, commands = 0;
+  for (const std::string& l : decoded) {
+    const auto j = nlohmann::json::parse(l);
+    if (j["frame"].is_null()) {
+      ++undecodable;
+      continue;
+    }
+    const std::string name = j["frame"];
+    ++by_frame[name];
+    if (name == "COMMAND") {
+      if (latest >= 0 && answers[latest] != 3) ++unanswered;
+      latest = -1;
+      for (auto it = j["signals"].begin(); it != j["signals"].end(); ++it) {
+        if (it.key().find("SEQ") != std::string::npos || it.key().find("seq") != std::string::npos) latest = it.value();
+      }
+      ASSERT_GE(latest, 0) << "no sequence signal in " << l;
+      answers[latest] = 0;
+      ++commands;
+    } else if (name.rfind("FEEDBACK_", 0) == 0 && latest >= 0) {
+      for (auto it = j["signals"].begin(); it != j["signals"].end(); ++it) {
+        if ((it.key().find("SEQ") != std::string::npos || it.key().find("seq") != std::string::npos) &&
+            it.value() == latest) {
+          ++answers[latest];
+        }
+      }
+    }
+  }
+  if (latest >= 0 && answers[latest] != 3) ++unanswered;
+  EXPECT_EQ(undecodable, 0u);
+  std::uint64_t total = undecodable;
+  for (const auto& [name, n] : by_frame) total += n;
+  EXPECT_EQ(total, logged.size());
+  EXPECT_GE(commands, r.cycles);
+  EXPECT_EQ(unanswered, 0u) << "every command answered by three feedbacks with its sequence";
+  EXPECT_EQ(by_frame["FEEDBACK_HIP"], commands);
+  EXPECT_GE(by_frame["NMT"], 2u) << "start and stop";
+  EXPECT_GE(by_frame["HEARTBEAT_KNEE"], 3u);
+  std::printf("candump: %zu frames, %llu commands;", logged.size(), static_cast<unsigned long long>(commands));
+  for (const auto& [name, n] : by_frame) std::printf(" %s %llu", name.c_str(), static_cast<unsigned long long>(n));
+  std::printf("\n");
+}
+
+}  // namespace
+}  // namespace llrr

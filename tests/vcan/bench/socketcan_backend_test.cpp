@@ -1,0 +1,172 @@
+// The SocketCAN backend against the drive emulator (and hand-made frames) on vcan: the
+// start-up handshake, what read() makes of stale, duplicate, malformed and error frames,
+// and the clean shutdown.
+#include <gtest/gtest.h>
+
+#include <linux/can.h>
+#include <linux/can/error.h>
+#include <net/if.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <chrono>
+
+#include "hal/socketcan/frame_convert.h"
+#include "hal/socketcan/socketcan_hardware.h"
+#include "tests/vcan/bench/bench_support.h"
+
+namespace llrr {
+namespace {
+
+hal::SocketcanConfig backend_config() {
+  hal::SocketcanConfig c;
+  c.iface = bench::vcan_iface();
+  c.can = hal::load_can_config(LLRR_SOURCE_DIR "/boards/vcan-bench/can.yaml");
+  c.feedback_wait_ns = 20'000'000;
+  c.start_timeout_ns = 1'000'000'000;
+  return c;
+}
+
+TEST(SocketcanBackend, StartsWhenAllThreeDrivesAreHealthyAndStopsThemCleanly) {
+  bench::EmulatorThread emu(bench::bench_emulator_config());
+  hal::SocketcanHardware hw(backend_config());
+  ASSERT_TRUE(hw.start()) << hw.error();
+  hal::Feedback fb;
+  EXPECT_EQ(hw.read(0, fb), hal::IoStatus::kOk);
+  for (const auto& j : fb.joints) {
+    EXPECT_TRUE(j.fresh);
+    EXPECT_NE(j.status & hal::status::kReady, 0);
+    EXPECT_EQ(j.status & hal::status::kEnabled, 0);
+  }
+  hal::Command cmd;
+  for (auto& j : cmd.joints) j.enable = true;
+  for (int k = 1; k <= 20; ++k) {
+    ASSERT_EQ(hw.write(k * 1'000'000, (k + 1) * 1'000'000, cmd), hal::IoStatus::kOk);
+    ASSERT_EQ(hw.read((k + 1) * 1'000'000, fb), hal::IoStatus::kOk);
+  }
+  for (const auto& j : fb.joints) EXPECT_NE(j.status & hal::status::kEnabled, 0) << "enable delay is 2 ms";
+  hw.stop();
+  emu.stop();
+  const auto& cmds = emu.drives().commands();
+  ASSERT_GE(cmds.size(), 3u);
+  // Shutdown: zero duty with the enables as they were, then disabled, then NMT stop.
+  EXPECT_EQ(cmds.back().enable_mask, 0);
+  EXPECT_EQ(cmds.back().max_abs_duty, 0.0f);
+  for (std::size_t j = 0; j < hal::kJointCount; ++j) EXPECT_EQ(emu.drives().nmt_state(j), hal::NmtState::kStopped);
+  EXPECT_EQ(hw.stats().tx_failures, 0u);
+  EXPECT_EQ(hw.stats().malformed, 0u);
+}
+
+TEST(SocketcanBackend, StartFailsNamingTheMissingDrive) {
+  tools::EmulatorConfig cfg = bench::bench_emulator_config();
+  cfg.faults.silence.push_back(tools::parse_joint_at("knee", false, false));  // never comes up
+  bench::EmulatorThread emu(cfg);
+  hal::SocketcanHardware hw(backend_config());
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_FALSE(hw.start());
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::string e = hw.error();
+  EXPECT_NE(e.find("knee"), std::string::npos) << e;
+  EXPECT_NE(e.find("node 2"), std::string::npos) << e;
+  EXPECT_EQ(e.find("hip"), std::string::npos) << e;
+  EXPECT_LT(s, 3.0) << "the handshake wait is bounded by start_timeout";
+  emu.stop();
+  // Nothing may have been enabled, nor even started: no NMT start without all three.
+  EXPECT_EQ(emu.drives().stats().cycles, 0u);
+  EXPECT_EQ(emu.drives().nmt_state(0), hal::NmtState::kPreOperational);
+}
+
+TEST(SocketcanBackend, StartFailsWithoutAnyDrive) {
+  hal::SocketcanConfig c = backend_config();
+  c.start_timeout_ns = 200'000'000;
+  hal::SocketcanHardware hw(c);
+  EXPECT_FALSE(hw.start());
+  EXPECT_NE(std::string(hw.error()).find("hip"), std::string::npos) << hw.error();
+  hal::Feedback fb;
+  EXPECT_EQ(hw.read(0, fb), hal::IoStatus::kError) << "not started: no data";
+}
+
+class RawTx {
+ public:
+  RawTx() {
+    fd_ = ::socket(PF_CAN, SOCK_RAW, CAN_RAW);
+    sockaddr_can addr{};
+    addr.can_family = AF_CAN;
+    addr.can_ifindex = static_cast<int>(::if_nametoindex(bench::vcan_iface().c_str()));
+    ok_ = fd_ >= 0 && ::bind(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) == 0;
+  }
+  ~RawTx() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  bool ok() const { return ok_; }
+  void send(canid_t id, const std::uint8_t* data, std::uint8_t len) {
+    can_frame f{};
+    f.can_id = id;
+    f.len = len;
+    std::memcpy(f.data, data, len);
+    ASSERT_EQ(::write(fd_, &f, sizeof(f)), static_cast<ssize_t>(sizeof(f)));
+  }
+  void send(const hal::CanFrame& f) { send(f.id, f.data, f.len); }
+
+ private:
+  int fd_ = -1;
+  bool ok_ = false;
+};
+
+// Once started, the emulator goes quiet and this test plays the drives by hand.
+TEST(SocketcanBackend, ReadJudgesEveryFrame) {
+  hal::SocketcanHardware hw(backend_config());
+  {
+    bench::EmulatorThread emu(bench::bench_emulator_config());
+    ASSERT_TRUE(hw.start()) << hw.error();
+    hal::Feedback fb;
+    ASSERT_EQ(hw.read(0, fb), hal::IoStatus::kOk);
+  }
+  const hal::DriveProtocol p(hw.config().can);
+  RawTx tx;
+  ASSERT_TRUE(tx.ok());
+  auto feedback = [&](hal::Joint j, std::uint8_t seq) {
+    hal::FeedbackMessage m;
+    m.joint = j;
+    m.sequence = seq;
+    m.status = hal::status::kReady;
+    m.encoder_counts = 1000 + seq;
+    hal::CanFrame f;
+    EXPECT_EQ(p.encode_feedback(m, f), hal::EncodeResult::kOk);
+    return f;
+  };
+  hal::Feedback fb;
+  ASSERT_EQ(hw.write(0, 1'000'000, hal::Command{}), hal::IoStatus::kOk);
+  const std::uint8_t seq = hw.last_sequence();
+  tx.send(feedback(hal::Joint::kHip, static_cast<std::uint8_t>(seq - 2)));  // late: stale
+  tx.send(feedback(hal::Joint::kHip, seq));
+  tx.send(feedback(hal::Joint::kHip, seq));  // again: duplicate
+  tx.send(feedback(hal::Joint::kKnee, seq));
+  const std::uint8_t short_fb[7]{};
+  tx.send(hw.config().can.drives[2].feedback_id, short_fb, 7);  // malformed: DLC 7
+  const std::uint8_t err[8]{};
+  tx.send(CAN_ERR_FLAG | CAN_ERR_CRTL, err, 8);
+  const auto before = hw.tracker_stats();
+  EXPECT_EQ(hw.read(1'000'000, fb), hal::IoStatus::kOk);  // ankle never answers: waits 20 ms
+  EXPECT_TRUE(fb.joints[0].fresh);
+  EXPECT_EQ(fb.joints[0].encoder_counts, 1000 + seq);
+  EXPECT_TRUE(fb.joints[1].fresh);
+  EXPECT_FALSE(fb.joints[2].fresh);
+  EXPECT_EQ(hw.tracker_stats().stale - before.stale, 1u);
+  EXPECT_EQ(hw.tracker_stats().duplicate - before.duplicate, 1u);
+  EXPECT_EQ(fb.link_errors, 2u) << "one malformed frame, one error frame";
+  EXPECT_EQ(hw.stats().late_reads, 1u);
+  // Two more reads without the ankle: lost after can.yaml's 3 cycles, status cleared.
+  for (int k = 0; k < 2; ++k) {
+    ASSERT_EQ(hw.write(0, 1'000'000, hal::Command{}), hal::IoStatus::kOk);
+    tx.send(feedback(hal::Joint::kHip, hw.last_sequence()));
+    tx.send(feedback(hal::Joint::kKnee, hw.last_sequence()));
+    hw.read(2'000'000, fb);
+    EXPECT_EQ((fb.joints[2].status & hal::status::kReady) == 0, k == 1) << "read " << k + 2;
+  }
+  EXPECT_EQ(fb.link_errors, 0u);
+  hw.stop();
+}
+
+}  // namespace
+}  // namespace llrr

@@ -1,0 +1,301 @@
+// The SocketCAN backend's bookkeeping (FeedbackTracker) and the drive emulator's core
+// (EmulatedDrives), frame by frame, without a socket: these run on any host.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "firmware/app/backend_factory.h"
+#include "firmware/config/board_config.h"
+#include "hal/can_protocol/emcy_codes.h"
+#include "hal/can_protocol/sequence.h"
+#include "hal/socketcan/feedback_tracker.h"
+#include "host_tools/drive_emu/emulator_config.h"
+
+namespace llrr {
+namespace {
+
+using hal::FeedbackMessage;
+using hal::FeedbackTracker;
+using hal::Joint;
+
+FeedbackMessage answer(Joint j, std::uint8_t seq, std::int32_t counts = 100) {
+  FeedbackMessage m;
+  m.joint = j;
+  m.sequence = seq;
+  m.encoder_counts = counts;
+  m.status = hal::status::kReady;
+  return m;
+}
+
+void answer_all(FeedbackTracker& t, std::uint8_t seq) {
+  for (Joint j : {Joint::kHip, Joint::kKnee, Joint::kAnkle}) t.on_feedback(answer(j, seq), 1);
+}
+
+TEST(FeedbackTracker, FreshOnlyForTheLatestCommandAndOncePerRead) {
+  FeedbackTracker t(3);
+  t.command_sent(7);
+  answer_all(t, 7);
+  EXPECT_TRUE(t.all_answered());
+  hal::Feedback fb;
+  EXPECT_EQ(t.close_read(1000, fb), 3);
+  EXPECT_TRUE(fb.joints[1].fresh);
+  EXPECT_EQ(fb.joints[1].sample_time_ns, 1000);
+  // The same frame again is a duplicate, an answer to 7 after 8 went out is stale.
+  t.on_feedback(answer(Joint::kKnee, 7), 2);
+  t.command_sent(8);
+  t.on_feedback(answer(Joint::kHip, 6), 2);
+  EXPECT_EQ(t.stats().duplicate, 1u);
+  EXPECT_EQ(t.stats().stale, 1u);
+  EXPECT_EQ(t.close_read(2000, fb), 0);
+  EXPECT_FALSE(fb.joints[0].fresh);
+  EXPECT_EQ(fb.joints[0].sample_time_ns, 1000) << "a missed sample keeps its old time";
+}
+
+TEST(FeedbackTracker, DriveIsLostAfterTimeoutCyclesAndRecovers) {
+  FeedbackTracker t(3);
+  hal::Feedback fb;
+  t.command_sent(1);
+  answer_all(t, 1);
+  t.close_read(0, fb);
+  for (std::uint8_t k = 2; k <= 4; ++k) {
+    t.command_sent(k);
+    t.on_feedback(answer(Joint::kHip, k), 0);
+    t.on_feedback(answer(Joint::kAnkle, k), 0);  // knee silent
+    t.close_read(k, fb);
+    const bool lost = k == 4;
+    EXPECT_EQ(t.lost(1), lost) << "after " << (k - 1) << " misses";
+    EXPECT_EQ((fb.joints[1].status & hal::status::kReady) == 0, lost);
+    EXPECT_NE(fb.joints[0].status & hal::status::kReady, 0);
+  }
+  EXPECT_EQ(t.stats().timeouts, 1u);
+  t.command_sent(5);
+  answer_all(t, 5);
+  t.close_read(5, fb);
+  EXPECT_FALSE(t.lost(1));
+  EXPECT_NE(fb.joints[1].status & hal::status::kReady, 0);
+}
+
+TEST(FeedbackTracker, EmcyFaultsShowUntilErrorReset) {
+  FeedbackTracker t(3);
+  hal::Feedback fb;
+  hal::EmcyMessage e;
+  e.joint = Joint::kAnkle;
+  e.faults = hal::drive_fault::kInternal;
+  t.on_emcy(e);
+  t.command_sent(1);
+  answer_all(t, 1);  // the feedback itself still says no fault
+  t.close_read(0, fb);
+  EXPECT_EQ(fb.joints[2].faults, hal::drive_fault::kInternal);
+  EXPECT_NE(fb.joints[2].status & hal::status::kFault, 0);
+  e.faults = 0;
+  t.on_emcy(e);
+  t.command_sent(2);
+  answer_all(t, 2);
+  t.close_read(1, fb);
+  EXPECT_EQ(fb.joints[2].faults, 0);
+}
+
+TEST(FeedbackTracker, EncoderCountsFollowTheirWrapAt24Bits) {
+  FeedbackTracker t(3);
+  hal::Feedback fb;
+  t.command_sent(1);
+  t.on_feedback(answer(Joint::kHip, 1, 0x7FFFF0), 0);  // wire values are 24-bit, sign-extended
+  t.close_read(0, fb);
+  t.command_sent(2);
+  t.on_feedback(answer(Joint::kHip, 2, -0x800000 + 0x10), 0);  // +0x20 counts across the wrap
+  t.close_read(1, fb);
+  EXPECT_EQ(fb.joints[0].encoder_counts, 0x7FFFF0 + 0x20);
+}
+
+TEST(FeedbackTracker, HeartbeatOutsideOperationalMeansNotFollowing) {
+  FeedbackTracker t(3);
+  t.require_operational(true);
+  hal::Feedback fb;
+  t.on_heartbeat({Joint::kHip, hal::NmtState::kOperational});
+  t.on_heartbeat({Joint::kKnee, hal::NmtState::kOperational});
+  t.on_heartbeat({Joint::kAnkle, hal::NmtState::kPreOperational});
+  t.command_sent(1);
+  answer_all(t, 1);
+  t.close_read(0, fb);
+  EXPECT_NE(fb.joints[0].status & hal::status::kReady, 0);
+  EXPECT_EQ(fb.joints[2].status & hal::status::kReady, 0);
+}
+
+// --- the drive emulator's core ---
+
+tools::EmulatorConfig bench_config() {
+  return tools::emulator_config_from_board(LLRR_SOURCE_DIR "/boards/vcan-bench/board.yaml");
+}
+
+struct Bus {
+  explicit Bus(const tools::EmulatorConfig& c) : protocol(c.can), drives(c) {}
+  hal::DriveProtocol protocol;
+  tools::EmulatedDrives drives;
+  std::vector<hal::CanFrame> out;
+
+  void nmt(hal::NmtCommand c, hal::TimeNs now) {
+    hal::CanFrame f;
+    ASSERT_EQ(protocol.encode_nmt({c, 0}, f), hal::EncodeResult::kOk);
+    drives.on_frame(f, now, out);
+  }
+  void command(const hal::Command& c, std::uint8_t seq, hal::TimeNs now) {
+    hal::CanFrame f;
+    ASSERT_EQ(protocol.encode_command(c, seq, f), hal::EncodeResult::kOk);
+    drives.on_frame(f, now, out);
+  }
+  std::vector<hal::DecodedFrame> take() {
+    std::vector<hal::DecodedFrame> r;
+    for (const auto& f : out) {
+      hal::DecodedFrame d;
+      EXPECT_EQ(protocol.decode(f, d), hal::DecodeResult::kOk) << "emulator sent an undecodable frame";
+      r.push_back(d);
+    }
+    out.clear();
+    return r;
+  }
+};
+
+int count(const std::vector<hal::DecodedFrame>& v, hal::FrameKind k) {
+  int n = 0;
+  for (const auto& d : v) n += d.type.kind == k ? 1 : 0;
+  return n;
+}
+
+TEST(EmulatedDrives, BootsToPreOperationalAndAnswersOnlyWhenOperational) {
+  Bus bus(bench_config());
+  bus.drives.boot(0, bus.out);
+  auto f = bus.take();
+  ASSERT_EQ(count(f, hal::FrameKind::kHeartbeat), 6);  // boot-up + PRE-OPERATIONAL, each drive
+  EXPECT_EQ(f[0].heartbeat.state, hal::NmtState::kBootUp);
+  EXPECT_EQ(f.back().heartbeat.state, hal::NmtState::kPreOperational);
+  bus.command(hal::Command{}, 1, 1000);
+  EXPECT_TRUE(bus.take().empty()) << "PRE-OPERATIONAL drives do not process PDOs";
+  EXPECT_EQ(bus.drives.stats().cycles, 0u);
+  bus.nmt(hal::NmtCommand::kStart, 2000);
+  f = bus.take();
+  ASSERT_EQ(count(f, hal::FrameKind::kHeartbeat), 3);
+  EXPECT_EQ(f[0].heartbeat.state, hal::NmtState::kOperational);
+  bus.command(hal::Command{}, 42, 3000);
+  f = bus.take();
+  ASSERT_EQ(count(f, hal::FrameKind::kFeedback), 3);
+  for (const auto& d : f) EXPECT_EQ(d.feedback.sequence, 42);
+  EXPECT_EQ(bus.drives.stats().cycles, 1u);
+}
+
+// Lockstep: N commands over the bus move the plant exactly as N cycles of the in-process
+// plant backend (read at t_k, then write), whatever the wall-clock times of the frames.
+TEST(EmulatedDrives, LockstepMatchesThePlantBackendCycleForCycle) {
+  const tools::EmulatorConfig cfg = bench_config();
+  Bus bus(cfg);
+  bus.drives.boot(0, bus.out);
+  bus.nmt(hal::NmtCommand::kStart, 0);
+  bus.take();
+  hal::PlantHardware ref(cfg.plant);
+  ref.start();
+  const auto period = static_cast<hal::TimeNs>(1e9 / cfg.rate_hz);
+  hal::Feedback rfb;
+  ref.read(0, rfb);
+  hal::Command cmd;
+  for (auto& j : cmd.joints) {
+    j.enable = true;
+    j.duty = 0.3f;
+  }
+  // The reference gets what the drives get: the duty as quantised on the wire.
+  hal::CanFrame wire;
+  ASSERT_EQ(bus.protocol.encode_command(cmd, 0, wire), hal::EncodeResult::kOk);
+  hal::CommandMessage received;
+  ASSERT_EQ(bus.protocol.decode_command(wire, received), hal::DecodeResult::kOk);
+  for (int k = 0; k < 200; ++k) {
+    ref.write(k * period, (k + 1) * period, received.command);
+    ref.read((k + 1) * period, rfb);
+    // Wall times deliberately irregular: they must not matter.
+    bus.command(cmd, static_cast<std::uint8_t>(k), 1000 + 7919 * k * (k % 3));
+    const auto f = bus.take();
+    ASSERT_EQ(count(f, hal::FrameKind::kFeedback), 3);
+    for (const auto& d : f) {
+      if (d.type.kind != hal::FrameKind::kFeedback) continue;
+      const auto j = static_cast<std::size_t>(d.feedback.joint);
+      EXPECT_EQ(d.feedback.encoder_counts, hal::sign_extend_24(static_cast<std::uint32_t>(rfb.joints[j].encoder_counts)))
+          << "cycle " << k << " joint " << j;
+      EXPECT_EQ(d.feedback.status, rfb.joints[j].status);
+    }
+  }
+  EXPECT_NE(rfb.joints[1].encoder_counts, 0) << "the plant should have moved under 30% duty";
+}
+
+TEST(EmulatedDrives, CommandTimeoutOpensEnabledBridgesWithEmcy) {
+  tools::EmulatorConfig cfg = bench_config();
+  cfg.command_timeout_ns = 5'000'000;
+  Bus bus(cfg);
+  bus.drives.boot(0, bus.out);
+  bus.nmt(hal::NmtCommand::kStart, 0);
+  bus.take();
+  hal::Command cmd;
+  cmd.joints[1].enable = true;  // only the knee
+  bus.command(cmd, 1, 1'000'000);
+  bus.take();
+  bus.drives.tick(1'000'000 + 5'000'000, bus.out);  // exactly the timeout: not yet
+  EXPECT_EQ(count(bus.take(), hal::FrameKind::kEmcy), 0);
+  bus.drives.tick(1'000'000 + 5'000'001, bus.out);
+  const auto f = bus.take();
+  ASSERT_EQ(count(f, hal::FrameKind::kEmcy), 1);
+  for (const auto& d : f) {
+    if (d.type.kind != hal::FrameKind::kEmcy) continue;
+    EXPECT_EQ(d.emcy.joint, Joint::kKnee);
+    EXPECT_EQ(d.emcy.error_code, hal::emcy_code::kRpdoTimeout);
+    EXPECT_EQ(d.emcy.faults, hal::drive_fault::kCommandTimeout);
+  }
+  EXPECT_EQ(bus.drives.faults(0), 0) << "a disabled drive has nothing to protect";
+  bus.command(cmd, 2, 7'000'000);
+  for (const auto& d : bus.take()) {
+    if (d.type.kind == hal::FrameKind::kFeedback && d.feedback.joint == Joint::kKnee) {
+      EXPECT_EQ(d.feedback.faults, hal::drive_fault::kCommandTimeout);
+      EXPECT_EQ(d.feedback.status & hal::status::kEnabled, 0);
+    }
+  }
+}
+
+TEST(EmulatedDrives, FaultPlanActsAtItsEmulatedTime) {
+  tools::EmulatorConfig cfg = bench_config();
+  cfg.command_timeout_ns = 0;
+  cfg.faults.silence.push_back(tools::parse_joint_at("ankle@0.005", false, false));
+  cfg.faults.drive_faults.push_back(tools::parse_joint_at("hip@0.003", true, false));
+  Bus bus(cfg);
+  bus.drives.boot(0, bus.out);
+  bus.nmt(hal::NmtCommand::kStart, 0);
+  bus.take();
+  for (int k = 0; k < 8; ++k) {
+    bus.command(hal::Command{}, static_cast<std::uint8_t>(k), 0);
+    const auto f = bus.take();
+    bool ankle = false;
+    std::uint16_t hip_faults = 0;
+    for (const auto& d : f) {
+      if (d.type.kind != hal::FrameKind::kFeedback) continue;
+      ankle = ankle || d.feedback.joint == Joint::kAnkle;
+      if (d.feedback.joint == Joint::kHip) hip_faults = d.feedback.faults;
+    }
+    // Cycle k+1 answers command k and covers emulated time [k, k+1) ms.
+    EXPECT_EQ(ankle, k < 5) << "cycle " << k + 1;
+    EXPECT_EQ(hip_faults != 0, k >= 3) << "cycle " << k + 1;
+    if (k == 3) {
+      EXPECT_EQ(count(f, hal::FrameKind::kEmcy), 1) << "the fault is announced once";
+    }
+  }
+  ASSERT_EQ(bus.drives.injections().size(), 2u);
+}
+
+TEST(FaultPlan, RejectsMalformedSpecs) {
+  EXPECT_THROW(tools::parse_joint_at("elbow@1", true, false), std::invalid_argument);
+  EXPECT_THROW(tools::parse_joint_at("knee", true, false), std::invalid_argument);
+  EXPECT_THROW(tools::parse_joint_at("knee@x", true, false), std::invalid_argument);
+  EXPECT_THROW(tools::parse_joint_at("knee@1:5", true, false), std::invalid_argument);
+  EXPECT_EQ(tools::parse_joint_at("knee@1.5:-300", true, true).counts, -300);
+  tools::FaultPlan p;
+  EXPECT_THROW(tools::parse_drop("120", p), std::invalid_argument);
+  tools::parse_drop("25@0.5", p);
+  EXPECT_DOUBLE_EQ(p.drop_feedback_pct, 25.0);
+  EXPECT_DOUBLE_EQ(p.drop_from_s, 0.5);
+}
+
+}  // namespace
+}  // namespace llrr
