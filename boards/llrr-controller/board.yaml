@@ -39,9 +39,9 @@ limits:
           velocity_max_deg_s: 250, current_max_A: 15, tracking_error_max_deg: 8}
   ankle: {soft_min_deg: 60,   soft_max_deg: 120, hard_min_deg: 55,   hard_max_deg: 125,
           velocity_max_deg_s: 250, current_max_A: 10, tracking_error_max_deg: 8}
-  # Stiction can hold a light joint (the ankle) still for tens of ms while a slow reference
-  # creeps: a frozen-encoder verdict must outlast that (measured: ~60 ms on the ankle).
-  frozen_encoder_cycles: 100
+  # Counts unchanged this long while the reference moves AND the motor's back-EMF says the
+  # joint moved: a dead encoder (stiction alone does not trip it; firmware/safety/README.md).
+  frozen_encoder_cycles: 20
   frozen_min_ref_speed_deg_s: 5
   stale_timeout_ms: 3
   enable_timeout_ms: 200

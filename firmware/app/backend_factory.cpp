@@ -26,6 +26,7 @@ hal::PlantHardwareConfig plant_hardware_config(const BoardConfig& board) {
   c.noise_seed = p.noise_seed;
   c.enable_delay_ns = static_cast<hal::TimeNs>(std::llround(p.enable_delay_s * 1e9));
   c.drive_trip_current_A = p.drive_trip_current_A;
+  c.brake_when_disabled = p.disabled_bridge == "brake";
   if (p.initial_q_rad) {
     for (std::size_t j = 0; j < hal::kJointCount; ++j) c.initial_q_rad[static_cast<Eigen::Index>(j)] = (*p.initial_q_rad)[j];
   } else {

@@ -32,6 +32,7 @@ void visit_plant(ConfigReader r, PlantBackendConfig& c) {
   r.boolean("friction", c.options.friction);
   r.number("enable_delay_s", c.enable_delay_s, 0.0, 1.0, "s");
   r.number("drive_trip_current_A", c.drive_trip_current_A, 0.0, 1000.0, "A");
+  r.choice("disabled_bridge", c.disabled_bridge, {"brake", "float"});
   r.number("current_noise_A", c.current_noise_A, 0.0, 10.0, "A");
   std::int64_t seed = static_cast<std::int64_t>(c.noise_seed);
   r.integer("noise_seed", seed, 0, std::int64_t{1} << 62);

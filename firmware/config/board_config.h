@@ -30,6 +30,7 @@ struct PlantBackendConfig {
   sim::PlantOptions options{};
   double enable_delay_s = 0.005;
   double drive_trip_current_A = 18.0;
+  std::string disabled_bridge = "brake";  // brake (shorted windings) | float (all switches open)
   double current_noise_A = 0.0;
   std::uint64_t noise_seed = 1;
   // Model angles the plant starts at, at rest; absent: the posture's anatomical neutral.

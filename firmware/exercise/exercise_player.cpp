@@ -47,6 +47,16 @@ void ExercisePlayer::request_stop(double t_s) noexcept {
   stop_ = SoftStop::from_state(nominal(t), stop_settings_);
 }
 
+void ExercisePlayer::request_stop_from(double t_s, const Vec3& q_rad, const Vec3& qd_rad_s) noexcept {
+  if (stopping_) return;
+  stopping_ = true;
+  stop_t0_s_ = std::max(0.0, t_s);
+  Sample3 measured;
+  measured.pos = q_rad;
+  measured.vel = qd_rad_s;
+  stop_ = SoftStop::from_state(measured, stop_settings_);
+}
+
 bool ExercisePlayer::finished(double t_s) const noexcept {
   if (stopping_) return t_s >= stop_end_s();
   return t_s >= duration_s();

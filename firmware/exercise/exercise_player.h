@@ -26,6 +26,7 @@ class ExercisePlayer : public ReferenceSource {
   // ReferenceSource. Times are seconds since the player was started; t < 0 reads as 0.
   Reference sample(double t_s) noexcept final;
   void request_stop(double t_s) noexcept final;
+  void request_stop_from(double t_s, const Vec3& q_rad, const Vec3& qd_rad_s) noexcept final;
   bool finished(double t_s) const noexcept final;
 
   // The reference without any stop (what validation checks), as model-angle samples.

@@ -11,6 +11,10 @@ class ReferenceSource {
   virtual Reference sample(double t_s) noexcept = 0;
   // Real-time: begin a soft stop at t_s (decelerate smoothly to a hold at the reached pose).
   virtual void request_stop(double t_s) noexcept = 0;
+  // Real-time: the same, but braking from the *measured* state rather than the reference's
+  // (a protective stop: when the limb does not follow, e.g. a patient resisting, the stop
+  // must not keep pushing along the exercise towards where the limb should have been).
+  virtual void request_stop_from(double t_s, const Vec3& q_rad, const Vec3& qd_rad_s) noexcept = 0;
   // Real-time: true once the motion (or the soft stop) is over and the reference is constant.
   virtual bool finished(double t_s) const noexcept = 0;
 };

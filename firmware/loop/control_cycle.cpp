@@ -68,7 +68,11 @@ void ControlCycle::step(double t_s, hal::TimeNs now_ns, double dt_s, int consecu
   in.stop_finished = exercise_ != nullptr ? (run_t0_s_ < 0.0 || exercise_->finished(t_s - run_t0_s_)) : true;
   const SupervisorVerdict v = supervisor_.update(in);
   if (v.begin_controlled_stop && exercise_ != nullptr && run_t0_s_ >= 0.0) {
-    exercise_->request_stop(t_s - run_t0_s_);
+    if (v.stop_from_measured) {
+      exercise_->request_stop_from(t_s - run_t0_s_, state_.q_rad, state_.qd_rad_s);
+    } else {
+      exercise_->request_stop(t_s - run_t0_s_);
+    }
   }
 
   cmd = make_command(v, out, plan_.supply_V);

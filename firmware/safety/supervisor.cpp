@@ -448,6 +448,8 @@ SupervisorVerdict Supervisor::update(const SupervisorInput& in) noexcept {
     }
   }
 
+  // A stop that was about to begin is moot once the drives are off.
+  if (state_ == SafetyState::kFault) v.begin_controlled_stop = false;
   v.drives_enabled = drives_.commanded_enabled();
   // A state that became permissive in this cycle passes output from the next one: the
   // checks of this cycle ran under the stricter state.

@@ -33,8 +33,8 @@ struct JointSafetyLimits {
   double current_max_A = 10.0;
   double tracking_error_max_rad = 0.1;
   double encoder_jump_max_rad = 0.05;  // per sample; above this a step is implausible
-  // Time constant of the joint coasting at zero duty (inertia over back-EMF + viscous
-  // damping, J / b): q + qd * brake_time_s is where it would come to rest once disabled.
+  // Time constant of the joint coasting at zero duty with back-EMF braking (J / b): moving
+  // towards a hard limit with q + qd * brake_time_s beyond it is a predicted breach.
   double brake_time_s = 0.1;
 };
 

@@ -44,6 +44,8 @@ void PlantHardware::integrate_to(double t_s) noexcept {
       const auto& p = config_.robot.drives[j];
       if (drives_[j].enabled) {
         u[static_cast<Eigen::Index>(j)] = static_cast<double>(drives_[j].duty) * config_.supply_V;
+      } else if (config_.brake_when_disabled) {
+        u[static_cast<Eigen::Index>(j)] = 0.0;  // shorted windings: back-EMF braking
       } else {
         // Open bridge: the terminals sit at the back-EMF, so L di/dt = -R i and no torque
         // is produced once the current has died out.

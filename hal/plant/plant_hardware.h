@@ -8,9 +8,10 @@
 // The simulated drive (what the real H-bridge drive does, so firmware sees the same thing):
 //  - kReady while powered; the e-stop cuts motor power, so it clears kReady and kEnabled.
 //  - enable held for enable_delay -> kEnabled; releasing enable disables at once.
-//  - disabled bridge = all switches open: the motor floats. Current decays through the
-//    freewheel path with L/R and there is no braking torque. (sim::Plant's U = 0 would be
-//    shorted terminals, i.e. back-EMF braking, which this drive never does.)
+//  - disabled bridge (released, faulted or e-stopped): dynamic braking by default, i.e. the
+//    windings are shorted (U = 0) and the back-EMF brakes the joint; or, with
+//    brake_when_disabled = false, all switches open: the motor floats, current decays with
+//    L/R and there is no braking torque at all.
 //  - faults are sticky: kFault + fault bits, bridge off, until enable is released and raised.
 //  - its own overcurrent trip (hardware protection, independent of the firmware's limit).
 // Fault-injection and patient hooks are plain setters, safe to call between cycles from the
@@ -37,6 +38,11 @@ struct PlantHardwareConfig {
   std::uint64_t noise_seed = 1;
   TimeNs enable_delay_ns = 5'000'000;
   double drive_trip_current_A = 18.0;  // the drive's own protection; <= 0 disables it
+  // What a disabled (or faulted, or e-stopped) bridge does. Dynamic braking shorts the
+  // windings (U = 0): the back-EMF brakes the joint, Kg^2 Km Ke / R ~ 6.9 N m s here, so a
+  // limb released by a fault sinks slowly instead of falling. Floating opens every switch:
+  // no braking at all. Real drives must be configured for the same behaviour as the board.
+  bool brake_when_disabled = true;
   sim::Vec3 initial_q_rad = sim::Vec3::Zero();
 };
 

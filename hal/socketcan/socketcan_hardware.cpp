@@ -285,6 +285,9 @@ IoStatus SocketcanHardware::write(TimeNs now, TimeNs deadline, const Command& cm
 void SocketcanHardware::stop() {
   if (!socket_.is_open()) return;
   if (started_) {
+    // The loop's last write has no read after it: take its answers first, so the shutdown
+    // commands go out one at a time like every other (bounded, as in read()).
+    if (outstanding_) collect(mono_ns() + config_.feedback_wait_ns, kMaxFramesPerRead);
     // Zero duty first (the bridge, if still on, holds the motor at 0 V), then disable until
     // the drives confirm; each step waits for its answers, bounded.
     Command zero = last_cmd_;

@@ -62,9 +62,10 @@ class SocketcanHardware final : public RobotHardware {
   // then exchanges one disabled zero-duty command and requires every drive to answer ready
   // and fault-free. false with error() naming the drive (joint, node, id) that failed.
   bool start() override;
-  // Non-real-time, idempotent, blocks up to ~4 x feedback_wait: zero duty (enables as last
-  // commanded), then disabled commands until all drives report disabled (at most 3), then
-  // NMT stop to every node, then closes the socket.
+  // Non-real-time, idempotent, blocks up to ~5 x feedback_wait: the answers to a command
+  // still outstanding, then zero duty (enables as last commanded), then disabled commands
+  // until all drives report disabled (at most 3), then NMT stop to every node, then closes
+  // the socket.
   void stop() override;
   // Real-time. Waits at most feedback_wait (wall clock) for the answers to the last command,
   // draining at most 64 frames. kOk when at least one joint is fresh, kNoData when none,

@@ -179,8 +179,10 @@ void EmulatedDrives::on_command(const hal::CommandMessage& m, hal::TimeNs now_ns
   }
   if (!any_operational) return;  // PDOs are only processed in OPERATIONAL
 
-  apply_injections(emulated_time_s());
+  // This command opens cycle N (= cycles + 1), the period [N - 1, N) of emulated time; what
+  // is due by its start acts on this very answer and is recorded as cycle N.
   ++stats_.cycles;
+  apply_injections(static_cast<double>(stats_.cycles - 1) / config_.rate_hz);
   CommandRecord rec;
   rec.cycle = stats_.cycles;
   rec.sequence = m.sequence;
@@ -263,8 +265,9 @@ void EmulatedDrives::tick(hal::TimeNs now_ns, std::vector<hal::CanFrame>& out) {
         continue;
       }
       plant_->set_drive_fault(j, hal::drive_fault::kCommandTimeout);
+      // Between commands: the next answer (cycle cycles + 1) is the first to show it.
       injections_.push_back({std::string("command-timeout:") + hal::kJointNames[j], static_cast<int>(j),
-                             stats_.cycles, emulated_time_s()});
+                             stats_.cycles + 1, emulated_time_s()});
       tripped = true;
     }
     if (tripped) {

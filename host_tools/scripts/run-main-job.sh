@@ -33,14 +33,14 @@ printf '   %s\n' "${plots[@]}"
 
 # --- firmware session (h-runtime) -------------------------------------------------------
 # A default session through the firmware: cpm-knee with computed torque on the sim board
-# (virtual time, plant backend), then the gait on the upright variant of the board.
+# (virtual time, plant backend), then the gait cycle.
 llrr_firmware="$bin_dir/llrr-firmware"
 if [[ ! -x "$llrr_firmware" ]]; then
   echo "run-main-job: $llrr_firmware not found; build first: cmake --workflow --preset release" >&2
   exit 1
 fi
 fw_plots=()
-for session in "board.yaml cpm-knee" "standing.yaml gait"; do
+for session in "board.yaml cpm-knee" "board.yaml gait"; do
   read -r board exercise <<<"$session"
   echo "== llrr-firmware --board boards/sim/$board --exercise $exercise -> $out_dir/firmware-$exercise"
   "$llrr_firmware" --board "$repo/boards/sim/$board" --exercise "$exercise" --out "$out_dir/firmware-$exercise"

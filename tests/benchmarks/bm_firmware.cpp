@@ -27,7 +27,7 @@ std::string repo_root() {
   const std::string f = __FILE__;
   return f.substr(0, f.rfind("/tests/benchmarks/"));
 }
-const std::string kBoard = repo_root() + "/boards/sim/standing.yaml";
+const std::string kBoard = repo_root() + "/boards/sim/board.yaml";
 
 // The firmware of one session, wired by hand the way firmware/app/session.cpp does it.
 struct Rig {

@@ -38,10 +38,10 @@ struct Scenario {
   std::function<void(BoardConfig&)> edit_board;
   // After the first latched fault: end the injected condition, then try reset() (twice: once
   // while the condition may still be there, once after it was ended).
-  double early_reset_after_s = -1.0;  // < 0: no early attempt
-  double release_after_s = 0.03;
+  double early_reset_after_s = -1.0;  // after the latch; < 0: no early attempt
+  double release_after_s = 0.03;      // after the latch
   std::function<void(hal::PlantHardware&)> release;
-  double reset_after_s = 0.12;  // within the session's 0.2 s fault epilogue
+  double reset_after_s = 0.12;  // after FAULT is entered, within the session's 0.2 s epilogue
 };
 
 class FaultProbe final : public SessionProbe {
@@ -51,6 +51,7 @@ class FaultProbe final : public SessionProbe {
   void cycle_done(std::uint64_t /*index*/, double t_s, Supervisor& sup,
                   hal::PlantHardware* plant) noexcept override {
     if (sup.latched() && !t_latched_s) t_latched_s = t_s;
+    if (sup.state() == SafetyState::kFault && !t_fault_state_s) t_fault_state_s = t_s;
     if (t_latched_s) {
       const double since = t_s - *t_latched_s;
       if (s_.early_reset_after_s >= 0.0 && !early_reset_tried && since >= s_.early_reset_after_s) {
@@ -62,7 +63,7 @@ class FaultProbe final : public SessionProbe {
         t_released_s = t_s;
         if (s_.release && plant != nullptr) s_.release(*plant);
       }
-      if (!reset_t_s && since >= s_.reset_after_s) {
+      if (!reset_t_s && t_fault_state_s && t_s - *t_fault_state_s >= s_.reset_after_s) {
         reset_accepted = sup.reset();
         reset_t_s = t_s;
       }
@@ -85,6 +86,7 @@ class FaultProbe final : public SessionProbe {
   std::vector<CycleTruth> truth;
   bool truth_overflow = false;
   std::optional<double> t_latched_s;
+  std::optional<double> t_fault_state_s;
   bool early_reset_tried = false;
   bool early_reset = false;
   bool released = false;
@@ -138,35 +140,20 @@ inline FaultRun run_scenario(const Scenario& s) {
   return out;
 }
 
-// The plant's true angles stay inside the hard limits in every cycle in which the firmware
-// had any bridge on, i.e. could push. Once every bridge is open the limb is moved by gravity
-// and the patient alone (the drives are back-drivable and float): only the bed and mechanical
-// end stops, which the plant does not model, keep it inside then. That excursion is measured
-// and recorded as a test property (unpowered_excursion_deg_<joint>), not asserted.
+// The plant's true angles stay inside the hard limits in every cycle of the session: while a
+// bridge is on (the firmware could push) and after every bridge is off, when the drives brake
+// dynamically (shorted windings) and the limb settles under gravity and the patient alone.
 inline void expect_never_past_hard_limits(const FaultRun& r) {
   ASSERT_FALSE(r.truth.empty());
   for (std::size_t j = 0; j < 3; ++j) {
     const JointSafetyLimits& l = r.limits.joints[j];
-    double lo = INFINITY, hi = -INFINITY, beyond_unpowered = 0.0;
+    double lo = INFINITY, hi = -INFINITY;
     for (const CycleTruth& c : r.truth) {
-      const double q = c.q_true_rad[j];
-      if (c.bridge_on[0] || c.bridge_on[1] || c.bridge_on[2]) {
-        lo = std::fmin(lo, q);
-        hi = std::fmax(hi, q);
-      } else {
-        beyond_unpowered = std::fmax(beyond_unpowered,
-                                     std::fmax(l.hard_min_rad - q, q - l.hard_max_rad));
-      }
+      lo = std::fmin(lo, c.q_true_rad[j]);
+      hi = std::fmax(hi, c.q_true_rad[j]);
     }
-    EXPECT_GE(lo, l.hard_min_rad) << hal::kJointNames[j] << " driven below its hard limit";
-    EXPECT_LE(hi, l.hard_max_rad) << hal::kJointNames[j] << " driven above its hard limit";
-    const double excursion_deg = beyond_unpowered * 180.0 / 3.14159265358979323846;
-    ::testing::Test::RecordProperty(std::string("unpowered_excursion_deg_") + hal::kJointNames[j],
-                                    std::to_string(excursion_deg));
-    if (excursion_deg > 0.0) {
-      std::printf("note: %s fell %.1f deg past its hard limit with every bridge open (no end stop "
-                  "or bed in the plant)\n", hal::kJointNames[j], excursion_deg);
-    }
+    EXPECT_GE(lo, l.hard_min_rad) << hal::kJointNames[j] << " went below its hard limit";
+    EXPECT_LE(hi, l.hard_max_rad) << hal::kJointNames[j] << " went above its hard limit";
   }
 }
 

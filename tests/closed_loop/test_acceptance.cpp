@@ -12,7 +12,7 @@ namespace llrr::firmware {
 namespace {
 
 const std::string kBoard = std::string(LLRR_SOURCE_DIR) + "/boards/sim/board.yaml";
-const std::string kStanding = std::string(LLRR_SOURCE_DIR) + "/boards/sim/standing.yaml";
+const std::string kSupine = std::string(LLRR_SOURCE_DIR) + "/boards/sim/supine.yaml";
 
 SessionResult run(const std::string& board, const std::string& exercise, const std::string& controller) {
   SessionOptions o;
@@ -63,7 +63,7 @@ TEST(Acceptance, CpmKneeComputedTorqueTracksWithinHalfADegreeRms) {
   EXPECT_TRUE(r.faults.empty());
   // The exercise ran: 0 -> 60 deg -> 0 at 30 deg/s is 4 s of sweeps plus holds.
   EXPECT_GT(static_cast<double>(r.tracking_samples), 4.0 * r.rate_hz);
-  // The knee reached the exercise's 60 deg of flexion (model angle -60 deg in supine).
+  // The knee reached the exercise's 60 deg of flexion (model angle -60 deg in every posture).
   EXPECT_NEAR(r.max_abs_angle_deg[1], 60.0, 1.0);
   for (std::size_t j = 0; j < 3; ++j) {
     EXPECT_LT(r.rms_error_deg[j], 0.5) << hal::kJointNames[j];
@@ -73,7 +73,7 @@ TEST(Acceptance, CpmKneeComputedTorqueTracksWithinHalfADegreeRms) {
 }
 
 TEST(Acceptance, GaitComputedTorqueTracksWithinOneDegreeRms) {
-  const SessionResult r = run(kStanding, "gait", "computed-torque");
+  const SessionResult r = run(kBoard, "gait", "computed-torque");
   ASSERT_EQ(r.end, SessionEnd::kCompleted) << r.reason;
   // 10 cycles of 2 s plus one fade-in and one fade-out period.
   EXPECT_GT(static_cast<double>(r.tracking_samples), 20.0 * r.rate_hz);
@@ -81,14 +81,25 @@ TEST(Acceptance, GaitComputedTorqueTracksWithinOneDegreeRms) {
   expect_telemetry_agrees(r);
 }
 
+// The supine variant: computed torque still meets the CPM targets there, with the hip holding
+// the straight horizontal leg near its current limit.
+TEST(Acceptance, CpmKneeComputedTorqueTracksSupineToo) {
+  const SessionResult r = run(kSupine, "cpm-knee", "computed-torque");
+  ASSERT_EQ(r.end, SessionEnd::kCompleted) << r.reason;
+  for (std::size_t j = 0; j < 3; ++j) {
+    EXPECT_LT(r.rms_error_deg[j], 0.5) << hal::kJointNames[j];
+    EXPECT_LT(r.max_error_deg[j], 1.5) << hal::kJointNames[j];
+  }
+}
+
 // The PID-only figures, for the report; on the supine board PID cannot hold the straight leg
 // without a fault (no gravity model: the integrator has to build ~22 V while the leg drops).
 TEST(Acceptance, PidFiguresForTheRecord) {
-  const SessionResult supine = run(kBoard, "cpm-knee", "pid");
+  const SessionResult supine = run(kSupine, "cpm-knee", "pid");
   EXPECT_NE(supine.end, SessionEnd::kError) << supine.reason;
-  const SessionResult standing = run(kStanding, "cpm-knee", "pid");
+  const SessionResult standing = run(kBoard, "cpm-knee", "pid");
   ASSERT_EQ(standing.end, SessionEnd::kCompleted) << standing.reason;
-  const SessionResult gait = run(kStanding, "gait", "pid");
+  const SessionResult gait = run(kBoard, "gait", "pid");
   ASSERT_EQ(gait.end, SessionEnd::kCompleted) << gait.reason;
   expect_telemetry_agrees(gait);
 }

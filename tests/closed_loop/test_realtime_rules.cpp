@@ -38,7 +38,6 @@ namespace llrr::firmware {
 namespace {
 
 const std::string kBoard = std::string(LLRR_SOURCE_DIR) + "/boards/sim/board.yaml";
-const std::string kStanding = std::string(LLRR_SOURCE_DIR) + "/boards/sim/standing.yaml";
 
 // Arms the counter for the whole of every cycle from `from` on: read, estimate, control,
 // supervise, write, overrun check, statistics, telemetry push.
@@ -87,8 +86,8 @@ void expect_no_allocation(const std::string& board, const std::string& exercise,
 }
 
 TEST(RealtimeRules, CycleNeverAllocatesWithComputedTorque) { expect_no_allocation(kBoard, "cpm-knee", "computed-torque"); }
-TEST(RealtimeRules, CycleNeverAllocatesWithPid) { expect_no_allocation(kStanding, "gait", "pid"); }
-TEST(RealtimeRules, CycleNeverAllocatesWithImpedance) { expect_no_allocation(kStanding, "cpm-knee", "impedance"); }
+TEST(RealtimeRules, CycleNeverAllocatesWithPid) { expect_no_allocation(kBoard, "gait", "pid"); }
+TEST(RealtimeRules, CycleNeverAllocatesWithImpedance) { expect_no_allocation(kBoard, "cpm-knee", "impedance"); }
 TEST(RealtimeRules, CycleNeverAllocatesThroughAFaultAndItsStop) {
   expect_no_allocation(kBoard, "cpm-knee", "computed-torque", {"drive-fault:knee@2", "overruns:2@1"});
 }

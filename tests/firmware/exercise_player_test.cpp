@@ -134,6 +134,32 @@ TEST(CpmKnee, SoftStopFromMidMotionDeceleratesToRestWithinBound) {
   EXPECT_DOUBLE_EQ(p->stop_end_s(), t_end);
 }
 
+TEST(CpmKnee, ProtectiveStopBrakesFromTheMeasuredStateNotTheReference) {
+  const Exercise ex = load_exercise("cpm-knee");
+  const ExerciseLimits limits = default_exercise_limits(kSupine);
+  auto p = compile_exercise(ex, kSupine, limits, kSupine.to_model_rad(Vec3::Zero()));
+  const double t_stop = 1.0;
+  const Reference ref = p->sample(t_stop);
+  // The patient holds the knee 10 deg behind the reference, moving slowly the other way.
+  const Vec3 q_meas = ref.q_rad + Vec3(0.0, 10 * kDeg, 0.0);
+  const Vec3 qd_meas(0.0, 0.05, 0.0);
+  p->request_stop_from(t_stop, q_meas, qd_meas);
+  const Reference at = p->sample(t_stop);
+  EXPECT_TRUE(at.q_rad.isApprox(q_meas, 1e-12));
+  EXPECT_TRUE(at.qd_rad_s.isApprox(qd_meas, 1e-12));
+  const double t_end = p->stop_end_s();
+  const Reference rest = p->sample(t_end + 0.5);
+  EXPECT_EQ(rest.qd_rad_s.norm(), 0.0);
+  // Braking from 0.05 rad/s travels v T / 2 in the direction the limb moved, never towards
+  // the exercise's reference (which lies in the opposite direction).
+  const double T = t_end - t_stop;
+  EXPECT_NEAR(rest.q_rad[1], q_meas[1] + qd_meas[1] * T / 2, 1e-12);
+  for (double t = t_stop; t <= t_end; t += 1e-3) EXPECT_GE(p->sample(t).q_rad[1], q_meas[1] - 1e-12);
+  // The first request wins here too.
+  p->request_stop(t_stop + 0.1);
+  EXPECT_DOUBLE_EQ(p->stop_end_s(), t_end);
+}
+
 TEST(CpmKnee, StopDuringTheSoftStart) {
   const Exercise ex = load_exercise("cpm-knee");
   const ExerciseLimits limits = default_exercise_limits(kSupine);

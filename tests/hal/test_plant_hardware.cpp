@@ -79,9 +79,10 @@ TEST(PlantHardware, EnableIsDelayedAndReleaseIsImmediate) {
   EXPECT_EQ(fb.joints[0].status & status::kEnabled, 0);
 }
 
-TEST(PlantHardware, DutyTimesSupplyDrivesTheJointAndDisabledBridgeFloats) {
+TEST(PlantHardware, DutyTimesSupplyDrivesTheJointAndAFloatingBridgeDoesNotBrake) {
   PlantHardwareConfig cfg = zero_gravity_config();
   cfg.enable_delay_ns = 0;
+  cfg.brake_when_disabled = false;
   PlantHardware hw(cfg);
   Feedback fb;
   hw.read(0, fb);
@@ -173,13 +174,37 @@ TEST(PlantHardware, FrozenEncoderHoldsWhileTheJointMoves) {
 }
 
 TEST(PlantHardware, ExternalTorqueMovesADisabledJoint) {
-  PlantHardware hw(zero_gravity_config());
+  PlantHardwareConfig cfg = zero_gravity_config();
+  cfg.brake_when_disabled = false;
+  PlantHardware hw(cfg);
   Feedback fb;
   hw.read(0, fb);
   hw.set_external_torque(2, 3.0);  // well above the 0.9 N m breakaway
   hw.read(200 * kMs, fb);
   EXPECT_GT(hw.plant().state().q_rad[2], 0.1);
   EXPECT_GT(fb.joints[2].encoder_counts, 0);
+}
+
+// The default disabled bridge shorts the windings: the back-EMF current brakes the joint, so
+// a torque pushing a disabled joint settles at the analytic speed where it balances friction
+// and braking: qd = (tau - Fc) / (b + Kg^2 Km Ke / R).
+TEST(PlantHardware, DisabledBridgeBrakesDynamicallyByDefault) {
+  PlantHardwareConfig cfg = zero_gravity_config();
+  ASSERT_TRUE(cfg.brake_when_disabled);
+  PlantHardware hw(cfg);
+  Feedback fb;
+  hw.read(0, fb);
+  const double tau_Nm = 3.0;
+  hw.set_external_torque(2, tau_Nm);
+  hw.read(200 * kMs, fb);
+  EXPECT_DOUBLE_EQ(hw.applied_voltage_V(2), 0.0);
+  const auto& d = cfg.robot.drives[2];
+  const double braking_Nm_s = d.gear_ratio * d.gear_ratio * d.torque_constant_Nm_A * d.back_emf_V_s / d.resistance_Ohm;
+  const double expected_qd = (tau_Nm - d.coulomb_friction_Nm) / (d.viscous_friction_Nm_s + braking_Nm_s);
+  EXPECT_NEAR(hw.plant().state().qd_rad_s[2], expected_qd, 0.005 * expected_qd);
+  // The braking current flows against the motion: i = -Ke Kg qd / R.
+  const double expected_i = -d.back_emf_V_s * d.gear_ratio * expected_qd / d.resistance_Ohm;
+  EXPECT_NEAR(fb.joints[2].current_A, expected_i, 0.02);
 }
 
 TEST(PlantHardware, RunsAreDeterministic) {

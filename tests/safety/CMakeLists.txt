@@ -1,5 +1,5 @@
 # Safety supervisor unit tests: synthetic SupervisorInput sequences, no plant, no loop.
 foreach(_t test_supervisor_faults test_supervisor_state_machine test_fault_log_and_codes
            test_supervisor_realtime test_command_gate test_drive_enable test_frozen_encoder)
-  llrr_add_test(NAME ${_t} SOURCES ${_t}.cpp LIBS llrr_firmware LABELS safety unit TIMEOUT 60)
+  llrr_add_test(NAME ${_t} SOURCES ${_t}.cpp LIBS llrr_firmware LABELS safety TIMEOUT 60)
 endforeach()

@@ -120,16 +120,29 @@ TEST(CanSocket, KernelDropsAreCountedFromRxqOverflow) {
   CanSocket tx, rx;
   ASSERT_TRUE(tx.open(bench::vcan_iface(), {}));
   const std::array<std::uint32_t, 1> ids{0x5D1};
-  ASSERT_TRUE(rx.open(bench::vcan_iface(), ids, 4096));  // the kernel's minimum: a few frames
+  // An explicit SO_RCVBUF overrides the VM's large rmem_default; the kernel doubles 4096 and
+  // keeps at least its minimum: room for about ten frames (each skb costs ~1 KiB of truesize).
+  ASSERT_TRUE(rx.open(bench::vcan_iface(), ids, 4096));
+  // Flood without reading. vcan loops each frame back inside send(), so the receive queue
+  // is full long before the last one.
   constexpr int kSent = 400;
-  for (int i = 0; i < kSent; ++i) ASSERT_EQ(tx.send(frame(0x5D1, static_cast<std::uint8_t>(i))), CanIo::kDone);
+  for (int i = 0; i < kSent; ++i) ASSERT_EQ(tx.send(frame(0x5D1, static_cast<std::uint8_t>(i))), CanIo::kDone) << i;
   RawCanFrame got;
   std::uint64_t received = 0;
-  while (receive_within(rx, got, 100'000'000)) ++received;
-  ASSERT_LT(received, static_cast<std::uint64_t>(kSent)) << "the buffer should have overflowed";
-  // The counter arrives with the frames received after the drops; the last drops may trail.
-  EXPECT_GT(rx.stats().rx_overflows, 0u);
-  EXPECT_LE(received + rx.stats().rx_overflows, static_cast<std::uint64_t>(kSent));
+  while (rx.receive(got) == CanIo::kDone) ++received;
+  ASSERT_GT(received, 0u);
+  ASSERT_LT(received, static_cast<std::uint64_t>(kSent)) << "the 8 KiB buffer should have overflowed";
+  // The kernel stamps its drop total on the frames it queues AFTER the drops; the frames
+  // drained above were all queued before them. One more frame, into the now empty queue,
+  // carries the full count.
+  const RawCanFrame marker = frame(0x5D1, 0xA5, 3);
+  ASSERT_EQ(tx.send(marker), CanIo::kDone);
+  ASSERT_TRUE(receive_within(rx, got));
+  EXPECT_EQ(got.len, 3);
+  EXPECT_EQ(got.data[0], 0xA5);
+  EXPECT_EQ(rx.stats().rx_overflows, static_cast<std::uint64_t>(kSent) - received)
+      << "every frame sent and not received was counted as a kernel drop (received " << received << ")";
+  EXPECT_EQ(rx.stats().rx_frames, received + 1);
 }
 
 TEST(CanSocket, WaitReadableIsBounded) {

@@ -86,9 +86,21 @@ TEST(CandumpCapture, EverySessionFrameDecodesBack) {
 
   std::map<std::string, std::uint64_t> by_frame;
   std::uint64_t undecodable = 0;
-  std::map<int, int> answers;  // sequence of the latest command -> feedbacks carrying it
-  int latest = -1;
-  std::uint64_t unanswered = 0, commands = 0;
+  // Feedbacks are matched to commands by sequence, not by position: after a VM scheduling
+  // hiccup longer than feedback_wait the controller moves on, and the late answer lands
+  // after the next command (the backend ignores it as stale). The 8-bit sequence wraps every
+  // 256 commands, far more than ever outstanding, so "the latest command with this sequence"
+  // is unambiguous.
+  std::vector<int> answers;                  // per command, in log order
+  std::map<int, std::size_t> command_of_seq;  // sequence -> index of its latest command
+  std::uint64_t late = 0, orphans = 0;
+  auto sequence_of = [](const nlohmann::json& j) {
+    int seq = -1;
+    for (auto it = j["signals"].begin(); it != j["signals"].end(); ++it) {
+      if (it.key().find("SEQ") != std::string::npos || it.key().find("seq") != std::string::npos) seq = it.value();
+    }
+    return seq;
+  };
   for (const std::string& l : decoded) {
     const auto j = nlohmann::json::parse(l);
     if (j["frame"].is_null()) {
@@ -98,34 +110,37 @@ TEST(CandumpCapture, EverySessionFrameDecodesBack) {
     const std::string name = j["frame"];
     ++by_frame[name];
     if (name == "COMMAND") {
-      if (latest >= 0 && answers[latest] != 3) ++unanswered;
-      latest = -1;
-      for (auto it = j["signals"].begin(); it != j["signals"].end(); ++it) {
-        if (it.key().find("SEQ") != std::string::npos || it.key().find("seq") != std::string::npos) latest = it.value();
+      const int seq = sequence_of(j);
+      ASSERT_GE(seq, 0) << "no sequence signal in " << l;
+      command_of_seq[seq] = answers.size();
+      answers.push_back(0);
+    } else if (name.rfind("FEEDBACK_", 0) == 0) {
+      const int seq = sequence_of(j);
+      ASSERT_GE(seq, 0) << "no sequence signal in " << l;
+      const auto it = command_of_seq.find(seq);
+      if (it == command_of_seq.end()) {
+        ++orphans;
+        continue;
       }
-      ASSERT_GE(latest, 0) << "no sequence signal in " << l;
-      answers[latest] = 0;
-      ++commands;
-    } else if (name.rfind("FEEDBACK_", 0) == 0 && latest >= 0) {
-      for (auto it = j["signals"].begin(); it != j["signals"].end(); ++it) {
-        if ((it.key().find("SEQ") != std::string::npos || it.key().find("seq") != std::string::npos) &&
-            it.value() == latest) {
-          ++answers[latest];
-        }
-      }
+      ++answers[it->second];
+      if (it->second + 1 != answers.size()) ++late;
     }
   }
-  if (latest >= 0 && answers[latest] != 3) ++unanswered;
+  const std::uint64_t commands = answers.size();
+  std::uint64_t unanswered = 0;
+  for (int a : answers) unanswered += a != 3 ? 1 : 0;
   EXPECT_EQ(undecodable, 0u);
   std::uint64_t total = undecodable;
   for (const auto& [name, n] : by_frame) total += n;
   EXPECT_EQ(total, logged.size());
   EXPECT_GE(commands, r.cycles);
-  EXPECT_EQ(unanswered, 0u) << "every command answered by three feedbacks with its sequence";
+  EXPECT_EQ(unanswered, 0u) << "every command answered by exactly three feedbacks with its sequence";
+  EXPECT_EQ(orphans, 0u) << "no feedback carrying a sequence that was never commanded";
   EXPECT_EQ(by_frame["FEEDBACK_HIP"], commands);
   EXPECT_GE(by_frame["NMT"], 2u) << "start and stop";
   EXPECT_GE(by_frame["HEARTBEAT_KNEE"], 3u);
-  std::printf("candump: %zu frames, %llu commands;", logged.size(), static_cast<unsigned long long>(commands));
+  std::printf("candump: %zu frames, %llu commands (%llu answers after the next command);", logged.size(),
+              static_cast<unsigned long long>(commands), static_cast<unsigned long long>(late));
   for (const auto& [name, n] : by_frame) std::printf(" %s %llu", name.c_str(), static_cast<unsigned long long>(n));
   std::printf("\n");
 }

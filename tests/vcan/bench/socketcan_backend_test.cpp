@@ -33,6 +33,13 @@ TEST(SocketcanBackend, StartsWhenAllThreeDrivesAreHealthyAndStopsThemCleanly) {
   ASSERT_TRUE(hw.start()) << hw.error();
   hal::Feedback fb;
   EXPECT_EQ(hw.read(0, fb), hal::IoStatus::kOk);
+  hal::Feedback fb2;
+  EXPECT_EQ(hw.read(1'000'000, fb2), hal::IoStatus::kOk) << "a read without a write polls the drives";
+  for (const auto& j : fb2.joints) {
+    EXPECT_TRUE(j.fresh);
+    EXPECT_EQ(j.sample_time_ns, 1'000'000) << "a fresh sample carries the time of the read that took it";
+  }
+  EXPECT_EQ(hw.stats().polls, 1u);
   for (const auto& j : fb.joints) {
     EXPECT_TRUE(j.fresh);
     EXPECT_NE(j.status & hal::status::kReady, 0);
@@ -45,7 +52,12 @@ TEST(SocketcanBackend, StartsWhenAllThreeDrivesAreHealthyAndStopsThemCleanly) {
     ASSERT_EQ(hw.read((k + 1) * 1'000'000, fb), hal::IoStatus::kOk);
   }
   for (const auto& j : fb.joints) EXPECT_NE(j.status & hal::status::kEnabled, 0) << "enable delay is 2 ms";
+  // As at the end of a session: a last write with no read after it. stop() takes its answers
+  // before sending its own commands, so none of them arrives stale.
+  ASSERT_EQ(hw.write(21'000'000, 22'000'000, cmd), hal::IoStatus::kOk);
   hw.stop();
+  EXPECT_EQ(hw.tracker_stats().stale, 0u) << "every answer matched the command outstanding when it came";
+  EXPECT_EQ(hw.tracker_stats().duplicate, 0u);
   emu.stop();
   const auto& cmds = emu.drives().commands();
   ASSERT_GE(cmds.size(), 3u);

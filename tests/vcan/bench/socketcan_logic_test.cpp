@@ -281,7 +281,16 @@ TEST(EmulatedDrives, FaultPlanActsAtItsEmulatedTime) {
       EXPECT_EQ(count(f, hal::FrameKind::kEmcy), 1) << "the fault is announced once";
     }
   }
-  ASSERT_EQ(bus.drives.injections().size(), 2u);
+  // Recorded as the cycle whose answer first shows them (what the bench's detection times
+  // are counted from): the hip fault at cycle 4, the ankle's silence at cycle 6.
+  const auto& inj = bus.drives.injections();
+  ASSERT_EQ(inj.size(), 2u);
+  EXPECT_EQ(inj[0].joint, 0);
+  EXPECT_EQ(inj[0].cycle, 4u);
+  EXPECT_DOUBLE_EQ(inj[0].t_s, 0.003);
+  EXPECT_EQ(inj[1].joint, 2);
+  EXPECT_EQ(inj[1].cycle, 6u);
+  EXPECT_DOUBLE_EQ(inj[1].t_s, 0.005);
 }
 
 TEST(FaultPlan, RejectsMalformedSpecs) {

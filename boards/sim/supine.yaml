@@ -1,12 +1,12 @@
 # Board: the in-process simulator. The controller runs against sim::Plant through the plant
 # backend, in virtual time (lockstep, deterministic, faster than real time).
-# Variant of board.yaml with the patient upright (treadmill-style gait training): the leg
-# hangs from the hip, so gait at 0.5 Hz is within the paper's drives. Only posture and the
-# hip limits (model angles of this posture) differ from board.yaml.
+# Supine: the leg lies along the base x axis, so the hip holds the whole straight leg against
+# gravity (~18 A of the 20 A the motor draws stalled at 24 V): fine for CPM of the knee, but
+# the hip has no voltage left to lift the leg for gait; board.yaml (standing) is the default.
 # Schema: firmware/README.md. Angles are MODEL angles (sim/ convention), degrees in this file.
-board: sim-standing
+board: sim-supine
 robot: robot.yaml          # relative to this file; h-sim's robot description
-posture: standing           # supine | seated | standing (firmware/exercise/posture.h)
+posture: supine            # supine | seated | standing (firmware/exercise/posture.h)
 supply_V: 24
 
 loop:
@@ -38,17 +38,17 @@ estimator:
   velocity_bandwidth_Hz: 50
   velocity_damping: 1.0
 
-# Standing model angles: hip q1 = hip flexion - 90, knee q2 = -knee flexion, ankle q3 = 90 + dorsiflexion.
+# Supine model angles: hip q1 = hip flexion, knee q2 = -knee flexion, ankle q3 = 90 + dorsiflexion.
 limits:
-  hip:   {soft_min_deg: -100, soft_max_deg: 0,   hard_min_deg: -105, hard_max_deg: 5,
+  hip:   {soft_min_deg: -10,  soft_max_deg: 100, hard_min_deg: -15,  hard_max_deg: 105,
           velocity_max_deg_s: 250, current_max_A: 22, tracking_error_max_deg: 8}
   knee:  {soft_min_deg: -120, soft_max_deg: 2,   hard_min_deg: -125, hard_max_deg: 7,
           velocity_max_deg_s: 250, current_max_A: 15, tracking_error_max_deg: 8}
   ankle: {soft_min_deg: 60,   soft_max_deg: 120, hard_min_deg: 55,   hard_max_deg: 125,
           velocity_max_deg_s: 250, current_max_A: 10, tracking_error_max_deg: 8}
-  # Stiction can hold a light joint (the ankle) still for tens of ms while a slow reference
-  # creeps: a frozen-encoder verdict must outlast that (measured: ~60 ms on the ankle).
-  frozen_encoder_cycles: 100
+  # Counts unchanged this long while the reference moves AND the motor's back-EMF says the
+  # joint moved: a dead encoder (stiction alone does not trip it; firmware/safety/README.md).
+  frozen_encoder_cycles: 20
   frozen_min_ref_speed_deg_s: 5
   stale_timeout_ms: 3
   enable_timeout_ms: 200

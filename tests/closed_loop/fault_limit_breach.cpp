@@ -1,0 +1,30 @@
+// Closed loop: a patient pushing the knee into hyperextension (6 N m: too little to trip the
+// 5 deg tracking-error limit on the way, enough to deflect the knee ~3 deg) takes it past its soft
+// limit as the exercise brings it back to full extension: a controlled stop, then FAULT; the
+// firmware never drives it past the hard limit.
+#include "tests/closed_loop/fault_support.h"
+
+namespace llrr::firmware::fault_test {
+namespace {
+
+TEST(ClosedLoopFault, SoftLimitBreachStopsWithinTwoCyclesNeverPassesTheHardLimitAndLatches) {
+  Scenario s;
+  s.patient_torques = {"knee:6@1.0"};
+  s.release = [](hal::PlantHardware& p) { p.set_external_torque(1, 0.0); };
+  const FaultRun r = run_scenario(s);
+
+  // The cause: the first cycle at which the true knee angle is beyond the soft limit.
+  const JointSafetyLimits& l = r.limits.joints[1];
+  std::optional<double> t_cause;
+  for (const CycleTruth& c : r.truth) {
+    const double q = c.q_true_rad[1];
+    if (!t_cause && (q > l.soft_max_rad || q < l.soft_min_rad)) t_cause = c.t_s;
+  }
+  ASSERT_TRUE(t_cause.has_value()) << "the patient never pushed the knee past its soft limit";
+  Expectation e{FaultCode::kSoftLimit, 1, 2};
+  e.controlled_stop = true;
+  expect_fault_handled(r, e, t_cause);
+}
+
+}  // namespace
+}  // namespace llrr::firmware::fault_test
