@@ -21,6 +21,7 @@ function(llrr_add_test)
 endfunction()
 
 if(LLRR_BUILD_TESTS)
+  add_subdirectory(support)
   foreach(_dir sim host_tools hal firmware safety closed_loop can vcan)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_dir}/CMakeLists.txt)
       add_subdirectory(${_dir})

@@ -3,7 +3,7 @@
 # Schema: firmware/README.md. Angles are MODEL angles (sim/ convention), degrees in this file.
 board: llrr-controller
 robot: robot.yaml          # relative to this file; h-sim's robot description
-posture: supine            # supine | seated | standing (firmware/exercise/posture.h)
+posture: standing          # how the robot is installed: supine | seated | standing
 supply_V: 24
 
 loop:
@@ -31,14 +31,14 @@ estimator:
   velocity_bandwidth_Hz: 50
   velocity_damping: 1.0
 
-# Supine model angles: hip q1 = hip flexion, knee q2 = -knee flexion, ankle q3 = 90 + dorsiflexion.
+# Standing model angles: hip q1 = hip flexion - 90, knee q2 = -knee flexion, ankle q3 = 90 + dorsiflexion.
 limits:
-  hip:   {soft_min_deg: -10,  soft_max_deg: 100, hard_min_deg: -15,  hard_max_deg: 105,
-          velocity_max_deg_s: 250, current_max_A: 22, tracking_error_max_deg: 8}
+  hip:   {soft_min_deg: -100, soft_max_deg: 0,   hard_min_deg: -105, hard_max_deg: 5,
+          velocity_max_deg_s: 250, current_max_A: 22, tracking_error_max_deg: 5}
   knee:  {soft_min_deg: -120, soft_max_deg: 2,   hard_min_deg: -125, hard_max_deg: 7,
-          velocity_max_deg_s: 250, current_max_A: 15, tracking_error_max_deg: 8}
+          velocity_max_deg_s: 250, current_max_A: 15, tracking_error_max_deg: 5}
   ankle: {soft_min_deg: 60,   soft_max_deg: 120, hard_min_deg: 55,   hard_max_deg: 125,
-          velocity_max_deg_s: 250, current_max_A: 10, tracking_error_max_deg: 8}
+          velocity_max_deg_s: 250, current_max_A: 10, tracking_error_max_deg: 5}
   # Counts unchanged this long while the reference moves AND the motor's back-EMF says the
   # joint moved: a dead encoder (stiction alone does not trip it; firmware/safety/README.md).
   frozen_encoder_cycles: 20

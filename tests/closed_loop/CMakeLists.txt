@@ -1,9 +1,10 @@
 # Closed-loop tests: the firmware against the plant backend through the session runner
 # (firmware/app/session.h). Labelled closed_loop; each file is its own executable so the
-# allocation counter (operator new override) stays in one binary.
+# allocation counter (tests/support: a replaced operator new) stays in one binary.
 llrr_add_test(NAME test_closed_loop_acceptance SOURCES test_acceptance.cpp LIBS llrr_firmware_app
               LABELS closed_loop TIMEOUT 600)
-llrr_add_test(NAME test_closed_loop_realtime SOURCES test_realtime_rules.cpp LIBS llrr_firmware_app
+llrr_add_test(NAME test_closed_loop_realtime SOURCES test_realtime_rules.cpp
+              LIBS llrr_firmware_app llrr_test_allocation_counter
               LABELS closed_loop)
 llrr_add_test(NAME test_closed_loop_refusals SOURCES test_refusals.cpp LIBS llrr_firmware_app nlohmann_json::nlohmann_json
               LABELS closed_loop)

@@ -2,37 +2,8 @@
 // it never allocates, and telemetry never blocks it.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
 #include "firmware/app/session.h"
-
-namespace {
-
-// Counts operator new calls made by the armed thread (the loop), not by the telemetry writer.
-thread_local bool g_armed = false;
-std::atomic<std::uint64_t> g_allocations{0};
-
-void* counted_alloc(std::size_t n) {
-  if (g_armed) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-
-}  // namespace
-
-void* operator new(std::size_t n) { return counted_alloc(n); }
-void* operator new[](std::size_t n) { return counted_alloc(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  if (g_armed) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(n == 0 ? 1 : n);
-}
-void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept { return operator new(n, t); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/support/allocation_counter.h"
 
 namespace llrr::firmware {
 namespace {
@@ -45,11 +16,11 @@ class ArmingHook final : public CycleHook {
  public:
   explicit ArmingHook(std::uint64_t from) : from_(from) {}
   void before_cycle(std::uint64_t index, double) noexcept override {
-    if (index >= from_) g_armed = true;
+    if (index >= from_) llrr::test::arm_allocation_counter(true);
     ++cycles_;
   }
   void after_cycle(std::uint64_t) noexcept override {}
-  void cycle_done(std::uint64_t) noexcept override { g_armed = false; }
+  void cycle_done(std::uint64_t) noexcept override { llrr::test::arm_allocation_counter(false); }
   std::uint64_t cycles_ = 0;
 
  private:
@@ -57,12 +28,13 @@ class ArmingHook final : public CycleHook {
 };
 
 TEST(CounterSelfTest, CountsAnAllocationOfTheArmedThread) {
-  g_allocations = 0;
-  g_armed = true;
-  auto* p = new int(3);
-  g_armed = false;
-  delete p;
-  EXPECT_EQ(g_allocations.load(), 1u);
+  const std::uint64_t before = llrr::test::allocation_count();
+  llrr::test::arm_allocation_counter(true);
+  // A direct call of the allocation function, which unlike a new-expression may not be elided.
+  void* volatile p = ::operator new(16);
+  llrr::test::arm_allocation_counter(false);
+  ::operator delete(p);
+  EXPECT_EQ(llrr::test::allocation_count() - before, 1u);
 }
 
 void expect_no_allocation(const std::string& board, const std::string& exercise, const std::string& controller,
@@ -76,11 +48,11 @@ void expect_no_allocation(const std::string& board, const std::string& exercise,
   o.out_dir = ::testing::TempDir() + "llrr_noalloc_" + exercise + "_" + controller;  // CSV writer active too
   o.plots = false;
   for (const auto& s : injections) o.injections.push_back(parse_injection(s));
-  g_allocations = 0;
+  const std::uint64_t before = llrr::test::allocation_count();
   const SessionResult r = run_session(o);
-  g_armed = false;
+  llrr::test::arm_allocation_counter(false);
   EXPECT_GT(hook.cycles_, 1000u);
-  EXPECT_EQ(g_allocations.load(), 0u) << "operator new called inside the cycle (" << exercise << ", " << controller
+  EXPECT_EQ(llrr::test::allocation_count() - before, 0u) << "operator new called inside the cycle (" << exercise << ", " << controller
                                       << ")";
   EXPECT_GT(r.tracking_samples, 0u) << r.reason;
 }

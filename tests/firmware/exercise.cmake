@@ -6,8 +6,8 @@ llrr_add_test(NAME test_exercise
   LIBS llrr_firmware
   LABELS unit firmware exercise)
 
-# Its own executable: it replaces the global operator new to count allocations.
+# Its own executable: it links the counting operator new (tests/support).
 llrr_add_test(NAME test_exercise_no_alloc
   SOURCES exercise_no_alloc_test.cpp
-  LIBS llrr_firmware
+  LIBS llrr_firmware llrr_test_allocation_counter
   LABELS unit firmware exercise)

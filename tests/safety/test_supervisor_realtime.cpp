@@ -1,35 +1,14 @@
 // The supervisor runs in the cycle: no allocation, no exceptions, whatever happens.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
+#include <memory>
 #include <type_traits>
 #include <utility>
 
 #include "firmware/safety/command_gate.h"
 #include "firmware/safety/supervisor.h"
 #include "tests/safety/synthetic_world.h"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// Counts every allocation of this test binary.
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/support/allocation_counter.h"
 
 namespace llrr::firmware {
 namespace {
@@ -45,15 +24,15 @@ static_assert(noexcept(make_command(std::declval<const SupervisorVerdict&>(),
 
 TEST(SupervisorRealtime, CountingAllocatorSeesAllocations) {
   // The counter itself works (else the next test could not fail).
-  const long before = g_allocations.load();
-  auto* p = new int(3);
-  EXPECT_EQ(g_allocations.load(), before + 1);
-  delete p;
+  llrr::test::CountAllocations counter;
+  void* volatile p = ::operator new(16);  // a direct call: unlike a new-expression, never elided
+  EXPECT_EQ(counter.count(), 1u);
+  ::operator delete(p);
 }
 
 TEST(SupervisorRealtime, NoAllocationThroughEveryStateAndAFullLog) {
   auto* w = new test::SyntheticWorld();  // built before counting
-  const long before = g_allocations.load();
+  auto counter = std::make_unique<llrr::test::CountAllocations>();
   for (int rep = 0; rep < 60; ++rep) {  // more faults than the log holds
     if (!w->run()) break;
     w->qd_rad_s << 0.0, 0.3, 0.0;
@@ -71,12 +50,13 @@ TEST(SupervisorRealtime, NoAllocationThroughEveryStateAndAFullLog) {
     const hal::Command cmd = make_command(w->verdict, w->output, 24.0);
     (void)cmd;
   }
-  const long during = g_allocations.load() - before;
+  const std::uint64_t during = counter->count();
+  counter.reset();
   EXPECT_EQ(w->sup.counters().resets, 60u) << "the scenario must really cycle";
   EXPECT_EQ(w->sup.fault_count(), Supervisor::kFaultLogCapacity);
   EXPECT_GT(w->sup.dropped_fault_count(), 0u);
   delete w;
-  EXPECT_EQ(during, 0);
+  EXPECT_EQ(during, 0u);
 }
 
 }  // namespace

@@ -3,8 +3,8 @@ llrr_add_test(NAME test_sim
   SOURCES test_rigid_model.cpp test_friction.cpp test_plant.cpp test_robot_params_yaml.cpp
   LIBS llrr_sim
   LABELS sim)
-# Own binary: it replaces the global operator new to count allocations.
+# Own binary: it links the counting operator new (tests/support).
 llrr_add_test(NAME test_sim_noalloc
   SOURCES test_plant_noalloc.cpp
-  LIBS llrr_sim
+  LIBS llrr_sim llrr_test_allocation_counter
   LABELS sim)

@@ -1,0 +1,62 @@
+#pragma once
+// Can the drives perform the exercise? A plan may fit every kinematic limit (validation.h) and
+// still need more voltage than the supply gives, or more current than the supervisor allows:
+// then the session would start, saturate and end in a fault with the leg moving. This check
+// runs before anything is enabled, from the robot model. Not real-time (it allocates).
+//
+// Per sample of the nominal reference (model q, qd, qdd), the steady drive demand of joint j:
+//   tau = (M(q) + diag(Kg^2 Im)) qdd + C(q, qd) qd + G(q) + b qd + Fc s
+//         s = sign(qd) when |qd| >= the stiction band, else sign(everything else): at (near) rest
+//         the direction friction acts in is unknown, so Fc is added as a margin against the drive
+//   i   = tau / (Kg Km)
+//   U   = R i + Ke Kg qd + L di/dt     (di/dt of the smooth part, i.e. without the Coulomb step,
+//                                        by finite difference between samples; a few 0.1 V)
+// and it is compared with voltage_margin * supply_V and current_margin * current_max_A[j].
+// README.md ("Drive feasibility") gives the margins the session uses and why.
+#include <array>
+#include <optional>
+#include <string>
+
+#include "sim/params/robot_params.h"
+
+namespace llrr::firmware {
+
+class ExercisePlayer;
+
+struct DriveFeasibilityLimits {
+  double supply_V = 24.0;
+  double voltage_margin = 0.9;  // fraction of supply_V the steady demand may use
+  std::array<double, 3> current_max_A{};  // per joint (the board's limits.<joint>.current_max_A)
+  double current_margin = 0.9;  // fraction of current_max_A the demand may use
+};
+
+// Where one joint's demand peaks. t_s is player time; for a soft stop, stop_t0_s is when it
+// was requested (t_s = stop_t0_s + time into the stop), otherwise negative.
+struct DrivePeak {
+  double value = 0.0;  // |V| or |A|
+  double t_s = 0.0;
+  double stop_t0_s = -1.0;
+};
+
+struct JointDriveDemand {
+  DrivePeak voltage_V;
+  DrivePeak current_A;
+};
+
+// The peak steady demand of each joint over the plan (soft start and exercise sampled every
+// sample_period_s) and, if include_soft_stops, over a soft stop requested every
+// stop_check_period_s along it (32 samples per stop, as validation does).
+std::array<JointDriveDemand, 3> drive_demand(const ExercisePlayer& player, const llrr::sim::RobotParams& robot,
+                                             bool include_soft_stops = true, double sample_period_s = 0.001,
+                                             double stop_check_period_s = 0.005);
+
+// std::nullopt when every sample fits; otherwise a message naming the exercise, the posture,
+// the first joint that fails and its worst point, e.g.
+//   exercise 'gait' is beyond the hip drive in the supine posture: it needs 29.1 V (limit 90 %
+//   of the 24 V supply = 21.6 V) and 21.3 A at t = 3.210 s during the exercise (model q = ...)
+// Samples the plan and the soft stops as drive_demand() does.
+std::optional<std::string> check_drive_feasibility(const ExercisePlayer& player, const llrr::sim::RobotParams& robot,
+                                                   const DriveFeasibilityLimits& limits,
+                                                   const std::string& posture_name);
+
+}  // namespace llrr::firmware

@@ -1,0 +1,27 @@
+#pragma once
+// A test binary that links llrr_test_allocation_counter has its global operator new/delete
+// replaced by counting ones: the proof that real-time code never allocates. Only threads that
+// armed the counter are counted (a session's loop thread, not its telemetry writer).
+#include <cstdint>
+
+namespace llrr::test {
+
+// Arms or disarms counting on the calling thread. Real-time safe.
+void arm_allocation_counter(bool armed) noexcept;
+// operator new calls made on armed threads since the program started.
+std::uint64_t allocation_count() noexcept;
+
+// Counts the allocations of the calling thread while it lives.
+class CountAllocations {
+ public:
+  CountAllocations() noexcept : start_(allocation_count()) { arm_allocation_counter(true); }
+  ~CountAllocations() { arm_allocation_counter(false); }
+  CountAllocations(const CountAllocations&) = delete;
+  CountAllocations& operator=(const CountAllocations&) = delete;
+  std::uint64_t count() const noexcept { return allocation_count() - start_; }
+
+ private:
+  std::uint64_t start_;
+};
+
+}  // namespace llrr::test
