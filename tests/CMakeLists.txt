@@ -11,13 +11,15 @@ function(llrr_add_test)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
-  set(_props TIMEOUT ${T_TIMEOUT})
+  gtest_discover_tests(${T_NAME} PROPERTIES TIMEOUT ${T_TIMEOUT} DISCOVERY_TIMEOUT 60)
   if(T_LABELS)
-    # A list would be flattened into separate PROPERTIES arguments: escape its separators.
-    string(REPLACE ";" "\\;" _labels "${T_LABELS}")
-    list(APPEND _props LABELS "${_labels}")
+    # Labels are applied by a ctest include file that runs after the discovered tests are
+    # defined: passed through gtest_discover_tests, a list of labels would be flattened.
+    set(_labels_file ${CMAKE_CURRENT_BINARY_DIR}/${T_NAME}_labels.cmake)
+    file(WRITE ${_labels_file}
+         "if(${T_NAME}_TESTS)\n  set_tests_properties(\${${T_NAME}_TESTS} PROPERTIES LABELS \"${T_LABELS}\")\nendif()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${_labels_file})
   endif()
-  gtest_discover_tests(${T_NAME} PROPERTIES ${_props} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 if(LLRR_BUILD_TESTS)

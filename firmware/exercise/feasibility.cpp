@@ -1,0 +1,206 @@
+#include "firmware/exercise/feasibility.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "firmware/control/drive_model.h"
+#include "firmware/exercise/exercise_player.h"
+#include "firmware/exercise/joint_names.h"
+#include "sim/dynamics/rigid_model.h"
+
+namespace llrr::firmware {
+namespace {
+
+constexpr int kStopSamples = 32;  // per soft stop, as validation.cpp samples it
+
+// printf-style formatting into a std::string (pre-start check only, never in the loop).
+template <typename... Args>
+std::string format(const char* fmt, Args... args) {
+  char buf[1024];
+  std::snprintf(buf, sizeof buf, fmt, args...);
+  return buf;
+}
+
+struct Demand {
+  Vec3 voltage_V = Vec3::Zero();
+  Vec3 current_A = Vec3::Zero();
+};
+
+// Inverse dynamics of links + drives, sample by sample along one continuous stretch of
+// reference (restart() between stretches, so L di/dt is never taken across a jump).
+class InverseDrive {
+ public:
+  explicit InverseDrive(const llrr::sim::RobotParams& robot)
+      : model_(robot), drive_(DriveModel::from(robot)), band_rad_s_(robot.stiction_velocity_band_rad_s) {}
+
+  void restart() noexcept { have_prev_ = false; }
+
+  Demand at(const Sample3& m, double t_s) {
+    llrr::sim::RigidTerms terms;
+    model_.compute(m.pos, m.vel, terms);
+    terms.M.diagonal() += drive_.reflected_inertia_kg_m2;
+    // Everything but the Coulomb step is smooth along the plan (C2 positions, continuous jerk).
+    const Vec3 smooth_Nm = terms.M * m.acc + terms.C_qd + terms.G + drive_.viscous_Nm_s.cwiseProduct(m.vel);
+    Vec3 coulomb_Nm;
+    for (Eigen::Index j = 0; j < 3; ++j) {
+      // Inside the stiction band the direction of friction is not known: count it against the
+      // drive (Fc; the breakaway Fs is 0.1 N m more on the paper's drives, i.e. 0.07 A).
+      const double s = std::abs(m.vel[j]) >= band_rad_s_ ? (m.vel[j] > 0.0 ? 1.0 : -1.0)
+                                                          : (smooth_Nm[j] >= 0.0 ? 1.0 : -1.0);
+      coulomb_Nm[j] = drive_.coulomb_Nm[j] * s;
+    }
+    const Vec3 i_smooth_A = drive_.current_for_torque(smooth_Nm);
+    Demand d;
+    d.current_A = drive_.current_for_torque(smooth_Nm + coulomb_Nm);
+    d.voltage_V = drive_.voltage_for(d.current_A, m.vel);
+    if (have_prev_ && t_s > prev_t_s_) {
+      d.voltage_V += drive_.inductance_H.cwiseProduct(i_smooth_A - prev_i_smooth_A_) / (t_s - prev_t_s_);
+    }
+    have_prev_ = true;
+    prev_t_s_ = t_s;
+    prev_i_smooth_A_ = i_smooth_A;
+    return d;
+  }
+
+ private:
+  llrr::sim::RigidModel model_;
+  DriveModel drive_;
+  double band_rad_s_;
+  bool have_prev_ = false;
+  double prev_t_s_ = 0.0;
+  Vec3 prev_i_smooth_A_ = Vec3::Zero();
+};
+
+// Calls visit(sample, demand, t_s, stop_t0_s) for every point of the plan (stop_t0_s < 0),
+// then, if stops, for every point of a soft stop requested every dts along it.
+template <typename Visit>
+void walk(const ExercisePlayer& player, const llrr::sim::RobotParams& robot, bool stops, double dt, double dts,
+          Visit&& visit) {
+  InverseDrive inv(robot);
+  const double end = player.duration_s();
+  const auto steps = static_cast<long>(std::ceil(end / dt));
+  for (long i = 0; i <= steps; ++i) {
+    const double t = std::min(end, static_cast<double>(i) * dt);
+    const Sample3 m = player.nominal(t);
+    visit(m, inv.at(m, t), t, -1.0);
+  }
+  if (!stops) return;
+  const auto count = static_cast<long>(std::ceil(end / dts));
+  for (long i = 0; i <= count; ++i) {
+    const double t0 = std::min(end, static_cast<double>(i) * dts);
+    const Sample3 from = player.nominal(t0);
+    const SoftStop stop = SoftStop::from_state(from, player.stop_settings());
+    inv.restart();
+    inv.at(from, t0);  // the stop starts from the plan's state: only for L di/dt
+    for (int k = 1; k <= kStopSamples; ++k) {
+      const double tau = stop.duration_s() * k / kStopSamples;
+      const Sample3 m = stop.eval(tau);
+      visit(m, inv.at(m, t0 + tau), t0 + tau, t0);
+    }
+  }
+}
+
+enum class Kind { kNonFinite, kVoltage, kCurrent };
+
+struct Failure {
+  std::size_t joint = 0;
+  Kind kind = Kind::kNonFinite;
+  double ratio = 0.0;  // demand / limit: ranks points of the same joint and kind
+  double t_s = 0.0;
+  double stop_t0_s = -1.0;
+  Sample3 at{};
+  double voltage_V = 0.0;
+  double current_A = 0.0;
+};
+
+std::string phase(const ExercisePlayer& player, double t_s, double stop_t0_s) {
+  if (stop_t0_s >= 0.0) return format("during a soft stop requested at t = %.3f s", stop_t0_s);
+  if (t_s < player.soft_start_duration_s()) return "during the soft start from the measured pose";
+  return "during the exercise";
+}
+
+std::string vec_text(const Vec3& v, const char* fmt) {
+  return "(" + format(fmt, v[0]) + ", " + format(fmt, v[1]) + ", " + format(fmt, v[2]) + ")";
+}
+
+}  // namespace
+
+std::array<JointDriveDemand, 3> drive_demand(const ExercisePlayer& player, const llrr::sim::RobotParams& robot,
+                                             bool include_soft_stops, double sample_period_s,
+                                             double stop_check_period_s) {
+  std::array<JointDriveDemand, 3> out{};
+  auto keep = [](DrivePeak& p, double value, double t_s, double stop_t0_s) {
+    if (value > p.value || !std::isfinite(value)) p = DrivePeak{value, t_s, stop_t0_s};
+  };
+  walk(player, robot, include_soft_stops, sample_period_s, stop_check_period_s,
+       [&](const Sample3&, const Demand& d, double t_s, double stop_t0_s) {
+         for (std::size_t j = 0; j < 3; ++j) {
+           const auto e = static_cast<Eigen::Index>(j);
+           keep(out[j].voltage_V, std::abs(d.voltage_V[e]), t_s, stop_t0_s);
+           keep(out[j].current_A, std::abs(d.current_A[e]), t_s, stop_t0_s);
+         }
+       });
+  return out;
+}
+
+std::optional<std::string> check_drive_feasibility(const ExercisePlayer& player, const llrr::sim::RobotParams& robot,
+                                                   const DriveFeasibilityLimits& limits,
+                                                   const std::string& posture_name) {
+  const double u_max_V = limits.voltage_margin * limits.supply_V;
+  std::optional<Failure> worst;
+  // The first (joint, kind) that fails is the one reported, at its worst point.
+  auto record = [&worst](const Failure& f) {
+    if (worst && (worst->joint != f.joint || worst->kind != f.kind || !(f.ratio > worst->ratio))) return;
+    worst = f;
+  };
+  walk(player, robot, true, 0.001, 0.005, [&](const Sample3& m, const Demand& d, double t_s, double stop_t0_s) {
+    for (std::size_t j = 0; j < 3; ++j) {
+      const auto e = static_cast<Eigen::Index>(j);
+      const double u = std::abs(d.voltage_V[e]);
+      const double i = std::abs(d.current_A[e]);
+      const double i_max_A = limits.current_margin * limits.current_max_A[j];
+      Failure f{j, Kind::kNonFinite, std::numeric_limits<double>::infinity(), t_s, stop_t0_s, m,
+                d.voltage_V[e], d.current_A[e]};
+      if (!std::isfinite(u) || !std::isfinite(i)) {
+        record(f);
+      } else if (!(u <= u_max_V)) {
+        f.kind = Kind::kVoltage;
+        f.ratio = u / u_max_V;
+        record(f);
+      } else if (!(i <= i_max_A)) {
+        f.kind = Kind::kCurrent;
+        f.ratio = i / i_max_A;
+        record(f);
+      }
+    }
+  });
+  if (!worst) return std::nullopt;
+
+  const Failure& f = *worst;
+  const char* joint = kJointNames[f.joint];
+  const std::string head =
+      "exercise '" + player.name() + "' is beyond the " + joint + " drive in the " + posture_name + " posture: ";
+  const std::string where = format(" at t = %.3f s ", f.t_s) + phase(player, f.t_s, f.stop_t0_s) +
+                            " (model q = " + vec_text(f.at.pos, "%.3f") + " rad, qd = " +
+                            vec_text(f.at.vel, "%.3f") + " rad/s, qdd = " + vec_text(f.at.acc, "%.2f") +
+                            " rad/s^2)";
+  const double i_max_A = limits.current_margin * limits.current_max_A[f.joint];
+  switch (f.kind) {
+    case Kind::kNonFinite:
+      return head + "the required drive voltage or current is not finite" + where;
+    case Kind::kVoltage:
+      return head + format("it needs %.1f V (limit %.0f %% of the %g V supply = %.1f V) and %.1f A", std::abs(f.voltage_V),
+                           100.0 * limits.voltage_margin, limits.supply_V, u_max_V, std::abs(f.current_A)) +
+             where + "; a slower or smaller exercise needs less";
+    case Kind::kCurrent:
+      return head + format("it needs %.1f A (limit %.0f %% of the %s current limit %g A = %.1f A) and %.1f V",
+                           std::abs(f.current_A), 100.0 * limits.current_margin, joint,
+                           limits.current_max_A[f.joint], i_max_A, std::abs(f.voltage_V)) +
+             where;
+  }
+  return head + "it does not fit the drives";
+}
+
+}  // namespace llrr::firmware
