@@ -13,6 +13,7 @@
 #include "firmware/exercise/exercise.h"
 #include "firmware/exercise/exercise_limits.h"
 #include "firmware/exercise/exercise_player.h"
+#include "firmware/exercise/feasibility.h"
 #include "firmware/exercise/posture.h"
 #include "firmware/loop/monotonic_clock.h"
 #include "firmware/loop/realtime_setup.h"
@@ -136,6 +137,14 @@ ExerciseLimits exercise_limits(const BoardConfig& board, const Posture& posture)
   return l;
 }
 
+// What the drives may be asked for: the board's supply and current limits, the default margins.
+DriveFeasibilityLimits drive_feasibility_limits(const BoardConfig& board) {
+  DriveFeasibilityLimits l;
+  l.supply_V = board.supply_V;
+  for (std::size_t j = 0; j < 3; ++j) l.current_max_A[j] = board.limits.joints[j].current_max_A;
+  return l;
+}
+
 void fill_timing(const CycleStats& s, TimingSummary& t) {
   t.period_p50_us = static_cast<double>(s.period.percentile(0.5)) * 1e-3;
   t.period_p99_us = static_cast<double>(s.period.percentile(0.99)) * 1e-3;
@@ -234,6 +243,9 @@ SessionResult run_session(const SessionOptions& o) {
     if (exercise) {
       try {
         player = compile_exercise(*exercise, *posture, exercise_limits(board, *posture), s0.q_rad);
+        if (auto why = check_drive_feasibility(*player, board.robot, drive_feasibility_limits(board), board.posture)) {
+          throw ExerciseRefused(*why);
+        }
       } catch (const std::exception& e) {
         backend.hardware->stop();
         return refuse(std::string("exercise refused: ") + e.what());

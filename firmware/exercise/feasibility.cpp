@@ -121,8 +121,8 @@ std::string phase(const ExercisePlayer& player, double t_s, double stop_t0_s) {
   return "during the exercise";
 }
 
-std::string vec_text(const Vec3& v, const char* fmt) {
-  return "(" + format(fmt, v[0]) + ", " + format(fmt, v[1]) + ", " + format(fmt, v[2]) + ")";
+std::string vec_text(const Vec3& v, int decimals) {
+  return format("(%.*f, %.*f, %.*f)", decimals, v[0], decimals, v[1], decimals, v[2]);
 }
 
 }  // namespace
@@ -155,7 +155,8 @@ std::optional<std::string> check_drive_feasibility(const ExercisePlayer& player,
     if (worst && (worst->joint != f.joint || worst->kind != f.kind || !(f.ratio > worst->ratio))) return;
     worst = f;
   };
-  walk(player, robot, true, 0.001, 0.005, [&](const Sample3& m, const Demand& d, double t_s, double stop_t0_s) {
+  // The plan only (soft start + exercise), not the soft stops: see feasibility.h.
+  walk(player, robot, false, 0.001, 0.005, [&](const Sample3& m, const Demand& d, double t_s, double stop_t0_s) {
     for (std::size_t j = 0; j < 3; ++j) {
       const auto e = static_cast<Eigen::Index>(j);
       const double u = std::abs(d.voltage_V[e]);
@@ -180,12 +181,12 @@ std::optional<std::string> check_drive_feasibility(const ExercisePlayer& player,
 
   const Failure& f = *worst;
   const char* joint = kJointNames[f.joint];
-  const std::string head =
-      "exercise '" + player.name() + "' is beyond the " + joint + " drive in the " + posture_name + " posture: ";
-  const std::string where = format(" at t = %.3f s ", f.t_s) + phase(player, f.t_s, f.stop_t0_s) +
-                            " (model q = " + vec_text(f.at.pos, "%.3f") + " rad, qd = " +
-                            vec_text(f.at.vel, "%.3f") + " rad/s, qdd = " + vec_text(f.at.acc, "%.2f") +
-                            " rad/s^2)";
+  const std::string head = format("exercise '%s' is beyond the %s drive in the %s posture: ", player.name().c_str(),
+                                  joint, posture_name.c_str());
+  const std::string where =
+      format(" at t = %.3f s %s (model q = %s rad, qd = %s rad/s, qdd = %s rad/s^2)", f.t_s,
+             phase(player, f.t_s, f.stop_t0_s).c_str(), vec_text(f.at.pos, 3).c_str(), vec_text(f.at.vel, 3).c_str(),
+             vec_text(f.at.acc, 2).c_str());
   const double i_max_A = limits.current_margin * limits.current_max_A[f.joint];
   switch (f.kind) {
     case Kind::kNonFinite:

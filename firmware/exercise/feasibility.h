@@ -12,7 +12,13 @@
 //   U   = R i + Ke Kg qd + L di/dt     (di/dt of the smooth part, i.e. without the Coulomb step,
 //                                        by finite difference between samples; a few 0.1 V)
 // and it is compared with voltage_margin * supply_V and current_margin * current_max_A[j].
-// README.md ("Drive feasibility") gives the margins the session uses and why.
+// The defaults below are what run_session() uses; README.md ("Drive feasibility") says why the
+// voltage margin is 95 % and not 90 %.
+//
+// Soft stops are NOT refused on: a stop lasts 0.25-0.3 s and is only ever requested to end a
+// session; when it asks for more than the drive has (the hip briefly needs 25 V when the knee
+// brakes in supine cpm-knee), the hip lags by a fraction of a degree while the leg comes to
+// rest. drive_demand() still reports them, for the record.
 #include <array>
 #include <optional>
 #include <string>
@@ -25,7 +31,9 @@ class ExercisePlayer;
 
 struct DriveFeasibilityLimits {
   double supply_V = 24.0;
-  double voltage_margin = 0.9;  // fraction of supply_V the steady demand may use
+  // Fraction of supply_V the steady demand may use; the rest is the feedback's headroom. 0.95:
+  // 0.9 would refuse even holding the straight leg still on the supine board (22.7 V of 24 V).
+  double voltage_margin = 0.95;
   std::array<double, 3> current_max_A{};  // per joint (the board's limits.<joint>.current_max_A)
   double current_margin = 0.9;  // fraction of current_max_A the demand may use
 };
@@ -52,9 +60,9 @@ std::array<JointDriveDemand, 3> drive_demand(const ExercisePlayer& player, const
 
 // std::nullopt when every sample fits; otherwise a message naming the exercise, the posture,
 // the first joint that fails and its worst point, e.g.
-//   exercise 'gait' is beyond the hip drive in the supine posture: it needs 29.1 V (limit 90 %
-//   of the 24 V supply = 21.6 V) and 21.3 A at t = 3.210 s during the exercise (model q = ...)
-// Samples the plan and the soft stops as drive_demand() does.
+//   exercise 'gait' is beyond the hip drive in the supine posture: it needs 36.8 V (limit 95 %
+//   of the 24 V supply = 22.8 V) and 24.4 A at t = 1.416 s during the exercise (model q = ...)
+// Samples the plan (soft start + exercise) every 1 ms, as drive_demand() does.
 std::optional<std::string> check_drive_feasibility(const ExercisePlayer& player, const llrr::sim::RobotParams& robot,
                                                    const DriveFeasibilityLimits& limits,
                                                    const std::string& posture_name);

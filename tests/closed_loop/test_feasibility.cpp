@@ -1,0 +1,74 @@
+// llrr-firmware refuses an exercise the drives cannot perform (firmware/exercise/feasibility.h)
+// end to end: gait on the supine board needs more than the 24 V supply at the hip, so it is
+// refused before any drive is enabled, through the same path as a kinematic refusal.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+const std::string kBin = std::string(LLRR_BIN_DIR) + "/llrr-firmware";
+const std::string kSupine = std::string(LLRR_SOURCE_DIR) + "/boards/sim/supine.yaml";
+
+struct CliRun {
+  int exit_code = -1;
+  std::string stderr_text;  // stdout is discarded
+};
+
+CliRun run_cli(const std::string& args) {
+  CliRun r;
+  const std::string cmd = kBin + " " + args + " 2>&1 1>/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (p == nullptr) return r;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), static_cast<int>(buf.size()), p) != nullptr) r.stderr_text += buf.data();
+  const int status = pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string temp_dir(const std::string& name) {
+  const auto d = std::filesystem::path(::testing::TempDir()) / ("llrr_feasibility_" + name);
+  std::filesystem::remove_all(d);
+  return d.string();
+}
+
+nlohmann::json summary(const std::string& out) {
+  std::ifstream in(out + "/summary.json");
+  EXPECT_TRUE(in.good()) << out;
+  return in.good() ? nlohmann::json::parse(in) : nlohmann::json{};
+}
+
+TEST(FeasibilityRefusal, GaitOnTheSupineBoardIsRefusedBeforeAnythingMoves) {
+  const std::string out = temp_dir("gait_supine");
+  const CliRun r = run_cli("--board " + kSupine + " --exercise gait --out " + out + " --no-plots");
+  EXPECT_EQ(r.exit_code, 1) << r.stderr_text;
+  for (const char* needle : {"session refused", "exercise refused", "exercise 'gait' is beyond the hip drive",
+                             "supine posture", " V (limit 95 % of the 24 V supply = 22.8 V)"}) {
+    EXPECT_NE(r.stderr_text.find(needle), std::string::npos) << needle << "\n" << r.stderr_text;
+  }
+  EXPECT_FALSE(std::filesystem::exists(out + "/telemetry.csv"));
+  const nlohmann::json j = summary(out);
+  EXPECT_EQ(j["end"], "refused");
+  EXPECT_EQ(j["cycles"], 0);
+  EXPECT_EQ(j["final_state"], "disabled");
+}
+
+// The check does not refuse what the drives can do: the same board runs cpm-knee to the end.
+TEST(FeasibilityRefusal, CpmKneeOnTheSupineBoardStillRuns) {
+  const std::string out = temp_dir("cpm_knee_supine");
+  const CliRun r = run_cli("--board " + kSupine + " --exercise cpm-knee --out " + out + " --no-plots");
+  EXPECT_EQ(r.exit_code, 0) << r.stderr_text;
+  EXPECT_TRUE(std::filesystem::exists(out + "/telemetry.csv"));
+  const nlohmann::json j = summary(out);
+  EXPECT_EQ(j["end"], "completed");
+  EXPECT_GT(j["cycles"].get<long>(), 0);
+}
+
+}  // namespace
