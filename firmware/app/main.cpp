@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> injects;
   std::vector<std::string> torques;
   bool no_plots = false;
+  double guidance_percent = -1.0;
   app.add_option("--board", o.board_path, "board file, e.g. boards/sim/board.yaml")->required();
   app.add_option("--exercise", o.exercise, "built-in exercise (cpm-knee, gait, ...) or an exercise YAML file")
       ->required();
@@ -31,6 +32,9 @@ int main(int argc, char** argv) {
   app.add_option("--patient-torque", torques, "JOINT:NM@T: a step of external torque from T on (repeatable)");
   app.add_option("--controller", o.controller, "override the board's controller")
       ->check(CLI::IsMember({"pid", "computed-torque", "impedance"}));
+  app.add_option("--guidance", guidance_percent,
+                 "impedance controller: assist level in percent (0 = transparent, 100 = full guidance)")
+      ->check(CLI::Range(0.0, 100.0));
   app.add_flag("--no-plots", no_plots, "skip the PNG plots");
   try {
     app.parse(argc, argv);
@@ -44,6 +48,9 @@ int main(int argc, char** argv) {
     return 1;
   }
   o.plots = !no_plots;
+  if (guidance_percent >= 0.0) {
+    o.edit_board = [guidance_percent](BoardConfig& b) { b.controller.impedance.guidance_percent = guidance_percent; };
+  }
 
   SessionResult r;
   try {

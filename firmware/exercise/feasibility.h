@@ -10,15 +10,16 @@
 //         the direction friction acts in is unknown, so Fc is added as a margin against the drive
 //   i   = tau / (Kg Km)
 //   U   = R i + Ke Kg qd + L di/dt     (di/dt of the smooth part, i.e. without the Coulomb step,
-//                                        by finite difference between samples; a few 0.1 V)
+//                                        by finite difference between samples; small: 9 mV at
+//                                        the supine cpm-knee peak)
 // and it is compared with voltage_margin * supply_V and current_margin * current_max_A[j].
 // The defaults below are what run_session() uses; README.md ("Drive feasibility") says why the
 // voltage margin is 95 % and not 90 %.
 //
 // Soft stops are NOT refused on: a stop lasts 0.25-0.3 s and is only ever requested to end a
 // session; when it asks for more than the drive has (the hip briefly needs 25 V when the knee
-// brakes in supine cpm-knee), the hip lags by a fraction of a degree while the leg comes to
-// rest. drive_demand() still reports them, for the record.
+// brakes in supine cpm-knee), the hip's output saturates for part of the stop while the leg
+// comes to rest (not measured in closed loop). drive_demand() still reports them.
 #include <array>
 #include <optional>
 #include <string>
