@@ -9,7 +9,7 @@
 # Schema: firmware/README.md. Angles are MODEL angles (sim/ convention), degrees in this file.
 board: vcan-bench
 robot: robot.yaml          # relative to this file; h-sim's robot description
-posture: supine            # supine | seated | standing (firmware/exercise/posture.h)
+posture: standing           # supine | seated | standing (firmware/exercise/posture.h)
 supply_V: 24
 
 loop:
@@ -24,9 +24,11 @@ backend:
   socketcan:                    # read by the SocketCAN backend's own loader
     iface: vcan0
     can: can.yaml
-    # Virtual time: how long a cycle may wait for the answers before a joint counts as not
-    # fresh. Far above the VM's round trip, so only a missing answer ever runs into it.
-    feedback_wait_ms: 20
+    # Virtual time: how long (wall clock) a cycle may wait for the answers before a joint
+    # counts as not fresh. Far above the VM's round trip (p99 ~2 ms) and its scheduling
+    # hiccups (with candump writing over 9p, 20 ms was exceeded 3 cycles in a row in 1 of 4
+    # captures), so only a missing answer runs into it. Detection is counted in cycles.
+    feedback_wait_ms: 50
   # The emulated drives' plant (llrr-drive-emu reads this section, the firmware does not):
   # the same as boards/sim/board.yaml, so the bench and the simulation drive the same limb.
   plant:
@@ -48,14 +50,14 @@ estimator:
   velocity_bandwidth_Hz: 50
   velocity_damping: 1.0
 
-# Supine model angles: hip q1 = hip flexion, knee q2 = -knee flexion, ankle q3 = 90 + dorsiflexion.
+# Standing model angles: hip q1 = hip flexion - 90, knee q2 = -knee flexion, ankle q3 = 90 + dorsiflexion.
 limits:
-  hip:   {soft_min_deg: -10,  soft_max_deg: 100, hard_min_deg: -15,  hard_max_deg: 105,
-          velocity_max_deg_s: 250, current_max_A: 22, tracking_error_max_deg: 8}
+  hip:   {soft_min_deg: -100, soft_max_deg: 0,   hard_min_deg: -105, hard_max_deg: 5,
+          velocity_max_deg_s: 250, current_max_A: 22, tracking_error_max_deg: 5}
   knee:  {soft_min_deg: -120, soft_max_deg: 2,   hard_min_deg: -125, hard_max_deg: 7,
-          velocity_max_deg_s: 250, current_max_A: 15, tracking_error_max_deg: 8}
+          velocity_max_deg_s: 250, current_max_A: 15, tracking_error_max_deg: 5}
   ankle: {soft_min_deg: 60,   soft_max_deg: 120, hard_min_deg: 55,   hard_max_deg: 125,
-          velocity_max_deg_s: 250, current_max_A: 10, tracking_error_max_deg: 8}
+          velocity_max_deg_s: 250, current_max_A: 10, tracking_error_max_deg: 5}
   # Counts unchanged this long while the reference moves AND the motor's back-EMF says the
   # joint moved: a dead encoder (stiction alone does not trip it; firmware/safety/README.md).
   frozen_encoder_cycles: 20
