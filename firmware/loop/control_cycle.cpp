@@ -130,7 +130,7 @@ void ControlCycle::advance_lifecycle(double t_s, const SupervisorVerdict& v, con
       // has not seen inside its soft limits.
       if (supervisor_.request_enable()) {
         enter(LifecyclePhase::kEnabling);
-      } else {
+      } else if (t_s - phase_t0_s_ >= plan_.start_timeout_s) {
         enter(LifecyclePhase::kRefused);
         failure_ = "drive enable refused by the supervisor (limb outside soft limits, e-stop or stale feedback)";
       }

@@ -28,6 +28,9 @@ struct CyclePlan {
   double duration_s = 0.0;    // > 0: stop the exercise (softly) this long after the session start
   double epilogue_s = 0.2;    // keep cycling (drives off) after a fault, for the record
   double disable_timeout_s = 1.0;
+  // How long the drives may take to show a healthy, fresh sample before enabling is refused
+  // (a late first answer on a busy bus must not abort the session; a real problem still does).
+  double start_timeout_s = 0.1;
 };
 
 enum class LifecyclePhase : std::uint8_t {
