@@ -47,13 +47,8 @@ bool EmulatedDrives::transmitting(std::size_t j) const noexcept {
 }
 
 bool EmulatedDrives::drop_this() noexcept {
-  // SplitMix64: the same seed gives the same drops, whatever the timing.
-  rng_ += 0x9E3779B97F4A7C15ull;
-  std::uint64_t z = rng_;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  z ^= z >> 31;
-  const double u = static_cast<double>(z >> 11) * 0x1.0p-53;
+  // Seeded: the same seed gives the same drops, whatever the timing.
+  const double u = rng_.uniform01();
   return u * 100.0 < config_.faults.drop_feedback_pct;
 }
 

@@ -21,6 +21,7 @@
 
 #include "hal/can_protocol/drive_protocol.h"
 #include "hal/plant/plant_hardware.h"
+#include "hal/plant/plant_sensors.h"
 #include "host_tools/drive_emu/fault_plan.h"
 
 namespace llrr::tools {
@@ -125,7 +126,7 @@ class EmulatedDrives {
   hal::TimeNs last_command_ns_ = 0;
   bool stopped_answering_ = false;
   std::vector<bool> silence_done_, fault_done_, glitch_done_;
-  std::uint64_t rng_;
+  hal::plant::NoiseSource rng_;  // SplitMix64: the same seed gives the same drops
   std::deque<Delayed> delayed_;
   EmulatorStats stats_{};
   std::vector<CommandRecord> commands_;

@@ -8,6 +8,7 @@
 
 #include "hal/can_protocol/bus_load.h"
 #include "hal/can_protocol/can_config.h"
+#include "tests/support/run_command.h"
 
 namespace llrr::hal {
 namespace {
@@ -50,13 +51,9 @@ TEST(BusLoad, ShippedBoardsStayWithinTheBudgetAt1kHzOn1Mbit) {
 }
 
 std::string run(const std::string& cmd, int& rc) {
-  std::string out;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (p == nullptr) return out;
-  char buf[4096];
-  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
-  rc = ::pclose(p);
-  return out;
+  const llrr::test::CommandResult r = llrr::test::run_command(cmd);
+  rc = r.exit_code;
+  return r.out;
 }
 
 TEST(CanLoadTool, JsonAgreesWithTheLibraryAndHonoursRateAndBitrate) {
@@ -83,10 +80,9 @@ TEST(CanLoadTool, TextNamesTheFigures) {
 }
 
 TEST(CanLoadTool, RejectsABadBoard) {
-  int rc = -1;
-  const std::string out = run(kBin + "/llrr-canload --board /nonexistent/can.yaml 2>&1", rc);
-  EXPECT_NE(rc, 0);
-  EXPECT_NE(out.find("/nonexistent/can.yaml"), std::string::npos) << out;
+  const llrr::test::CommandResult r = llrr::test::run_command(kBin + "/llrr-canload --board /nonexistent/can.yaml");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("/nonexistent/can.yaml"), std::string::npos) << r.err;
 }
 
 }  // namespace

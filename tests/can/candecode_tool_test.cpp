@@ -9,8 +9,9 @@
 #include <set>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 #include <vector>
+
+#include "tests/support/run_command.h"
 
 namespace {
 
@@ -19,27 +20,7 @@ const std::string kRoot = LLRR_SOURCE_DIR;
 const std::string kTool = std::string(LLRR_BIN_DIR) + "/llrr-candecode";
 const std::string kSample = kRoot + "/tests/can/data/sample.log";
 
-struct ToolRun {
-  int rc = -1;
-  std::string out;
-  std::string err;
-};
-
-ToolRun run(const std::string& args) {
-  const fs::path err_file = fs::temp_directory_path() / ("llrr_candecode_err_" + std::to_string(::getpid()));
-  ToolRun r;
-  FILE* p = ::popen((kTool + " " + args + " 2>" + err_file.string()).c_str(), "r");
-  if (p == nullptr) return r;
-  char buf[4096];
-  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) r.out.append(buf, n);
-  r.rc = ::pclose(p);
-  std::ifstream e(err_file);
-  std::stringstream s;
-  s << e.rdbuf();
-  r.err = s.str();
-  fs::remove(err_file);
-  return r;
-}
+llrr::test::CommandResult run(const std::string& args) { return llrr::test::run_command(kTool + " " + args); }
 
 std::vector<nlohmann::json> json_lines(const std::string& out) {
   std::vector<nlohmann::json> v;
@@ -55,8 +36,8 @@ std::set<std::string> keys(const nlohmann::json& j) {
 }
 
 TEST(CanDecode, JsonFramesOfTheSampleLog) {
-  const ToolRun r = run("--json " + kSample);
-  ASSERT_EQ(r.rc, 0) << r.err;
+  const llrr::test::CommandResult r = run("--json " + kSample);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto frames = json_lines(r.out);
   ASSERT_EQ(frames.size(), 16u) << "every frame is reported, decodable or not";
   const std::set<std::string> exact{"t", "iface", "id", "frame", "signals"};
@@ -154,8 +135,8 @@ TEST(CanDecode, JsonFramesOfTheSampleLog) {
 }
 
 TEST(CanDecode, TextOutputAndStdin) {
-  const ToolRun r = run("- < " + kSample);
-  ASSERT_EQ(r.rc, 0) << r.err;
+  const llrr::test::CommandResult r = run("- < " + kSample);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("1700000000.001200 vcan0 181 FEEDBACK_HIP encoder_counts=1000 counts current=1.5 A"),
             std::string::npos)
       << r.out;
@@ -164,8 +145,8 @@ TEST(CanDecode, TextOutputAndStdin) {
 
 TEST(CanDecode, MalformedLinesAreReportedWithTheirNumbers) {
   const std::string log = kRoot + "/tests/can/data/malformed.log";
-  const ToolRun r = run("--json " + log);
-  EXPECT_EQ(r.rc, 1 << 8) << "exit status 1 when lines were malformed";
+  const llrr::test::CommandResult r = run("--json " + log);
+  EXPECT_EQ(r.exit_code, 1) << "exit status 1 when lines were malformed";
   EXPECT_EQ(json_lines(r.out).size(), 2u);
   for (int line : {2, 3, 4, 6, 8}) {
     EXPECT_NE(r.err.find(log + ":" + std::to_string(line) + ": malformed"), std::string::npos) << line << r.err;
@@ -183,16 +164,17 @@ TEST(CanDecode, BoardFileSetsTheIds) {
   std::ofstream(dir / "board.yaml") << "backend:\n  socketcan:\n    can: can.yaml\n";
   std::ofstream(dir / "x.log") << "(1.0) vcan0 185#E80300DC0503002A\n(2.0) vcan0 181#E80300DC0503002A\n";
   for (const char* board : {"can.yaml", "board.yaml"}) {
-    const ToolRun r = run("--json --board " + (dir / board).string() + " " + (dir / "x.log").string());
-    ASSERT_EQ(r.rc, 0) << r.err;
+    const llrr::test::CommandResult r = run("--json --board " + (dir / board).string() + " " + (dir / "x.log").string());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
     const auto frames = json_lines(r.out);
     ASSERT_EQ(frames.size(), 2u);
     EXPECT_EQ(frames[0]["frame"], "FEEDBACK_HIP") << board;
     EXPECT_EQ(frames[1]["undecodable"], "unknown id") << board;
   }
-  const ToolRun bad = run("--board " + (dir / "missing.yaml").string() + " " + (dir / "x.log").string());
-  EXPECT_EQ(bad.rc, 2 << 8);
+  const llrr::test::CommandResult bad = run("--board " + (dir / "missing.yaml").string() + " " + (dir / "x.log").string());
+  EXPECT_EQ(bad.exit_code, 2);
   fs::remove_all(dir);
 }
 
 }  // namespace
+#include "tests/support/run_command.h"

@@ -6,7 +6,8 @@ llrr_add_test(NAME test_closed_loop_acceptance SOURCES test_acceptance.cpp LIBS 
 llrr_add_test(NAME test_closed_loop_realtime SOURCES test_realtime_rules.cpp
               LIBS llrr_firmware_app llrr_test_allocation_counter
               LABELS closed_loop)
-llrr_add_test(NAME test_closed_loop_refusals SOURCES test_refusals.cpp LIBS llrr_firmware_app nlohmann_json::nlohmann_json
+llrr_add_test(NAME test_closed_loop_refusals SOURCES test_refusals.cpp
+              LIBS llrr_firmware_app nlohmann_json::nlohmann_json llrr_test_run_command
               LABELS closed_loop)
 add_dependencies(test_closed_loop_refusals llrr-firmware)
 

@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "tests/support/run_command.h"
+
 namespace {
 
 const std::string kBin = std::string(LLRR_BIN_DIR) + "/llrr-firmware";
@@ -22,15 +24,8 @@ struct CliRun {
 };
 
 CliRun run_cli(const std::string& args) {
-  CliRun r;
-  const std::string cmd = kBin + " " + args + " 2>&1 1>/dev/null";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), static_cast<int>(buf.size()), p) != nullptr) r.stderr_text += buf.data();
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  const llrr::test::CommandResult r = llrr::test::run_command(kBin + " " + args);
+  return {r.exit_code, r.err};
 }
 
 std::string temp_dir(const std::string& name) {

@@ -8,5 +8,5 @@ llrr_add_test(NAME llrr_scenario_tests SOURCES scenario_test.cpp independent_mod
 llrr_add_test(NAME llrr_sim_cli_tests
               SOURCES cli_dynamics_test.cpp cli_run_test.cpp cli_errors_test.cpp cli_support.cpp
                       independent_model.cpp
-              LIBS llrr_sim nlohmann_json::nlohmann_json LABELS host_tools TIMEOUT 600)
+              LIBS llrr_sim nlohmann_json::nlohmann_json llrr_test_run_command LABELS host_tools TIMEOUT 600)
 add_dependencies(llrr_sim_cli_tests llrr-sim)

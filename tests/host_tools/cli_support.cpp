@@ -1,5 +1,7 @@
 #include "cli_support.h"
 
+#include "tests/support/run_command.h"
+
 #include <unistd.h>
 #include <sys/wait.h>
 
@@ -11,21 +13,8 @@
 namespace llrr::test {
 
 CliResult run_llrr_sim(const std::string& args) {
-  static int counter = 0;
-  const auto err_path = std::filesystem::temp_directory_path() /
-                        ("llrr_sim_cli_stderr_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-  const std::string cmd = std::string(LLRR_BIN_DIR) + "/llrr-sim " + args + " 2>" + err_path.string();
-  CliResult r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  if (pipe == nullptr) throw std::runtime_error("popen failed: " + cmd);
-  char buf[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) r.out.append(buf, n);
-  const int status = ::pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = read_file(err_path);
-  std::filesystem::remove(err_path);
-  return r;
+  const CommandResult r = run_command(std::string(LLRR_BIN_DIR) + "/llrr-sim " + args);
+  return {r.exit_code, r.out, r.err};
 }
 
 std::filesystem::path fresh_dir(const std::string& name) {
