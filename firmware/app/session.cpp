@@ -318,6 +318,7 @@ SessionResult run_session(const SessionOptions& o) {
       r.warnings.push_back(rep.warning);
     }
   }
+  if (o.probe != nullptr) o.probe->before_first_cycle(backend.plant);
   const bool within_cap = loop.run();
   const hal::TimeNs end_ns = clock.now();
   backend.hardware->stop();

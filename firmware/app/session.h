@@ -34,6 +34,8 @@ class SessionProbe {
   virtual ~SessionProbe() = default;
   virtual void cycle_done(std::uint64_t index, double t_s, Supervisor& supervisor,
                           hal::PlantHardware* plant) noexcept = 0;
+  // Once, just before the loop's first cycle (plant backend only, else null).
+  virtual void before_first_cycle(hal::PlantHardware* /*plant*/) noexcept {}
 };
 
 struct SessionOptions {
