@@ -38,10 +38,12 @@ for m in $(cat /modules.order); do
 done
 
 BUILD=""
+SOURCE=""
 RUN=""
 for arg in $(cat /proc/cmdline); do
   case "$arg" in
     llrr.build=*) BUILD="${arg#llrr.build=}" ;;
+    llrr.source=*) SOURCE="${arg#llrr.source=}" ;;
     llrr.run=*) RUN="${arg#llrr.run=}" ;;
   esac
 done
@@ -60,7 +62,13 @@ mount -t devpts devpts $H/dev/pts
 mount -t tmpfs tmpfs $H/dev/shm
 mount -t tmpfs tmpfs $H/tmp
 mount -t tmpfs tmpfs $H/run
-# The build dir may live under one of the tmpfs just mounted; recreate its mount point.
+# The source and build dirs may live under one of the tmpfs just mounted (a CI clone in
+# /tmp): mount them again, source first since the build dir is often inside it.
+if [ -n "$SOURCE" ]; then
+  mkdir -p "$H$SOURCE" 2>/dev/null
+  mount -t 9p -o trans=virtio,version=9p2000.L,msize=512000,ro,cache=loose source "$H$SOURCE" ||
+    die "cannot mount the source dir $SOURCE over 9p"
+fi
 mkdir -p "$H$BUILD" 2>/dev/null
 mount -t 9p -o trans=virtio,version=9p2000.L,msize=512000 build "$H$BUILD" ||
   die "cannot mount the build dir $BUILD over 9p"

@@ -2,7 +2,7 @@
 # Runs a command where SocketCAN works: natively when the host kernel has vcan,
 # otherwise inside a small qemu VM booting Debian's own kernel package.
 #
-#   run-in-vm.sh --build-dir DIR [--work-dir DIR] [--timeout S] [--mode auto|vm|native] -- CMD [ARGS...]
+#   run-in-vm.sh --build-dir DIR [--source-dir DIR] [--work-dir DIR] [--timeout S] [--mode auto|vm|native] -- CMD [ARGS...]
 #
 # In the VM the host root is shared read-only and the build dir read-write (9p); the
 # guest chroots into the host root, so CMD runs the very binaries the host built, with
@@ -22,6 +22,8 @@ mode=${LLRR_VCAN_MODE:-auto}
 timeout_s=${LLRR_VM_TIMEOUT:-600}
 build_dir=""
 work_dir=""
+# The source tree (boards, test data): this script lives in <src>/tests/vcan/vm/.
+source_dir=$(cd "$(dirname "${BASH_SOURCE[0]}")/../../.." && pwd -P)
 
 usage() {
   sed -n '5p' "${BASH_SOURCE[0]}" | sed 's/^#  *//' >&2
@@ -36,6 +38,7 @@ while (($#)); do
   case "$1" in
     --build-dir) build_dir=$2; shift 2 ;;
     --work-dir) work_dir=$2; shift 2 ;;
+    --source-dir) source_dir=$2; shift 2 ;;
     --timeout) timeout_s=$2; shift 2 ;;
     --mode) mode=$2; shift 2 ;;
     --) shift; break ;;
@@ -225,7 +228,7 @@ fi
 
 # ---------------------------------------------------------------- run
 # The guest gets no spaces from us: kernel command line words are split on whitespace.
-[[ "$build_dir$work_dir$PWD" != *[[:space:]]* ]] || fail "paths with whitespace are not supported: $build_dir"
+[[ "$build_dir$work_dir$source_dir$PWD" != *[[:space:]]* ]] || fail "paths with whitespace are not supported: $build_dir"
 run_dir=$(mktemp -d "$work_dir/run.XXXXXX")
 cleanup_vm() {
   [[ -n "${qemu_pid:-}" ]] && kill "$qemu_pid" 2>/dev/null || true
@@ -311,8 +314,9 @@ fi
 
 console=$run_dir/console.log
 echo "$prog: booting $boot_kernel (accel $accel, timeout ${timeout_s}s): $*"
-boot_vm "$accel" "$timeout_s" "$console" "llrr.build=$build_dir llrr.run=$run_dir" \
+boot_vm "$accel" "$timeout_s" "$console" "llrr.build=$build_dir llrr.source=$source_dir llrr.run=$run_dir" \
   -virtfs "local,path=/,mount_tag=hostroot,security_model=none,readonly=on,multidevs=remap" \
+  -virtfs "local,path=$source_dir,mount_tag=source,security_model=none,readonly=on,multidevs=remap" \
   -virtfs "local,path=$build_dir,mount_tag=build,security_model=none,multidevs=remap"
 cp -f "$console" "$work_dir/last-console.log" 2>/dev/null || true
 
