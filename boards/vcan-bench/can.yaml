@@ -10,7 +10,10 @@ sync:
 heartbeat_period_ms: 100     # each drive's heartbeat producer time
 emcy_inhibit_ms: 10          # a drive sends at most one EMCY per 10 ms
 feedback_timeout_cycles: 3   # controller: 3 cycles without fresh feedback -> fault
-command_timeout_ms: 5        # drive: 5 ms without a valid command -> bridge off + fault
+# The bench board runs the controller in virtual time (no wall-clock rhythm, and a shared or
+# emulated host stalls for ms at a time), so the drives' watchdog is loose here; the robot's
+# can.yaml keeps 5 ms. Frame-level timeout behaviour is tested with 5 ms (socketcan_logic_test).
+command_timeout_ms: 500      # drive: 500 ms without a valid command -> bridge off + fault
 drives:
   hip:   {node_id: 1}
   knee:  {node_id: 2}
