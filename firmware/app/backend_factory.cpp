@@ -1,6 +1,7 @@
 #include "firmware/app/backend_factory.h"
 
 #include <cmath>
+#include <numbers>
 
 #include "firmware/exercise/posture.h"
 #if defined(LLRR_HAVE_SOCKETCAN)
@@ -34,6 +35,17 @@ hal::PlantHardwareConfig plant_hardware_config(const BoardConfig& board) {
     c.initial_q_rad = posture ? posture->to_model_rad(Vec3::Zero()) : Vec3::Zero();
   }
   return c;
+}
+
+JointGeometry joint_geometry(const BoardConfig& board) {
+  JointGeometry g;
+  for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+    const sim::DriveParams& d = board.robot.drives[j];
+    g.counts_per_joint_rad[j] =
+        static_cast<double>(board.encoders.counts_per_motor_rev) * d.gear_ratio / (2.0 * std::numbers::pi);
+    g.motors[j] = MotorModel{d.resistance_Ohm, d.inductance_H, d.back_emf_V_s, d.gear_ratio};
+  }
+  return g;
 }
 
 Backend make_backend(const BoardConfig& board) {

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "firmware/config/board_config.h"
+#include "firmware/safety/supervisor.h"
 #include "hal/plant/plant_hardware.h"
 #include "hal/robot_hardware.h"
 
@@ -24,6 +25,10 @@ struct Backend {
 // The plant backend's settings from the board: robot, supply, encoders, current sensor and
 // backend.plant (initial pose defaults to the posture's anatomical neutral).
 hal::PlantHardwareConfig plant_hardware_config(const BoardConfig& board);
+
+// What the supervisor needs of the drive train: encoder counts per joint radian, and the
+// motor model behind the frozen-encoder back-EMF cross-check.
+JointGeometry joint_geometry(const BoardConfig& board);
 
 // backend.type plant -> PlantHardware; socketcan -> the SocketCAN backend when this binary
 // was built with it, else BackendError "backend not built". start() is not called.

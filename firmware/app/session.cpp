@@ -254,15 +254,7 @@ SessionResult run_session(const SessionOptions& o) {
   }
 
   Supervisor supervisor;
-  JointGeometry geometry;
-  for (std::size_t j = 0; j < 3; ++j) {
-    geometry.counts_per_joint_rad[j] = static_cast<double>(board.encoders.counts_per_motor_rev) *
-                                       board.robot.drives[j].gear_ratio / (2.0 * std::numbers::pi);
-    // h-safety: the motor model behind the frozen-encoder back-EMF cross-check.
-    const sim::DriveParams& d = board.robot.drives[j];
-    geometry.motors[j] = MotorModel{d.resistance_Ohm, d.inductance_H, d.back_emf_V_s, d.gear_ratio};
-  }
-  if (!supervisor.configure(board.limits, geometry)) {
+  if (!supervisor.configure(board.limits, joint_geometry(board))) {
     return refuse("the supervisor refused the board's limits (inconsistent or non-finite)");
   }
 

@@ -7,10 +7,10 @@
 #include <memory>
 #include <string>
 
+#include "firmware/app/backend_factory.h"
 #include "firmware/config/board_config.h"
 #include "firmware/control/controller_factory.h"
 #include "firmware/estimation/joint_estimator.h"
-#include "firmware/exercise/posture.h"
 #include "firmware/loop/control_cycle.h"
 #include "firmware/loop/control_loop.h"
 #include "firmware/loop/virtual_clock.h"
@@ -39,24 +39,9 @@ struct Rig {
   std::unique_ptr<ControlCycle> cycle;
 
   Rig() {
-    hal::PlantHardwareConfig c;
-    c.robot = board.robot;
-    c.options = board.backend.plant.options;
-    c.supply_V = board.supply_V;
-    for (std::size_t j = 0; j < 3; ++j) {
-      c.encoders[j].counts_per_motor_rev = board.encoders.counts_per_motor_rev;
-      c.encoders[j].zero_offset_counts = board.encoders.zero_offset_counts[j];
-      c.encoders[j].direction = board.encoders.direction[j];
-    }
-    c.enable_delay_ns = static_cast<hal::TimeNs>(board.backend.plant.enable_delay_s * 1e9);
-    c.initial_q_rad = Posture::from_name(board.posture)->to_model_rad(Vec3::Zero());
-    plant = std::make_unique<hal::PlantHardware>(c);
-    JointGeometry g;
-    for (std::size_t j = 0; j < 3; ++j) {
-      g.counts_per_joint_rad[j] =
-          estimator.config().counts_per_motor_rev * board.robot.drives[j].gear_ratio / (2.0 * 3.141592653589793);
-    }
-    supervisor.configure(board.limits, g);
+    // The same wiring as a session (firmware/app): plant from the board, full supervisor.
+    plant = std::make_unique<hal::PlantHardware>(plant_hardware_config(board));
+    supervisor.configure(board.limits, joint_geometry(board));
     CyclePlan plan;
     plan.period_s = 1.0 / board.loop.rate_hz;
     plan.supply_V = board.supply_V;
