@@ -4,12 +4,13 @@
 add_library(llrr_firmware_app STATIC
   backend_factory.cpp
   injection.cpp
+  option_checks.cpp
   session.cpp
   session_report.cpp)
 target_include_directories(llrr_firmware_app PUBLIC ${LLRR_ROOT})
 target_link_libraries(llrr_firmware_app
   PUBLIC llrr_firmware llrr_hal_plant
-  PRIVATE llrr_plot nlohmann_json::nlohmann_json llrr_warnings)
+  PRIVATE llrr_cli llrr_plot nlohmann_json::nlohmann_json llrr_warnings)
 # The SocketCAN backend slots in here: link llrr_hal_socketcan PRIVATE, define
 # LLRR_HAVE_SOCKETCAN=1 and fill its branch in backend_factory.cpp. Nothing else changes:
 # the firmware library never knows which backend it runs on.
@@ -19,4 +20,4 @@ if(TARGET llrr_hal_socketcan)
 endif()
 
 add_executable(llrr-firmware main.cpp)
-target_link_libraries(llrr-firmware PRIVATE llrr_firmware_app CLI11::CLI11 llrr_warnings)
+target_link_libraries(llrr-firmware PRIVATE llrr_firmware_app llrr_cli llrr_warnings)

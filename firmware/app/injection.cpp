@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "cli/number_text.h"
+
 namespace llrr::firmware {
 namespace {
 
@@ -22,16 +24,12 @@ int parse_joint(const std::string& s) {
   return -1;
 }
 
-// A whole-string finite number (std::stod would accept "1.5abc").
-bool parse_double(const std::string& s, double& out) {
-  if (s.empty()) return false;
-  std::size_t used = 0;
-  try {
-    out = std::stod(s, &used);
-  } catch (const std::exception&) {
-    return false;
-  }
-  return used == s.size() && std::isfinite(out);
+// A whole-text finite number (cli/number_text.h), else a refusal saying which it is not.
+double number(const std::string& option, const std::string& spec, const char* what, const std::string& text,
+              const char* forms) {
+  const cli::ParsedNumber n = cli::parse_number_text(text);
+  if (n.status != cli::NumberStatus::kFinite) bad(option, spec, std::string(what) + " " + cli::number_problem(text, n), forms);
+  return n.value;
 }
 
 }  // namespace
@@ -56,9 +54,8 @@ Injection parse_injection(const std::string& spec) {
   if (at == std::string::npos) bad(opt, spec, "missing '@T'", kInjectForms);
   const std::string head = spec.substr(0, at);
   const std::string t_text = spec.substr(at + 1);
-  if (!parse_double(t_text, inj.t_s) || inj.t_s < 0.0) {
-    bad(opt, spec, "time '" + t_text + "' is not a number of seconds >= 0", kInjectForms);
-  }
+  inj.t_s = number(opt, spec, "time", t_text, kInjectForms);
+  if (inj.t_s < 0.0) bad(opt, spec, "time '" + t_text + "' is negative (seconds from the start, >= 0)", kInjectForms);
   const auto colon = head.find(':');
   const std::string kind = head.substr(0, colon);
   const std::string arg = colon == std::string::npos ? std::string() : head.substr(colon + 1);
@@ -68,8 +65,8 @@ Injection parse_injection(const std::string& spec) {
     return inj;
   }
   if (kind == "overruns") {
-    double n = 0.0;
-    if (!parse_double(arg, n) || n < 1.0 || n > 1e6 || n != std::floor(n)) {
+    const double n = number(opt, spec, "count", arg, kInjectForms);
+    if (n < 1.0 || n > 1e6 || n != std::floor(n)) {
       bad(opt, spec, "count '" + arg + "' is not an integer in [1, 1000000]", kInjectForms);
     }
     inj.kind = InjectionKind::kOverruns;
@@ -105,10 +102,10 @@ PatientTorque parse_patient_torque(const std::string& spec) {
   const std::string t = spec.substr(at + 1);
   p.joint = parse_joint(joint);
   if (p.joint < 0) bad(opt, spec, "joint '" + joint + "' is not hip, knee or ankle", kForm);
-  if (!parse_double(nm, p.torque_Nm) || std::fabs(p.torque_Nm) > 100.0) {
-    bad(opt, spec, "torque '" + nm + "' is not a number of N m within +-100", kForm);
-  }
-  if (!parse_double(t, p.t_s) || p.t_s < 0.0) bad(opt, spec, "time '" + t + "' is not a number of seconds >= 0", kForm);
+  p.torque_Nm = number(opt, spec, "torque", nm, kForm);
+  if (std::fabs(p.torque_Nm) > 100.0) bad(opt, spec, "torque '" + nm + "' is not within +-100 N m", kForm);
+  p.t_s = number(opt, spec, "time", t, kForm);
+  if (p.t_s < 0.0) bad(opt, spec, "time '" + t + "' is negative (seconds from the start, >= 0)", kForm);
   return p;
 }
 

@@ -1,30 +1,47 @@
 // llrr-firmware: runs one session of the controller against the backend of a board file.
-// Exit 0 when the session ended as planned; non-zero, with the reason on stderr, when it was
-// refused (1, also for bad arguments), ended in a fault (2) or failed otherwise (3).
+// Exit codes: kExitCodes below (also in --help and firmware/README.md).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
 #include <string>
 #include <vector>
 
+#include "cli/checks.h"
 #include "firmware/app/injection.h"
 #include "firmware/app/session.h"
 #include "firmware/app/session_report.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+constexpr const char* kExitCodes =
+    "\nExit codes:\n"
+    "  0  completed as planned\n"
+    "  1  refused: bad arguments, board, exercise or controller (nothing was enabled, nothing moved)\n"
+    "  2  ended by a latched fault\n"
+    "  3  other error (files, the session's time cap, internal)\n"
+    "  4  reserved for a stop by a signal (not returned yet)\n"
+    "  5  completed, but telemetry records were lost (see Records in firmware/README.md)\n";
+
+int run(int argc, char** argv) {
   using namespace llrr::firmware;
   CLI::App app{"llrr-firmware: the LLRR controller, one session against the board's backend"};
   SessionOptions o;
   std::vector<std::string> injects;
   std::vector<std::string> torques;
   bool no_plots = false;
-  double guidance_percent = -1.0;
-  app.add_option("--board", o.board_path, "board file, e.g. boards/sim/board.yaml")->required();
+  double guidance_percent = 0.0;
+  app.footer(kExitCodes);
+  app.add_option("--board", o.board_path, "board file, e.g. boards/sim/board.yaml")
+      ->required()
+      ->check(llrr::cli::non_empty());
   app.add_option("--exercise", o.exercise, "built-in exercise (cpm-knee, gait, ...) or an exercise YAML file")
-      ->required();
-  app.add_option("--out", o.out_dir, "output directory: telemetry.csv, summary.json, PNG plots")->required();
+      ->required()
+      ->check(llrr::cli::non_empty());
+  app.add_option("--out", o.out_dir, "output directory: telemetry.csv, summary.json, PNG plots")
+      ->required()
+      ->check(llrr::cli::non_empty());
   app.add_option("--duration", o.duration_s, "end the session (with a soft stop) after S seconds")
-      ->check(CLI::Range(0.001, 86400.0));
+      ->check(llrr::cli::finite_in(0.001, 86400.0));
   app.add_flag("--realtime", o.realtime, "pace on the monotonic clock (real time) instead of virtual time");
   app.add_option("--inject", injects,
                  "FAULT@T: encoder-jump:JOINT, encoder-freeze:JOINT, drive-fault:JOINT, overcurrent:JOINT, "
@@ -32,36 +49,41 @@ int main(int argc, char** argv) {
   app.add_option("--patient-torque", torques, "JOINT:NM@T: a step of external torque from T on (repeatable)");
   app.add_option("--controller", o.controller, "override the board's controller")
       ->check(CLI::IsMember({"pid", "computed-torque", "impedance"}));
-  app.add_option("--guidance", guidance_percent,
-                 "impedance controller: assist level in percent (0 = transparent, 100 = full guidance)")
-      ->check(CLI::Range(0.0, 100.0));
+  CLI::Option* guidance =
+      app.add_option("--guidance", guidance_percent,
+                     "impedance controller only: assist level in percent (0 = transparent, 100 = full guidance)")
+          ->check(llrr::cli::finite_in(0.0, 100.0));
   app.add_flag("--no-plots", no_plots, "skip the PNG plots");
   try {
     app.parse(argc, argv);
     for (const std::string& s : injects) o.injections.push_back(parse_injection(s));
     for (const std::string& s : torques) o.patient_torques.push_back(parse_patient_torque(s));
   } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 1;
+    return llrr::cli::exit_for(app, e, 1);
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "llrr-firmware: %s\n", e.what());
     return 1;
   }
   o.plots = !no_plots;
-  if (guidance_percent >= 0.0) {
-    o.edit_board = [guidance_percent](BoardConfig& b) { b.controller.impedance.guidance_percent = guidance_percent; };
-  }
+  if (*guidance) o.guidance_percent = guidance_percent;
 
-  SessionResult r;
-  try {
-    r = run_session(o);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "llrr-firmware: internal error: %s\n", e.what());
-    return 3;
-  }
+  const SessionResult r = run_session(o);
   if (r.end != SessionEnd::kRefused) std::fputs(format_session_report(r).c_str(), stdout);
   if (r.end != SessionEnd::kCompleted) {
     std::fprintf(stderr, "llrr-firmware: session %s: %s\n", session_end_name(r.end), r.reason.c_str());
   }
   return r.exit_code();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "llrr-firmware: internal error: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "llrr-firmware: internal error\n");
+  }
+  return 3;
 }

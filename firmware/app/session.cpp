@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "firmware/app/backend_factory.h"
+#include "firmware/app/option_checks.h"
 #include "firmware/app/session_report.h"
 #include "firmware/control/controller_factory.h"
 #include "firmware/estimation/joint_estimator.h"
@@ -176,6 +177,8 @@ SessionResult run_session(const SessionOptions& o) {
   try {
     board = load_board_config(o.board_path);
     if (!o.controller.empty()) board.controller.type = o.controller;
+    if (auto why = inapplicable_option(o, board)) return refused(r, *why);
+    if (o.guidance_percent) board.controller.impedance.guidance_percent = *o.guidance_percent;
     if (o.edit_board) o.edit_board(board);
   } catch (const std::exception& e) {
     return refused(r, std::string("board file refused: ") + e.what());
@@ -210,9 +213,6 @@ SessionResult run_session(const SessionOptions& o) {
     backend = make_backend(board);
   } catch (const std::exception& e) {
     return refuse(e.what());
-  }
-  if (backend.plant == nullptr && (!o.injections.empty() || !o.patient_torques.empty())) {
-    return refuse("--inject and --patient-torque need the plant backend (board backend.type: plant)");
   }
   const auto posture = Posture::from_name(board.posture);
   if (!posture) return refuse("unknown posture '" + board.posture + "'");
@@ -270,6 +270,14 @@ SessionResult run_session(const SessionOptions& o) {
   // A cap on the session's length, so a lifecycle that never ends cannot run forever.
   double planned_s = plan.settle_s + (player ? player->duration_s() : 0.0);
   if (o.duration_s > 0.0 && (player == nullptr || o.duration_s < planned_s)) planned_s = o.duration_s;
+  if (auto why = event_after_end(o, planned_s)) {
+    backend.hardware->stop();
+    return refuse(*why);
+  }
+  if (auto why = duration_beyond_end(o, planned_s)) {
+    std::fprintf(stderr, "llrr-firmware: warning: %s\n", why->c_str());
+    r.warnings.push_back(*why);
+  }
   const double cap_s = planned_s + 5.0;
   const auto max_cycles = static_cast<std::uint64_t>(std::ceil(cap_s * board.loop.rate_hz));
 

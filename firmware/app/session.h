@@ -43,6 +43,7 @@ struct SessionOptions {
   std::string exercise;            // built-in name (cpm-knee, gait...) or a YAML file; empty: hold only
   std::string controller;          // pid | computed-torque | impedance; empty: the board's
   double duration_s = 0.0;         // > 0: end the session (soft stop) at this time; 0: the exercise's
+  std::optional<double> guidance_percent;  // impedance controller only (refused with another one)
   bool realtime = false;           // pace on the monotonic clock (also when the board says so)
   std::vector<Injection> injections;
   std::vector<PatientTorque> patient_torques;

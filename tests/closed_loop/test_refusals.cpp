@@ -109,6 +109,144 @@ TEST(CliRefusals, BadArgumentsExitNonZeroWithAMessage) {
   EXPECT_FALSE(std::filesystem::exists(temp_dir("args") + "/telemetry.csv"));
 }
 
+// CLI11's own exit codes (105 validation, 106 required, 109 extras) never reach the shell:
+// every bad argument is exit 1, the documented "refused" code.
+TEST(CliRefusals, EveryBadArgumentIsExitOneWithItsMessage) {
+  const std::string ok = "--board " + kBoard + " --exercise cpm-knee --out " + temp_dir("exact") + " --no-plots";
+  const std::pair<std::string, std::string> cases[] = {
+      {"--exercise cpm-knee --out " + temp_dir("exact"), "--board is required"},
+      {ok + " --frobnicate", "--frobnicate"},
+      {ok + " --duration abc", "--duration: 'abc' is not a number"},
+      {ok + " --duration nan", "--duration: 'nan' is not a finite number"},
+      {ok + " --duration inf", "--duration: 'inf' is not a finite number"},
+      {ok + " --duration 0", "--duration: '0' is not in [0.001, 86400]"},
+      {ok + " --controller impedance --guidance nan", "--guidance: 'nan' is not a finite number"},
+      {ok + " --controller impedance --guidance 30%", "--guidance: '30%' is not a number"},
+      {ok + " --controller impedance --guidance 101", "--guidance: '101' is not in [0, 100]"},
+      {ok + " --inject estop@abc", "--inject 'estop@abc': time 'abc' is not a number"},
+      {ok + " --inject estop@nan", "--inject 'estop@nan': time 'nan' is not a finite number"},
+      {ok + " --inject overruns:inf@1", "count 'inf' is not a finite number"},
+      {ok + " --patient-torque knee:abc@1", "torque 'abc' is not a number"},
+      {ok + " --patient-torque knee:nan@1", "torque 'nan' is not a finite number"},
+      {ok + " --patient-torque knee:1e400@1", "torque '1e400' is not a finite number"},
+      {ok + " --patient-torque knee:5@-inf", "time '-inf' is not a finite number"},
+      {"--board " + kBoard + " --exercise '' --out " + temp_dir("exact"), "--exercise: must not be empty"},
+      {"--board " + kBoard + " --exercise cpm-knee --out ''", "--out: must not be empty"},
+  };
+  for (const auto& [args, needle] : cases) {
+    const llrr::test::CommandResult r = llrr::test::run_command(kBin + " " + args);
+    EXPECT_EQ(r.exit_code, 1) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << args << "\n" << r.err;
+    EXPECT_EQ(r.err.find("range"), std::string::npos) << "CLI11's range wording: " << r.err;
+    EXPECT_TRUE(r.out.empty()) << args << "\n" << r.out;
+  }
+  EXPECT_FALSE(std::filesystem::exists(temp_dir("exact"))) << "a bad argument creates nothing";
+}
+
+TEST(CliRefusals, HelpListsTheExitCodes) {
+  const llrr::test::CommandResult r = llrr::test::run_command(kBin + " --help");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* line : {"Exit codes:", "0  completed as planned", "1  refused", "2  ended by a latched fault",
+                           "3  other error", "5  completed, but telemetry records were lost"}) {
+    EXPECT_NE(r.out.find(line), std::string::npos) << line << "\n" << r.out;
+  }
+}
+
+// 1e-320 is a subnormal double, a number like any other (std::stod threw out_of_range on it).
+TEST(CliRefusals, ASubnormalTorqueIsANumber) {
+  const std::string out = temp_dir("subnormal");
+  const CliRun r = run_cli("--board " + kBoard + " --exercise cpm-knee --out " + out +
+                           " --duration 1 --no-plots --patient-torque knee:1e-320@0.5");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream in(out + "/summary.json");
+  ASSERT_TRUE(in.good()) << r.output;
+  EXPECT_EQ(nlohmann::json::parse(in)["end"], "completed");
+}
+
+TEST(CliRefusals, GuidanceNeedsTheImpedanceController) {
+  const std::string base = "--board " + kBoard + " --exercise cpm-knee --no-plots --duration 1 --guidance 30";
+  // boards/sim/board.yaml: controller.type computed-torque.
+  const CliRun board_ct = run_cli(base + " --out " + temp_dir("guid_board"));
+  EXPECT_EQ(board_ct.exit_code, 1) << board_ct.output;
+  EXPECT_NE(board_ct.output.find("--guidance applies to the impedance controller only; this session's controller is "
+                                 "computed-torque (the board's controller.type)"),
+            std::string::npos)
+      << board_ct.output;
+  const CliRun pid = run_cli(base + " --controller pid --out " + temp_dir("guid_pid"));
+  EXPECT_EQ(pid.exit_code, 1) << pid.output;
+  EXPECT_NE(pid.output.find("this session's controller is pid (--controller)"), std::string::npos) << pid.output;
+  EXPECT_FALSE(std::filesystem::exists(temp_dir("guid_pid") + "/telemetry.csv"));
+
+  const std::string out = temp_dir("guid_imp");
+  const CliRun imp = run_cli(base + " --controller impedance --out " + out);
+  EXPECT_EQ(imp.exit_code, 0) << imp.output;
+  std::ifstream in(out + "/summary.json");
+  ASSERT_TRUE(in.good());
+  EXPECT_EQ(nlohmann::json::parse(in)["controller"], "impedance");
+}
+
+// The vcan bench board (backend.type: socketcan): refused while loading the board, before
+// any CAN socket is opened, so no CAN interface is needed to see it.
+TEST(CliRefusals, PlantOnlyOptionsOnASocketcanBoard) {
+  const std::string bench = std::string(LLRR_SOURCE_DIR) + "/boards/vcan-bench/board.yaml";
+  const std::string base = "--board " + bench + " --exercise cpm-knee --no-plots --out " + temp_dir("bench");
+  const std::pair<std::string, std::string> cases[] = {
+      {" --patient-torque knee:5@1", "--patient-torque knee:5@1 needs the plant backend"},
+      {" --inject encoder-jump:knee@1", "--inject encoder-jump:knee@1 needs the plant backend"},
+      {" --inject overruns:3@1 --inject estop@1", "--inject estop@1 needs the plant backend"},
+  };
+  for (const auto& [args, needle] : cases) {
+    const CliRun r = run_cli(base + args);
+    EXPECT_EQ(r.exit_code, 1) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find(needle), std::string::npos) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find("backend.type: socketcan"), std::string::npos) << r.output;
+  }
+  EXPECT_FALSE(std::filesystem::exists(temp_dir("bench")));
+}
+
+// An event after the planned end was silently never applied; now it is refused before any
+// drive is enabled, naming the option and both times.
+TEST(CliRefusals, EventsAfterThePlannedEnd) {
+  const std::string base = "--board " + kBoard + " --exercise cpm-knee --no-plots --duration 2";
+  const std::pair<std::string, std::string> cases[] = {
+      {" --inject estop@3", "--inject estop@3: time 3 s is after the session's planned end at 2 s (--duration)"},
+      {" --patient-torque knee:5@2.5",
+       "--patient-torque knee:5@2.5: time 2.5 s is after the session's planned end at 2 s (--duration)"},
+  };
+  for (const auto& [args, needle] : cases) {
+    const std::string out = temp_dir("late");
+    const CliRun r = run_cli(base + args + " --out " + out);
+    EXPECT_EQ(r.exit_code, 1) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find(needle), std::string::npos) << args << "\n" << r.output;
+    std::ifstream in(out + "/summary.json");
+    ASSERT_TRUE(in.good()) << r.output;
+    const nlohmann::json j = nlohmann::json::parse(in);
+    EXPECT_EQ(j["end"], "refused");
+    EXPECT_EQ(j["cycles"], 0) << "nothing ran";
+    EXPECT_FALSE(std::filesystem::exists(out + "/telemetry.csv"));
+  }
+  // Without --duration the end is the exercise's; one hour later is after it.
+  const CliRun r = run_cli("--board " + kBoard + " --exercise cpm-knee --no-plots --inject estop@3600 --out " +
+                           temp_dir("late_ex"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("--inject estop@3600: time 3600 s is after the session's planned end at "), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("(settle and exercise)"), std::string::npos) << r.output;
+
+  // Within the session the same injection is applied: the e-stop ends it in a fault.
+  const CliRun in_time = run_cli(base + " --inject estop@1.5 --out " + temp_dir("in_time"));
+  EXPECT_EQ(in_time.exit_code, 2) << in_time.output;
+}
+
+TEST(CliRefusals, ADurationBeyondTheExerciseIsWarnedAbout) {
+  const llrr::test::CommandResult r = llrr::test::run_command(
+      kBin + " --board " + kBoard + " --exercise cpm-knee --no-plots --duration 3600 --out " + temp_dir("long"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: --duration 3600 s is after the exercise's planned end at "), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("the session ends with the exercise"), std::string::npos) << r.err;
+}
+
 TEST(SessionRefusals, InProcessRefusalNeverEnablesADrive) {
   SessionOptions o;
   o.board_path = kBoard;
