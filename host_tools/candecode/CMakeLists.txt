@@ -4,4 +4,4 @@ target_include_directories(llrr_candump PUBLIC ${LLRR_ROOT})
 target_link_libraries(llrr_candump PUBLIC llrr_can_protocol PRIVATE nlohmann_json::nlohmann_json llrr_warnings)
 
 add_executable(llrr-candecode main.cpp)
-target_link_libraries(llrr-candecode PRIVATE llrr_candump CLI11::CLI11 llrr_warnings)
+target_link_libraries(llrr-candecode PRIVATE llrr_candump llrr_cli llrr_warnings)

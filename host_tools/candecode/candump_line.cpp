@@ -95,6 +95,8 @@ LineKind parse_candump_line(std::string_view line, CandumpRecord& out, const cha
   std::size_t n = 0;
   while (!c.done() && !is_space(c.peek())) {
     if (n >= sizeof(r.iface) - 1) return bad(why, "interface name longer than 15 characters");
+    // No interface name holds a NUL; kept, it would cut the name short where it is printed.
+    if (c.peek() == '\0') return bad(why, "NUL byte in the interface name");
     r.iface[n++] = c.next();
   }
   if (n == 0) return bad(why, "missing interface name");

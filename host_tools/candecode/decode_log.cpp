@@ -4,6 +4,8 @@
 #include <istream>
 #include <nlohmann/json.hpp>
 #include <ostream>
+#include <streambuf>
+#include <string>
 
 #include "host_tools/candecode/candump_line.h"
 #include "host_tools/candecode/frame_signals.h"
@@ -124,8 +126,43 @@ void print_json(const CandumpRecord& r, const Outcome& o, std::ostream& out) {
   } else {
     j["frame"] = o.frame;
   }
-  out << j.dump() << '\n';
+  // ASCII only: a non-ASCII character becomes a \uXXXX escape and each invalid UTF-8
+  // sequence (interface names are bytes, not text) becomes \ufffd, so any log gives valid JSON.
+  out << j.dump(-1, ' ', true, nlohmann::json::error_handler_t::replace) << '\n';
 }
+
+enum class LineRead : std::uint8_t { kLine, kTooLong, kEnd };
+
+// Reads one line, without its '\n', of at most kMaxLineBytes. A longer line is reported as
+// soon as the bound is crossed and the rest of it is skipped on the next call, so a stream
+// without newlines (/dev/zero) costs bounded memory.
+class LineReader {
+ public:
+  explicit LineReader(std::istream& in) : in_(*in.rdbuf()) {}
+
+  LineRead next(std::string& line) {
+    line.clear();
+    if (skipping_) {
+      skipping_ = false;
+      for (int c = in_.sbumpc(); c != '\n'; c = in_.sbumpc()) {
+        if (c == std::char_traits<char>::eof()) return LineRead::kEnd;
+      }
+    }
+    for (int c = in_.sbumpc();; c = in_.sbumpc()) {
+      if (c == std::char_traits<char>::eof()) return line.empty() ? LineRead::kEnd : LineRead::kLine;
+      if (c == '\n') return LineRead::kLine;
+      if (line.size() == kMaxLineBytes) {
+        skipping_ = true;
+        return LineRead::kTooLong;
+      }
+      line.push_back(static_cast<char>(c));
+    }
+  }
+
+ private:
+  std::streambuf& in_;
+  bool skipping_ = false;
+};
 
 }  // namespace
 
@@ -133,9 +170,16 @@ DecodeLogSummary decode_log(std::istream& in, const std::string& source, const h
                             bool json, std::ostream& out, std::ostream& err) {
   DecodeLogSummary summary;
   std::string line;
+  line.reserve(kMaxLineBytes);
   std::uint64_t line_no = 0;
-  while (std::getline(in, line)) {
+  LineReader reader(in);
+  for (LineRead got = reader.next(line); got != LineRead::kEnd; got = reader.next(line)) {
     ++line_no;
+    if (got == LineRead::kTooLong) {
+      ++summary.malformed_lines;
+      err << source << ':' << line_no << ": malformed: line longer than " << kMaxLineBytes << " bytes (skipped)\n";
+      continue;
+    }
     CandumpRecord r;
     const char* why = "";
     const LineKind kind = parse_candump_line(line, r, why);

@@ -1,6 +1,7 @@
 #pragma once
 // llrr-candecode's work, apart from its command line: decode a candump -L log with the
 // codec, print each frame (text or JSON lines), report malformed lines by number. Host only.
+#include <cstddef>
 #include <cstdint>
 #include <iosfwd>
 #include <map>
@@ -18,8 +19,12 @@ struct DecodeLogSummary {
   std::uint64_t malformed_lines = 0;
 };
 
-// Prints one line (text) or one JSON object (json) per frame to `out`, and every malformed
-// line as "SOURCE:LINE: malformed: WHY" to `err`.
+// A candump -L line is at most ~4.2 kB (a CAN XL frame of 2048 data bytes); a longer line
+// is malformed, reported without being kept.
+inline constexpr std::size_t kMaxLineBytes = 8192;
+
+// Prints one line (text) or one JSON object (json, ASCII: invalid UTF-8 becomes \ufffd) per
+// frame to `out`, and every malformed line as "SOURCE:LINE: malformed: WHY" to `err`.
 DecodeLogSummary decode_log(std::istream& in, const std::string& source, const hal::DriveProtocol& protocol,
                             bool json, std::ostream& out, std::ostream& err);
 

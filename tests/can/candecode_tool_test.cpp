@@ -176,5 +176,108 @@ TEST(CanDecode, BoardFileSetsTheIds) {
   fs::remove_all(dir);
 }
 
+bool ascii_only(const std::string& s) {
+  for (const char c : s) {
+    if (static_cast<unsigned char>(c) >= 0x80) return false;
+  }
+  return true;
+}
+
+// Interface names are bytes: "(…) v\xff 701#05" aborted with nlohmann's type_error 316.
+TEST(CanDecode, InvalidUtf8GivesValidJsonOrAMalformedLine) {
+  const std::string corpus = kRoot + "/tests/fuzz/corpus/candump_parser/invalid_utf8.log";
+  const llrr::test::CommandResult r = run("--json " + corpus);
+  EXPECT_EQ(r.exit_code, 1) << "the corpus has malformed lines too: " << r.err;
+  EXPECT_TRUE(ascii_only(r.out)) << "JSON output is ASCII, escapes included";
+  std::vector<nlohmann::json> frames;
+  ASSERT_NO_THROW(frames = json_lines(r.out)) << r.out;  // nlohmann's parser rejects invalid UTF-8
+  std::ifstream in(corpus, std::ios::binary);
+  std::size_t lines = 0;
+  for (std::string l; std::getline(in, l);) ++lines;
+  std::size_t reported = 0;
+  for (std::size_t i = 1; i <= lines; ++i) reported += r.err.find(corpus + ":" + std::to_string(i) + ": malformed") != std::string::npos;
+  EXPECT_EQ(frames.size() + reported, lines) << "each line is a frame or a reported malformed line\n" << r.err;
+
+  const std::string replacement = "\xEF\xBF\xBD";  // U+FFFD, as the JSON escape \ufffd reads back
+  ASSERT_GE(frames.size(), 8u);
+  EXPECT_EQ(frames[0]["iface"], "v" + replacement);
+  EXPECT_EQ(frames[0]["frame"], "HEARTBEAT_HIP");
+  EXPECT_EQ(frames[0]["signals"]["nmt_state"], 5);
+  EXPECT_NE(r.out.find(R"("iface":"v\ufffd")"), std::string::npos) << r.out;
+  EXPECT_EQ(frames[6]["iface"], "v\xC3\xA4n0") << "valid UTF-8 survives (as \\u00e4)";
+  EXPECT_EQ(frames[7]["iface"], "v\x01\x7F");
+  EXPECT_NE(r.err.find(corpus + ":9: malformed: NUL byte in the interface name"), std::string::npos) << r.err;
+}
+
+TEST(CanDecode, ADirectoryOrADeviceIsRefusedWithItsPath) {
+  const fs::path dir = fs::temp_directory_path() / ("llrr_candecode_dir_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const llrr::test::CommandResult d = run("--json " + dir.string());
+  EXPECT_EQ(d.exit_code, 2);
+  EXPECT_NE(d.err.find(dir.string() + ": is a directory"), std::string::npos) << d.err;
+  EXPECT_TRUE(d.out.empty());
+  const llrr::test::CommandResult z = run("--json /dev/zero");
+  EXPECT_EQ(z.exit_code, 2);
+  EXPECT_NE(z.err.find("/dev/zero: is a character device"), std::string::npos) << z.err;
+  const llrr::test::CommandResult missing = run((dir / "none.log").string());
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find((dir / "none.log").string()), std::string::npos) << missing.err;
+  fs::remove_all(dir);
+}
+
+// A line past the bound is reported and skipped to its end; the next line still decodes.
+TEST(CanDecode, AnOverlongLineIsMalformedAndTheNextOneDecodes) {
+  const fs::path log = fs::temp_directory_path() / ("llrr_candecode_long_" + std::to_string(::getpid()) + ".log");
+  {
+    std::ofstream out(log, std::ios::binary);
+    out << "(1.0) vcan0 701#05\n" << std::string(8192, 'x') << "\n" << std::string(8193, 'x') << "\n"
+        << std::string(100000, '\0') << "\n(2.0) vcan0 702#05\n";
+  }
+  const llrr::test::CommandResult r = run("--json " + log.string());
+  EXPECT_EQ(r.exit_code, 1);
+  const auto frames = json_lines(r.out);
+  ASSERT_EQ(frames.size(), 2u) << r.err;
+  EXPECT_EQ(frames[1]["frame"], "HEARTBEAT_KNEE");
+  // Line 2 is exactly at the bound: parsed (and malformed for its content, not its length).
+  EXPECT_NE(r.err.find(log.string() + ":2: malformed: expected '('"), std::string::npos) << r.err.substr(0, 300);
+  for (int line : {3, 4}) {
+    EXPECT_NE(r.err.find(log.string() + ":" + std::to_string(line) + ": malformed: line longer than 8192 bytes"),
+              std::string::npos)
+        << line;
+  }
+  EXPECT_NE(r.err.find("malformed lines 3"), std::string::npos);
+  fs::remove(log);
+}
+
+// stdin may be any stream; /dev/zero there never ends a line. It must be reported at once
+// and not buffered: the process's peak memory stays small while it reads.
+TEST(CanDecode, DevZeroOnStdinIsReportedWithBoundedMemory) {
+  const std::string script = "{ " + kTool + " < /dev/zero & pid=$!; sleep 2; grep VmHWM /proc/$pid/status; "
+                             "kill $pid; wait $pid; }";
+  const llrr::test::CommandResult r = llrr::test::run_command(script);
+  EXPECT_NE(r.err.find("<stdin>:1: malformed: line longer than 8192 bytes"), std::string::npos) << r.err;
+  long kb = -1;
+  ASSERT_EQ(std::sscanf(r.out.c_str(), "VmHWM: %ld kB", &kb), 1) << r.out;
+  // After 2 s of reading (GB/s from /dev/zero) an unbounded line would be gigabytes.
+  EXPECT_LT(kb, 200 * 1024) << "peak resident memory " << kb << " kB";
+}
+
+TEST(CanDecode, ExitCodesAreTheDocumentedOnes) {
+  const llrr::test::CommandResult help = run("--help");
+  EXPECT_EQ(help.exit_code, 0);
+  for (const char* line : {"Exit codes:", "0  every line decoded", "1  some lines were malformed", "2  bad arguments"}) {
+    EXPECT_NE(help.out.find(line), std::string::npos) << line << "\n" << help.out;
+  }
+  // CLI11 would return 109 (extras) and 105 (validation) here.
+  const llrr::test::CommandResult extra = run("--frobnicate " + kSample);
+  EXPECT_EQ(extra.exit_code, 2);
+  EXPECT_NE(extra.err.find("--frobnicate"), std::string::npos) << extra.err;
+  const llrr::test::CommandResult two = run(kSample + " " + kSample);
+  EXPECT_EQ(two.exit_code, 2) << two.err;
+  const llrr::test::CommandResult empty_board = run("--board '' " + kSample);
+  EXPECT_EQ(empty_board.exit_code, 2);
+  EXPECT_NE(empty_board.err.find("--board: must not be empty"), std::string::npos) << empty_board.err;
+}
+
 }  // namespace
 #include "tests/support/run_command.h"
