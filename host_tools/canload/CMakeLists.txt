@@ -1,2 +1,2 @@
 add_executable(llrr-canload main.cpp)
-target_link_libraries(llrr-canload PRIVATE llrr_can_protocol CLI11::CLI11 nlohmann_json::nlohmann_json llrr_warnings)
+target_link_libraries(llrr-canload PRIVATE llrr_can_protocol llrr_cli nlohmann_json::nlohmann_json llrr_warnings)

@@ -1,8 +1,11 @@
 // Worst-case bus load: the stuffing formula against hand-computed lengths, the per-cycle sum
 // for a hand-worked configuration, the 60 % budget of the shipped boards, and llrr-canload.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -83,6 +86,75 @@ TEST(CanLoadTool, RejectsABadBoard) {
   const llrr::test::CommandResult r = llrr::test::run_command(kBin + "/llrr-canload --board /nonexistent/can.yaml");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("/nonexistent/can.yaml"), std::string::npos) << r.err;
+}
+
+// The 5404 % of the hostile-input run: a shipped board at --rate-hz 100000 (the top of the
+// allowed range), which exited 0 without a word.
+TEST(CanLoadTool, OverTheBudgetWarnsAndFailsWithCheck) {
+  const std::string board = kRoot + "/boards/llrr-controller/can.yaml";
+  const std::string cmd = kBin + "/llrr-canload --board " + board + " --rate-hz 100000";
+  const double expected = worst_case_bus_load(load_can_config(board), 100000, 1e6).load_percent;
+  ASSERT_GT(expected, kBusLoadBudgetPercent);
+
+  const llrr::test::CommandResult plain = llrr::test::run_command(cmd);
+  EXPECT_EQ(plain.exit_code, 0) << "without --check over budget is a warning";
+  char figure[64];
+  std::snprintf(figure, sizeof figure, "%.2f %% is over the 60 %% budget", expected);
+  EXPECT_NE(plain.err.find(std::string("llrr-canload: warning: worst-case load ") + figure), std::string::npos)
+      << plain.err;
+
+  const llrr::test::CommandResult checked = llrr::test::run_command(cmd + " --check --json");
+  EXPECT_EQ(checked.exit_code, 1);
+  EXPECT_NE(checked.err.find("llrr-canload: error: worst-case load"), std::string::npos) << checked.err;
+  const auto j = nlohmann::json::parse(checked.out);
+  EXPECT_NEAR(j.at("load_percent").get<double>(), expected, 1e-9);
+  EXPECT_EQ(j.at("over_budget"), true);
+  EXPECT_EQ(j.at("budget_percent"), kBusLoadBudgetPercent);
+
+  // Within the budget --check passes silently.
+  const llrr::test::CommandResult ok = llrr::test::run_command(kBin + "/llrr-canload --check --board " + board);
+  EXPECT_EQ(ok.exit_code, 0);
+  EXPECT_TRUE(ok.err.empty()) << ok.err;
+}
+
+// The same through the board file: a can.yaml with the lowest bit rate it allows.
+TEST(CanLoadTool, ATinyBitrateInTheBoardIsOverTheBudget) {
+  const auto dir = std::filesystem::temp_directory_path() / ("llrr_canload_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "can.yaml") << "bitrate_bps: 10000\n";
+  const CanConfig c = load_can_config((dir / "can.yaml").string());
+  const double expected = worst_case_bus_load(c, 1000, 10000).load_percent;
+  const llrr::test::CommandResult r =
+      llrr::test::run_command(kBin + "/llrr-canload --check --json --board " + (dir / "can.yaml").string());
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NEAR(nlohmann::json::parse(r.out).at("load_percent").get<double>(), expected, 1e-9);
+  EXPECT_GT(expected, 100.0);
+  EXPECT_NE(r.err.find("over the 60 % budget at 1000 Hz, 10000 bit/s"), std::string::npos) << r.err;
+  std::filesystem::remove_all(dir);
+}
+
+// Every bad argument is exit 2, never CLI11's 105/106/109; the message says what is wrong.
+TEST(CanLoadTool, BadArgumentsAreExitTwoWithTheirMessage) {
+  const std::string board = " --board " + kRoot + "/boards/llrr-controller/can.yaml";
+  const std::pair<std::string, std::string> cases[] = {
+      {board + " --rate-hz nan", "--rate-hz: 'nan' is not a finite number"},
+      {board + " --rate-hz abc", "--rate-hz: 'abc' is not a number"},
+      {board + " --rate-hz 0", "--rate-hz: '0' is not in [1, 100000]"},
+      {board + " --bitrate inf", "--bitrate: 'inf' is not a finite number"},
+      {board + " --frobnicate", "--frobnicate"},
+      {"", "--board is required"},
+      {" --board ''", "--board: must not be empty"},
+  };
+  for (const auto& [args, needle] : cases) {
+    const llrr::test::CommandResult r = llrr::test::run_command(kBin + "/llrr-canload" + args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << args << "\n" << r.err;
+    EXPECT_TRUE(r.out.empty()) << args;
+  }
+  const llrr::test::CommandResult help = llrr::test::run_command(kBin + "/llrr-canload --help");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.out.find("Exit codes:"), std::string::npos);
+  EXPECT_NE(help.out.find("1  --check and the worst case is over the budget"), std::string::npos) << help.out;
 }
 
 }  // namespace
