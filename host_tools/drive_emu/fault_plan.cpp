@@ -1,23 +1,19 @@
 #include "host_tools/drive_emu/fault_plan.h"
 
-#include <cmath>
 #include <stdexcept>
+
+#include "cli/number_text.h"
 
 namespace llrr::tools {
 namespace {
 
 double parse_number(const std::string& text, const std::string& spec, const char* what) {
-  std::size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
+  const cli::ParsedNumber n = cli::parse_number_text(text);
+  if (n.status != cli::NumberStatus::kFinite) {
+    throw std::invalid_argument("'" + spec + "': " + what + " " + cli::number_problem(text, n));
   }
-  if (used == 0 || used != text.size() || !std::isfinite(v) || v < 0.0) {
-    throw std::invalid_argument("'" + spec + "': " + what + " '" + text + "' is not a non-negative number");
-  }
-  return v;
+  if (n.value < 0.0) throw std::invalid_argument("'" + spec + "': " + what + " '" + text + "' is negative");
+  return n.value;
 }
 
 }  // namespace

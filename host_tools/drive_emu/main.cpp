@@ -1,25 +1,35 @@
 // llrr-drive-emu: the three LLRR drives, with the simulated leg behind them, on a CAN
 // interface, so the firmware's closed loop runs over a real SocketCAN stack (vcan).
-// Options and their meaning: host_tools/drive_emu/README.md.
+// Options, their meaning and the exit codes: host_tools/drive_emu/README.md.
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "cli/checks.h"
 #include "host_tools/drive_emu/emulator_config.h"
 #include "host_tools/drive_emu/emulator_runner.h"
 
 namespace {
 
+constexpr int kExitStopped = 0;
+constexpr int kExitBadArguments = 1;
+constexpr int kExitCanError = 2;
+
+constexpr const char* kExitCodes =
+    "\nExit codes:\n"
+    "  0  stopped by SIGINT/SIGTERM or --exit-after-idle\n"
+    "  1  bad arguments, or the board cannot be read\n"
+    "  2  the CAN interface failed (cannot be opened, read or written), or another run-time error\n";
+
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop.store(true); }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   using namespace llrr::tools;
   // "--stop-answering@T" is how the issue spells it; CLI11 wants "--stop-answering T".
   std::vector<std::string> args(argv, argv + argc);
@@ -36,50 +46,72 @@ int main(int argc, char** argv) {
   for (std::string& a : fixed) argv2.push_back(a.data());
 
   CLI::App app{"llrr-drive-emu: the three LLRR drives and the simulated leg on a CAN interface"};
+  app.footer(kExitCodes);
   std::string iface = "vcan0", board;
   std::string drop;
-  double delay_ms = 0.0, idle_s = 0.0, command_timeout_ms = -1.0;
-  double stop_answering_s = -1.0;
+  double delay_ms = 0.0, idle_s = 0.0, command_timeout_ms = 0.0;
+  double stop_answering_s = 0.0;
   std::uint64_t seed = 1;
   std::vector<std::string> silence, drive_faults, glitches;
   bool quiet = false;
-  app.add_option("--iface", iface, "CAN interface")->capture_default_str();
-  app.add_option("--board", board, "board file, e.g. boards/vcan-bench/board.yaml")->required();
-  app.add_option("--drop-feedback", drop, "PCT[@T]: drop PCT % of feedback frames (from emulated time T)");
+  app.add_option("--iface", iface, "CAN interface")->capture_default_str()->check(llrr::cli::non_empty());
+  app.add_option("--board", board, "board file, e.g. boards/vcan-bench/board.yaml")
+      ->required()
+      ->check(llrr::cli::non_empty());
+  app.add_option("--drop-feedback", drop, "PCT[@T]: drop PCT % of feedback frames (from emulated time T)")
+      ->check(llrr::cli::non_empty());
   app.add_option("--delay-feedback-ms", delay_ms, "send every feedback frame MS ms later (wall clock)")
-      ->check(CLI::Range(0.0, 10000.0));
+      ->check(llrr::cli::finite_in(0.0, 10000.0));
   app.add_option("--silence", silence, "JOINT[@T]: that drive sends nothing from T on (repeatable)");
   app.add_option("--drive-fault", drive_faults, "JOINT@T: that drive latches an internal fault (repeatable)");
   app.add_option("--encoder-glitch", glitches,
                  "JOINT@T[:COUNTS]: the encoder count jumps by COUNTS (default 10 deg of joint angle)");
-  app.add_option("--stop-answering", stop_answering_s, "T: from T on no drive sends anything (also --stop-answering@T)")
-      ->check(CLI::Range(0.0, 1e9));
-  app.add_option("--seed", seed, "seed of the feedback drops")->capture_default_str();
-  app.add_option("--command-timeout-ms", command_timeout_ms,
-                 "override can.yaml command_timeout_ms (wall clock); 0 disables it")
-      ->check(CLI::Range(0.0, 100000.0));
+  CLI::Option* stop_answering =
+      app.add_option("--stop-answering", stop_answering_s, "T: from T on no drive sends anything (also --stop-answering@T)")
+          ->check(llrr::cli::finite_in(0.0, 1e9));
+  CLI::Option* seed_opt = app.add_option("--seed", seed, "seed of the feedback drops (with --drop-feedback)")
+                              ->capture_default_str();
+  CLI::Option* command_timeout = app.add_option("--command-timeout-ms", command_timeout_ms,
+                                                "override can.yaml command_timeout_ms (wall clock); 0 disables it")
+                                     ->check(llrr::cli::finite_in(0.0, 100000.0));
   app.add_option("--exit-after-idle", idle_s, "exit once no frame arrived for S s after the first command")
-      ->check(CLI::Range(0.0, 1e6));
+      ->check(llrr::cli::finite_in(0.0, 1e6));
   app.add_flag("--quiet", quiet, "no summary on exit");
   EmulatorConfig config;
   try {
     app.parse(static_cast<int>(argv2.size()), argv2.data());
     config = emulator_config_from_board(board);
     FaultPlan& p = config.faults;
-    if (!drop.empty()) parse_drop(drop, p);
+    // The spec parsers name the spec; the message names the option too.
+    auto for_option = [](const char* option, auto&& parse) {
+      try {
+        parse();
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(std::string(option) + " " + e.what());
+      }
+    };
+    if (!drop.empty()) for_option("--drop-feedback", [&] { parse_drop(drop, p); });
     p.seed = seed;
     p.delay_feedback_ms = delay_ms;
-    for (const auto& s : silence) p.silence.push_back(parse_joint_at(s, false, false));
-    for (const auto& s : drive_faults) p.drive_faults.push_back(parse_joint_at(s, true, false));
-    for (const auto& s : glitches) p.encoder_glitches.push_back(parse_joint_at(s, true, true));
-    if (stop_answering_s >= 0.0) p.stop_answering_s = stop_answering_s;
-    if (command_timeout_ms >= 0.0) config.command_timeout_ns = static_cast<llrr::hal::TimeNs>(command_timeout_ms * 1e6);
+    for_option("--silence", [&] {
+      for (const auto& s : silence) p.silence.push_back(parse_joint_at(s, false, false));
+    });
+    for_option("--drive-fault", [&] {
+      for (const auto& s : drive_faults) p.drive_faults.push_back(parse_joint_at(s, true, false));
+    });
+    for_option("--encoder-glitch", [&] {
+      for (const auto& s : glitches) p.encoder_glitches.push_back(parse_joint_at(s, true, true));
+    });
+    if (*stop_answering) p.stop_answering_s = stop_answering_s;
+    if (*command_timeout) config.command_timeout_ns = static_cast<llrr::hal::TimeNs>(command_timeout_ms * 1e6);
   } catch (const CLI::ParseError& e) {
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 1;
+    return llrr::cli::exit_for(app, e, kExitBadArguments);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "llrr-drive-emu: %s\n", e.what());
-    return 1;
+    return kExitBadArguments;
+  }
+  if (*seed_opt && drop.empty()) {
+    std::fputs("llrr-drive-emu: warning: --seed has no effect without --drop-feedback\n", stderr);
   }
 
   std::signal(SIGINT, on_signal);
@@ -92,7 +124,7 @@ int main(int argc, char** argv) {
   const RunnerResult r = run_emulator(drives, ro);
   if (!r.ok) {
     std::fprintf(stderr, "llrr-drive-emu: %s\n", r.error.c_str());
-    return 2;
+    return kExitCanError;
   }
   if (!quiet) {
     const EmulatorStats& s = drives.stats();
@@ -109,5 +141,16 @@ int main(int argc, char** argv) {
                    static_cast<unsigned long long>(i.cycle), i.t_s);
     }
   }
-  return 0;
+  return kExitStopped;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "llrr-drive-emu: %s\n", e.what());
+  }
+  return kExitCanError;
 }

@@ -1,10 +1,9 @@
 #include "host_tools/llrr_sim/arguments.h"
 
-#include <charconv>
-#include <cmath>
 #include <exception>
 #include <vector>
 
+#include "cli/number_text.h"
 #include "sim/params/robot_params_yaml.h"
 
 namespace llrr::tools {
@@ -17,25 +16,14 @@ std::string trim(const std::string& s) {
 }
 
 // Parses without the option prefix so list errors can say which element failed.
-std::optional<double> to_double(const std::string& raw) {
-  const std::string s = trim(raw);
-  if (s.empty()) return std::nullopt;
-  // from_chars rejects a leading '+'; accept it as people write "+5".
-  const char* begin = s.data() + (s[0] == '+' ? 1 : 0);
-  const char* end = s.data() + s.size();
-  double v = 0.0;
-  const auto [ptr, ec] = std::from_chars(begin, end, v);
-  if (ec != std::errc() || ptr != end) return std::nullopt;
-  return v;
-}
+cli::ParsedNumber to_number(const std::string& raw) { return cli::parse_number_text(trim(raw)); }
 
 }  // namespace
 
 double parse_number(const std::string& text, const std::string& option) {
-  const auto v = to_double(text);
-  if (!v) throw UsageError(option + ": '" + text + "' is not a number");
-  if (!std::isfinite(*v)) throw UsageError(option + ": '" + text + "' is not finite");
-  return *v;
+  const cli::ParsedNumber n = to_number(text);
+  if (n.status != cli::NumberStatus::kFinite) throw UsageError(option + ": " + cli::number_problem(text, n));
+  return n.value;
 }
 
 std::array<double, sim::kJointCount> parse_triple(const std::string& text, const std::string& option) {
@@ -54,12 +42,12 @@ std::array<double, sim::kJointCount> parse_triple(const std::string& text, const
   static constexpr const char* kJointNames[] = {"hip", "knee", "ankle"};
   std::array<double, sim::kJointCount> out{};
   for (std::size_t j = 0; j < sim::kJointCount; ++j) {
-    const auto v = to_double(parts[j]);
-    const std::string where = option + ": element " + std::to_string(j + 1) + " (" + kJointNames[j] + ") '" +
-                              parts[j] + "' of '" + text + "'";
-    if (!v) throw UsageError(where + " is not a number");
-    if (!std::isfinite(*v)) throw UsageError(where + " is not finite");
-    out[j] = *v;
+    const cli::ParsedNumber n = to_number(parts[j]);
+    if (n.status != cli::NumberStatus::kFinite) {
+      throw UsageError(option + ": element " + std::to_string(j + 1) + " (" + kJointNames[j] + ") of '" + text +
+                       "': " + cli::number_problem(parts[j], n));
+    }
+    out[j] = n.value;
   }
   return out;
 }

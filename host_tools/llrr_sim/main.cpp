@@ -27,7 +27,8 @@ std::string scenario_help() {
   out +=
       "\nCSV: DIR/NAME.csv sampled every 1 ms (independent of --dt; --dt must divide 1 ms),\n"
       "columns t_s,q1_rad,q2_rad,q3_rad,qd1_rad_s,qd2_rad_s,qd3_rad_s,i1_A,i2_A,i3_A,u1_V,u2_V,u3_V.\n"
-      "Lists are hip,knee,ankle; write a negative first element as --q0=-1.57,0,0.\n";
+      "Lists are hip,knee,ankle; write a negative first element as --q0=-1.57,0,0.\n"
+      "\nExit codes: 0 done; 1 run-time error (files, plotting, a non-finite result); 2 bad arguments.\n";
   return out;
 }
 

@@ -10,3 +10,9 @@ llrr_add_test(NAME llrr_sim_cli_tests
                       independent_model.cpp
               LIBS llrr_sim nlohmann_json::nlohmann_json llrr_test_run_command LABELS host_tools TIMEOUT 600)
 add_dependencies(llrr_sim_cli_tests llrr-sim)
+if(TARGET llrr-drive-emu)
+  add_dependencies(llrr_sim_cli_tests llrr-drive-emu)
+endif()
+
+# The number syntax every command line shares (cli/).
+llrr_add_test(NAME llrr_cli_number_tests SOURCES number_text_test.cpp LIBS llrr_cli LABELS host_tools)

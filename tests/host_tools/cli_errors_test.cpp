@@ -5,6 +5,7 @@
 #include <ostream>
 
 #include "cli_support.h"
+#include "tests/support/run_command.h"
 
 namespace llrr::test {
 namespace {
@@ -106,6 +107,65 @@ TEST(LlrrSimHelp, ListsEveryScenario) {
   for (const char* name : {"paper-fig4", "paper-fig5-horizontal", "paper-fig5-hanging", "passive"}) {
     EXPECT_NE(r.out.find(name), std::string::npos) << name;
   }
+}
+
+// Exact exit codes (2: bad arguments) and the number messages of the shared parser.
+TEST(LlrrSimRejectsNumbers, MalformedAndNonFiniteAreTold) {
+  const struct {
+    const char* args;
+    const char* message;
+  } cases[] = {
+      {"run --scenario paper-fig4 --out /tmp/llrr_unused --duration abc", "--duration: 'abc' is not a number"},
+      {"run --scenario paper-fig4 --out /tmp/llrr_unused --duration nan", "--duration: 'nan' is not a finite number"},
+      {"run --scenario paper-fig4 --out /tmp/llrr_unused --dt 1e999", "--dt: '1e999' is not a finite number"},
+      {"run --scenario paper-fig4 --out /tmp/llrr_unused --dt 0x1p-14", "--dt: '0x1p-14' is not a number"},
+      {"dynamics --q 0,nan,0 --qd 0,0,0", "--q: element 2 (knee) of '0,nan,0': 'nan' is not a finite number"},
+      {"run --scenario paper-fig4 --out ''", "--out: empty directory name"},
+      {"run --scenario paper-fig4 --out /tmp/llrr_unused --frobnicate", "--frobnicate"},
+      {"", "subcommand"},
+  };
+  for (const auto& c : cases) {
+    const CliResult r = run_llrr_sim(c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args << " -> " << r.err;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << " -> " << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists("/tmp/llrr_unused"));
+  const CliResult help = run_llrr_sim("--help");
+  EXPECT_NE(help.out.find("Exit codes: 0 done; 1 run-time error"), std::string::npos) << help.out;
+  EXPECT_NE(help.out.find("2 bad arguments"), std::string::npos) << help.out;
+}
+
+// llrr-drive-emu (built where SocketCAN is): bad arguments are exit 1 and name the option;
+// a well-formed command line gets as far as the CAN interface (exit 2 on a missing one).
+TEST(DriveEmuRejects, BadNumbersWithTheOptionAndTheDocumentedCode) {
+  const std::string bin = std::string(LLRR_BIN_DIR) + "/llrr-drive-emu";
+  if (!std::filesystem::exists(bin)) GTEST_SKIP() << "llrr-drive-emu not built here";
+  const std::string base = bin + " --board " + LLRR_SOURCE_DIR + "/boards/vcan-bench/board.yaml --iface llrr_none0 ";
+  const struct {
+    const char* args;
+    int exit_code;
+    const char* message;
+  } cases[] = {
+      {"--stop-answering nan", 1, "--stop-answering: 'nan' is not a finite number"},
+      {"--exit-after-idle abc", 1, "--exit-after-idle: 'abc' is not a number"},
+      {"--delay-feedback-ms inf", 1, "--delay-feedback-ms: 'inf' is not a finite number"},
+      {"--drive-fault knee@abc", 1, "--drive-fault 'knee@abc': time 'abc' is not a number"},
+      {"--drop-feedback nan", 1, "--drop-feedback 'nan': percentage 'nan' is not a finite number"},
+      {"--drop-feedback ''", 1, "--drop-feedback: must not be empty"},
+      {"--seed x", 1, "--seed"},
+      {"--frobnicate", 1, "--frobnicate"},
+      // A subnormal time is a number: parsed, then the interface is opened (and is missing).
+      {"--drive-fault knee@1e-320", 2, "llrr_none0"},
+      {"--seed 3", 2, "warning: --seed has no effect without --drop-feedback"},
+  };
+  for (const auto& c : cases) {
+    const CommandResult r = run_command(base + c.args);
+    EXPECT_EQ(r.exit_code, c.exit_code) << c.args << " -> " << r.err;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << " -> " << r.err;
+  }
+  const CommandResult help = run_command(bin + " --help");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.out.find("2  the CAN interface failed"), std::string::npos) << help.out;
 }
 
 }  // namespace
