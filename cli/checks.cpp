@@ -1,22 +1,14 @@
 #include "cli/checks.h"
 
 #include <cstdio>
+#include <exception>
 
 #include "cli/number_text.h"
 
 namespace llrr::cli {
-namespace {
-
-std::string bound_text(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
-
-}  // namespace
 
 CLI::Validator finite_in(double min, double max) {
-  const std::string range = "[" + bound_text(min) + ", " + bound_text(max) + "]";
+  const std::string range = "[" + number_g(min) + ", " + number_g(max) + "]";
   return CLI::Validator(
       [min, max, range](std::string& text) -> std::string {
         const ParsedNumber n = parse_number_text(text);
@@ -36,6 +28,29 @@ CLI::Validator non_empty() {
 int exit_for(const CLI::App& app, const CLI::ParseError& e, int bad_arguments_code) {
   const int rc = app.exit(e);
   return rc == 0 ? 0 : bad_arguments_code;
+}
+
+int run_main(const char* tool, int (*body)(int, char**), int argc, char** argv, int error_code) {
+  try {
+    return body(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", tool, e.what());
+  } catch (...) {
+    std::fprintf(stderr, "%s: error: unknown exception\n", tool);
+  }
+  return error_code;
+}
+
+std::string exit_codes_footer(std::initializer_list<ExitCode> codes) {
+  std::string out = "\nExit codes:\n";
+  for (const ExitCode& c : codes) {
+    out += "  ";
+    out += std::to_string(c.code);
+    out += "  ";
+    out += c.meaning;
+    out += '\n';
+  }
+  return out;
 }
 
 }  // namespace llrr::cli

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 
@@ -42,6 +43,12 @@ std::string number_problem(std::string_view text, const ParsedNumber& n) {
   out += text;
   out += n.status == NumberStatus::kNotFinite ? "' is not a finite number" : "' is not a number";
   return out;
+}
+
+std::string number_g(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
 }
 
 }  // namespace llrr::cli

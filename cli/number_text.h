@@ -23,4 +23,7 @@ ParsedNumber parse_number_text(std::string_view text);
 // "'abc' is not a number" / "'nan' is not a finite number"; empty when finite.
 std::string number_problem(std::string_view text, const ParsedNumber& n);
 
+// A number as messages print it (%g: "0.001", "86400", "1e+07").
+std::string number_g(double v);
+
 }  // namespace llrr::cli

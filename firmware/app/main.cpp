@@ -1,5 +1,5 @@
 // llrr-firmware: runs one session of the controller against the backend of a board file.
-// Exit codes: kExitCodes below (also in --help and firmware/README.md).
+// Exit codes: exit_codes() below (also in --help and firmware/README.md).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
@@ -13,14 +13,17 @@
 
 namespace {
 
-constexpr const char* kExitCodes =
-    "\nExit codes:\n"
-    "  0  completed as planned\n"
-    "  1  refused: bad arguments, board, exercise or controller (nothing was enabled, nothing moved)\n"
-    "  2  ended by a latched fault\n"
-    "  3  other error (files, the session's time cap, internal)\n"
-    "  4  reserved for a stop by a signal (not returned yet)\n"
-    "  5  completed, but telemetry records were lost (see Records in firmware/README.md)\n";
+// SessionEnd's numbers (session.h), and the codes main() adds.
+std::string exit_codes() {
+  return llrr::cli::exit_codes_footer({
+      {0, "completed as planned"},
+      {1, "refused: bad arguments, board, exercise or controller (nothing was enabled, nothing moved)"},
+      {2, "ended by a latched fault"},
+      {3, "other error (files, the session's time cap, internal)"},
+      {4, "reserved for a stop by a signal (not returned yet)"},
+      {5, "completed, but telemetry records were lost (see Records in firmware/README.md)"},
+  });
+}
 
 int run(int argc, char** argv) {
   using namespace llrr::firmware;
@@ -30,7 +33,7 @@ int run(int argc, char** argv) {
   std::vector<std::string> torques;
   bool no_plots = false;
   double guidance_percent = 0.0;
-  app.footer(kExitCodes);
+  app.footer(exit_codes());
   app.add_option("--board", o.board_path, "board file, e.g. boards/sim/board.yaml")
       ->required()
       ->check(llrr::cli::non_empty());
@@ -77,13 +80,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "llrr-firmware: internal error: %s\n", e.what());
-  } catch (...) {
-    std::fprintf(stderr, "llrr-firmware: internal error\n");
-  }
-  return 3;
-}
+int main(int argc, char** argv) { return llrr::cli::run_main("llrr-firmware", run, argc, argv, 3); }

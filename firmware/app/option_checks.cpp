@@ -1,15 +1,11 @@
 #include "firmware/app/option_checks.h"
 
-#include <cstdio>
+#include "cli/number_text.h"
 
 namespace llrr::firmware {
 namespace {
 
-std::string seconds(double t_s) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g s", t_s);
-  return buf;
-}
+std::string seconds(double t_s) { return cli::number_g(t_s) + " s"; }
 
 bool acts_on_the_plant(InjectionKind k) { return k != InjectionKind::kOverruns; }
 

@@ -20,13 +20,6 @@ constexpr int kExitDecoded = 0;
 constexpr int kExitMalformedLines = 1;
 constexpr int kExitCannotRun = 2;
 
-constexpr const char* kExitCodes =
-    "\nExit codes:\n"
-    "  0  every line decoded or reported as undecodable\n"
-    "  1  some lines were malformed (each reported on stderr as LOG:LINE: malformed: why)\n"
-    "  2  bad arguments, or the board or the log cannot be read (the log must be a regular file,\n"
-    "     a pipe or stdin)\n";
-
 // Empty when `path` (or stdin, fd 0) can be read as a log: a regular file or a pipe. A
 // directory reads as an empty file and a device such as /dev/zero never ends.
 std::string unreadable_log(const std::string& path) {
@@ -43,7 +36,10 @@ std::string unreadable_log(const std::string& path) {
 
 int run(int argc, char** argv) {
   CLI::App app{"Decode a candump -L log of the LLRR drive bus (see hal/can_protocol/PROTOCOL.md)"};
-  app.footer(kExitCodes);
+  app.footer(llrr::cli::exit_codes_footer(
+      {{kExitDecoded, "every line decoded or reported as undecodable"},
+       {kExitMalformedLines, "some lines were malformed (each reported on stderr as LOG:LINE: malformed: why)"},
+       {kExitCannotRun, "bad arguments, or the board or the log cannot be read (a regular file, a pipe or stdin)"}}));
   std::string board;
   std::string log = "-";
   bool json = false;
@@ -89,11 +85,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "llrr-candecode: " << e.what() << '\n';
-  }
-  return kExitCannotRun;
-}
+int main(int argc, char** argv) { return llrr::cli::run_main("llrr-candecode", run, argc, argv, kExitCannotRun); }

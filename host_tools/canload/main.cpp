@@ -16,15 +16,12 @@ constexpr int kExitWithinBudget = 0;
 constexpr int kExitOverBudget = 1;
 constexpr int kExitCannotRun = 2;
 
-constexpr const char* kExitCodes =
-    "\nExit codes:\n"
-    "  0  computed (over the budget only with a warning on stderr, unless --check)\n"
-    "  1  --check and the worst case is over the budget\n"
-    "  2  bad arguments, or the board cannot be read\n";
-
 int run(int argc, char** argv) {
   CLI::App app{"Worst-case CAN bus load (bit stuffing included) of the LLRR drive protocol"};
-  app.footer(kExitCodes);
+  app.footer(llrr::cli::exit_codes_footer(
+      {{kExitWithinBudget, "computed (over the budget only with a warning on stderr, unless --check)"},
+       {kExitOverBudget, "--check and the worst case is over the budget"},
+       {kExitCannotRun, "bad arguments, or the board cannot be read"}}));
   std::string board;
   double rate_hz = 1000.0;
   double bitrate = 0.0;
@@ -92,11 +89,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "llrr-canload: " << e.what() << '\n';
-  }
-  return kExitCannotRun;
-}
+int main(int argc, char** argv) { return llrr::cli::run_main("llrr-canload", run, argc, argv, kExitCannotRun); }

@@ -20,12 +20,6 @@ constexpr int kExitStopped = 0;
 constexpr int kExitBadArguments = 1;
 constexpr int kExitCanError = 2;
 
-constexpr const char* kExitCodes =
-    "\nExit codes:\n"
-    "  0  stopped by SIGINT/SIGTERM or --exit-after-idle\n"
-    "  1  bad arguments, or the board cannot be read\n"
-    "  2  the CAN interface failed (cannot be opened, read or written), or another run-time error\n";
-
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop.store(true); }
 
@@ -46,7 +40,10 @@ int run(int argc, char** argv) {
   for (std::string& a : fixed) argv2.push_back(a.data());
 
   CLI::App app{"llrr-drive-emu: the three LLRR drives and the simulated leg on a CAN interface"};
-  app.footer(kExitCodes);
+  app.footer(llrr::cli::exit_codes_footer(
+      {{kExitStopped, "stopped by SIGINT/SIGTERM or --exit-after-idle"},
+       {kExitBadArguments, "bad arguments, or the board cannot be read"},
+       {kExitCanError, "the CAN interface failed (cannot be opened, read or written), or another run-time error"}}));
   std::string iface = "vcan0", board;
   std::string drop;
   double delay_ms = 0.0, idle_s = 0.0, command_timeout_ms = 0.0;
@@ -146,11 +143,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "llrr-drive-emu: %s\n", e.what());
-  }
-  return kExitCanError;
-}
+int main(int argc, char** argv) { return llrr::cli::run_main("llrr-drive-emu", run, argc, argv, kExitCanError); }
