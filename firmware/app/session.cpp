@@ -177,9 +177,9 @@ SessionResult run_session(const SessionOptions& o) {
   try {
     board = load_board_config(o.board_path);
     if (!o.controller.empty()) board.controller.type = o.controller;
+    if (o.edit_board) o.edit_board(board);
     if (auto why = inapplicable_option(o, board)) return refused(r, *why);
     if (o.guidance_percent) board.controller.impedance.guidance_percent = *o.guidance_percent;
-    if (o.edit_board) o.edit_board(board);
   } catch (const std::exception& e) {
     return refused(r, std::string("board file refused: ") + e.what());
   }
