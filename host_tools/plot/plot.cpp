@@ -1,6 +1,11 @@
 #include "host_tools/plot/plot.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -48,6 +53,39 @@ std::size_t column_index(const std::vector<std::string>& header, const std::stri
                     " (columns: " + joined(header) + ")");
   }
   return static_cast<std::size_t>(it - header.begin()) + 1;
+}
+
+// gnuplot exits 0 with a truncated image when its writes fail (full disk, file-size limit):
+// a PNG is complete only from its signature to its IEND chunk. The reason gnuplot did not
+// report is found by writing one more byte where it stopped.
+void check_complete_png(const std::filesystem::path& image, const std::filesystem::path& final_png,
+                        const std::string& gnuplot_output) {
+  static constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  static constexpr unsigned char kIend[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82};
+  std::ifstream in(image, std::ios::binary | std::ios::ate);
+  const auto size = static_cast<std::streamoff>(in.tellg());
+  bool complete = false;
+  if (in && size >= 20) {
+    char head[8], tail[12];
+    in.seekg(0);
+    in.read(head, 8);
+    in.seekg(size - 12);
+    in.read(tail, 12);
+    complete = in && std::memcmp(head, kSignature, 8) == 0 && std::memcmp(tail, kIend, 12) == 0;
+  }
+  in.close();
+  if (complete) return;
+  if (size <= 0) throw PlotError("gnuplot ran but wrote no image to " + final_png.string() + ":\n" + gnuplot_output);
+  std::string reason = "gnuplot wrote an incomplete image (" + std::to_string(size) + " bytes)";
+  const int fd = ::open(image.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (fd >= 0) {
+    const char byte = 0;
+    if (::write(fd, &byte, 1) < 0) {
+      reason = std::string(std::strerror(errno)) + " (gnuplot stopped after " + std::to_string(size) + " bytes)";
+    }
+    ::close(fd);
+  }
+  throw files::FileError(final_png, reason);
 }
 
 }  // namespace
@@ -118,24 +156,38 @@ std::string gnuplot_script(const Figure& figure, const std::vector<std::string>&
 
 std::filesystem::path render_png(const Figure& figure, const std::filesystem::path& csv,
                                  const std::filesystem::path& png, const RenderOptions& options) {
-  const std::string script = gnuplot_script(figure, read_csv_header(csv), csv, png);
+  const std::vector<std::string> header = read_csv_header(csv);
   std::filesystem::path script_path = png;
   script_path.replace_extension(".gp");
+  // A stale PNG must not pass for a fresh one when this rendering fails.
+  files::remove_stale(png);
+  files::write_file_atomically(script_path, gnuplot_script(figure, header, csv, png));
+
+  // gnuplot renders into a temporary next to the PNG (from a copy of the script naming it);
+  // only a complete image is renamed into place.
+  const std::filesystem::path temp_png = files::make_temporary_next_to(png);
+  const std::filesystem::path temp_script = files::make_temporary_next_to(script_path);
+  struct Cleanup {
+    std::filesystem::path a, b;
+    ~Cleanup() {
+      std::error_code e;
+      if (!a.empty()) std::filesystem::remove(a, e);
+      if (!b.empty()) std::filesystem::remove(b, e);
+    }
+  } cleanup{temp_png, temp_script};
   {
-    std::ofstream out(script_path);
-    out << script;
-    if (!out.flush()) throw PlotError("cannot write gnuplot script " + script_path.string());
+    std::ofstream out(temp_script);
+    out << gnuplot_script(figure, header, csv, temp_png);
+    if (!out.flush()) throw files::FileError(script_path, "cannot write its temporary copy " + temp_script.string());
   }
-  std::error_code ec;
-  std::filesystem::remove(png, ec);  // a stale PNG must not pass for a fresh one
-  const ProcessResult r = run_gnuplot(options.gnuplot, script_path.string());
+  const ProcessResult r = run_gnuplot(options.gnuplot, temp_script.string());
   if (r.exit_code != 0) {
     throw PlotError("gnuplot failed (exit " + std::to_string(r.exit_code) + ") on " + script_path.string() + ":\n" +
                     r.output);
   }
-  if (!std::filesystem::exists(png) || std::filesystem::file_size(png) == 0) {
-    throw PlotError("gnuplot ran but wrote no image to " + png.string() + ":\n" + r.output);
-  }
+  check_complete_png(temp_png, png, r.output);
+  files::commit_temporary(temp_png, png);
+  cleanup.a.clear();
   return script_path;
 }
 

@@ -2,13 +2,20 @@
 // Renders a CSV (one header line, comma-separated numbers) to a PNG through gnuplot:
 // a figure of N stacked panels sharing one time axis, each panel a list of series.
 // The gnuplot script is written next to the PNG (NAME.png -> NAME.gp) so a figure can be
-// re-rendered or tweaked by hand. Not real-time. Throws PlotError.
+// re-rendered or tweaked by hand. Both files are written atomically (sim/files/atomic_file.h):
+// gnuplot renders into a temporary and only a complete PNG is renamed into place. Not
+// real-time. Throws PlotError (bad figure or CSV, gnuplot missing or failing) or
+// sim::files::FileError (an output could not be written: its path and the reason).
 #include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "sim/files/atomic_file.h"
+
 namespace llrr::tools::plot {
+
+namespace files = llrr::sim::files;
 
 class PlotError : public std::runtime_error {
  public:

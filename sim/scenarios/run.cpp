@@ -1,12 +1,11 @@
 #include "sim/scenarios/run.h"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
-#include <memory>
+#include <string_view>
 
+#include "sim/files/atomic_file.h"
 #include "sim/plant/plant.h"
 
 namespace llrr::sim {
@@ -151,19 +150,24 @@ ScenarioResult run_scenario(const ScenarioRequest& request) {
 }
 
 void write_csv(const std::string& path, const std::vector<CsvRow>& rows) {
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "w"), &std::fclose);
-  if (!f) throw ScenarioError("cannot write " + path + ": " + std::strerror(errno));
-  for (std::size_t c = 0; c < kCsvColumnCount; ++c) {
-    std::fputs(kCsvColumns[c], f.get());
-    std::fputc(c + 1 < kCsvColumnCount ? ',' : '\n', f.get());
-  }
-  for (const CsvRow& row : rows) {
+  try {
+    files::AtomicFile f(path, 1 << 20);
+    std::string line;
     for (std::size_t c = 0; c < kCsvColumnCount; ++c) {
-      std::fprintf(f.get(), c + 1 < kCsvColumnCount ? "%.10g," : "%.10g\n", row[c]);
+      line += kCsvColumns[c];
+      line += c + 1 < kCsvColumnCount ? ',' : '\n';
     }
-  }
-  if (std::fflush(f.get()) != 0 || std::ferror(f.get())) {
-    throw ScenarioError("error writing " + path + ": " + std::strerror(errno));
+    f.write(line);
+    char cell[40];
+    for (const CsvRow& row : rows) {
+      for (std::size_t c = 0; c < kCsvColumnCount; ++c) {
+        const int n = std::snprintf(cell, sizeof cell, c + 1 < kCsvColumnCount ? "%.10g," : "%.10g\n", row[c]);
+        f.write(std::string_view(cell, static_cast<std::size_t>(n)));
+      }
+    }
+    f.commit();
+  } catch (const files::FileError& e) {
+    throw ScenarioError(e.what());
   }
 }
 

@@ -70,7 +70,8 @@ struct ScenarioResult {
 // Validates the request (finite q0 and voltages, step, duration) and runs it.
 ScenarioResult run_scenario(const ScenarioRequest& request);
 
-// Writes the header line and one line per row ("%.10g"); throws ScenarioError naming the path.
+// Writes the header line and one line per row ("%.10g"), atomically (sim/files/atomic_file.h);
+// throws ScenarioError "cannot write PATH: REASON".
 void write_csv(const std::string& path, const std::vector<CsvRow>& rows);
 
 }  // namespace llrr::sim

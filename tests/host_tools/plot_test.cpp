@@ -91,6 +91,29 @@ TEST(Plot, FailsClearlyWithoutGnuplot) {
   }
 }
 
+// gnuplot exits 0 over a truncated image when its writes fail: a stand-in that does exactly
+// that must be caught, and nothing may be left under the PNG's name.
+TEST(Plot, AnIncompleteImageIsAWriteErrorNotAPng) {
+  const auto dir = fresh_dir("truncated");
+  const auto csv = write_csv(dir);
+  const auto fake = dir / "truncating-gnuplot";
+  std::ofstream(fake) << "#!/bin/sh\nout=$(sed -n \"s/^set output '\\(.*\\)'$/\\1/p\" \"$1\")\n"
+                         "printf '\\211PNG\\r\\n\\032\\n0123456789abcdef' > \"$out\"\nexit 0\n";
+  std::filesystem::permissions(fake, std::filesystem::perms::owner_all);
+  std::ofstream(dir / "fig.png") << "a previous run's image";
+  try {
+    render_png(two_panels(), csv, dir / "fig.png", RenderOptions{fake.string()});
+    FAIL() << "expected FileError";
+  } catch (const files::FileError& e) {
+    EXPECT_EQ(std::string(e.what()), "cannot write " + (dir / "fig.png").string() +
+                                         ": gnuplot wrote an incomplete image (24 bytes)");
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "fig.png"));
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+  }
+}
+
 TEST(Plot, RefusesEmptyFiguresAndMissingFiles) {
   const auto dir = fresh_dir("empty");
   const auto csv = write_csv(dir);
