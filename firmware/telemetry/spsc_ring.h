@@ -21,11 +21,16 @@ class SpscRing {
 
   // Producer side, real-time: copies `item` in, or counts a drop when full. Wait-free.
   bool push(const T& item) noexcept {
+    if (try_push(item)) return true;
+    dropped_.fetch_add(1, std::memory_order_relaxed);
+    return false;
+  }
+
+  // Producer side, real-time: like push() but a full ring is not counted (the caller retries
+  // or counts). Wait-free.
+  bool try_push(const T& item) noexcept {
     const std::size_t head = head_.load(std::memory_order_relaxed);
-    if (head - tail_.load(std::memory_order_acquire) >= capacity_) {
-      dropped_.fetch_add(1, std::memory_order_relaxed);
-      return false;
-    }
+    if (head - tail_.load(std::memory_order_acquire) >= capacity_) return false;
     slots_[head & mask_] = item;
     head_.store(head + 1, std::memory_order_release);
     return true;

@@ -1,6 +1,40 @@
 #include "firmware/telemetry/telemetry_csv.h"
 
+#include <charconv>
+
 namespace llrr::firmware {
+namespace {
+
+// Appends ",VALUE" (t_s: "VALUE") in printf's form for the precision; to_chars with a precision is
+// specified as printf with the matching conversion. A value too wide for its field (only a
+// corrupted t_s could be) falls back to the shortest form, which always fits.
+class RowFormatter {
+ public:
+  explicit RowFormatter(char* out) : begin_(out), p_(out) {}
+  void fixed(double v, int precision) { number(v, std::chars_format::fixed, precision, 40); }
+  void general(double v, int precision) {
+    *p_++ = ',';
+    number(v, std::chars_format::general, precision, 24);
+  }
+  void integer(unsigned long v) {
+    *p_++ = ',';
+    p_ = std::to_chars(p_, p_ + 24, v).ptr;
+  }
+  std::size_t finish() {
+    *p_++ = '\n';
+    return static_cast<std::size_t>(p_ - begin_);
+  }
+
+ private:
+  void number(double v, std::chars_format fmt, int precision, int room) {
+    const auto r = std::to_chars(p_, p_ + room, v, fmt, precision);
+    p_ = r.ec == std::errc{} ? r.ptr : std::to_chars(p_, p_ + 32, v).ptr;
+  }
+  char* begin_;
+  char* p_;
+};
+
+}  // namespace
 
 std::string telemetry_csv_header() {
   std::string h = "t_s,state,overrun,compute_ns";
@@ -28,19 +62,31 @@ std::string telemetry_csv_header() {
   return h;
 }
 
+// Widest row: t_s 40 + 3 integers of <= 11 + 12 doubles of <= 25 + 9 floats of <= 25 + 7
+// integers of <= 11 + '\n' = 40 + 33 + 300 + 225 + 77 + 1 = 676 < kTelemetryCsvRowMaxChars.
+std::size_t format_telemetry_csv_row(char* out, const TelemetryRecord& r) noexcept {
+  RowFormatter f(out);
+  f.fixed(r.t_s, 6);
+  f.integer(r.state);
+  f.integer(r.overrun ? 1u : 0u);
+  f.integer(r.compute_ns);
+  for (double v : r.q_ref_rad) f.general(v, 7);
+  for (double v : r.qd_ref_rad_s) f.general(v, 7);
+  for (double v : r.q_rad) f.general(v, 7);
+  for (double v : r.qd_rad_s) f.general(v, 7);
+  for (float v : r.current_A) f.general(static_cast<double>(v), 5);
+  for (double v : r.voltage_V) f.general(v, 5);
+  for (float v : r.duty) f.general(static_cast<double>(v), 5);
+  for (auto v : r.drive_status) f.integer(v);
+  for (auto v : r.drive_faults) f.integer(v);
+  f.integer(r.fault_bits);
+  return f.finish();
+}
+
 bool write_telemetry_csv_row(std::FILE* f, const TelemetryRecord& r) {
-  int n = std::fprintf(f, "%.6f,%u,%d,%u", r.t_s, static_cast<unsigned>(r.state), r.overrun ? 1 : 0, r.compute_ns);
-  for (double v : r.q_ref_rad) n = n < 0 ? n : std::fprintf(f, ",%.7g", v);
-  for (double v : r.qd_ref_rad_s) n = n < 0 ? n : std::fprintf(f, ",%.7g", v);
-  for (double v : r.q_rad) n = n < 0 ? n : std::fprintf(f, ",%.7g", v);
-  for (double v : r.qd_rad_s) n = n < 0 ? n : std::fprintf(f, ",%.7g", v);
-  for (float v : r.current_A) n = n < 0 ? n : std::fprintf(f, ",%.5g", static_cast<double>(v));
-  for (double v : r.voltage_V) n = n < 0 ? n : std::fprintf(f, ",%.5g", v);
-  for (float v : r.duty) n = n < 0 ? n : std::fprintf(f, ",%.5g", static_cast<double>(v));
-  for (auto v : r.drive_status) n = n < 0 ? n : std::fprintf(f, ",%u", static_cast<unsigned>(v));
-  for (auto v : r.drive_faults) n = n < 0 ? n : std::fprintf(f, ",%u", static_cast<unsigned>(v));
-  if (n >= 0) n = std::fprintf(f, ",%u\n", r.fault_bits);
-  return n >= 0;
+  char row[kTelemetryCsvRowMaxChars];
+  const std::size_t n = format_telemetry_csv_row(row, r);
+  return std::fwrite(row, 1, n, f) == n;
 }
 
 }  // namespace llrr::firmware
