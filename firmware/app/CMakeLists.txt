@@ -6,6 +6,7 @@ add_library(llrr_firmware_app STATIC
   injection.cpp
   option_checks.cpp
   session.cpp
+  session_records.cpp
   session_report.cpp)
 target_include_directories(llrr_firmware_app PUBLIC ${LLRR_ROOT})
 target_link_libraries(llrr_firmware_app

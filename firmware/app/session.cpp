@@ -8,6 +8,7 @@
 
 #include "firmware/app/backend_factory.h"
 #include "firmware/app/option_checks.h"
+#include "firmware/app/session_records.h"
 #include "firmware/app/session_report.h"
 #include "firmware/control/controller_factory.h"
 #include "firmware/estimation/joint_estimator.h"
@@ -164,6 +165,7 @@ const char* session_end_name(SessionEnd e) noexcept {
     case SessionEnd::kRefused: return "refused";
     case SessionEnd::kFault: return "fault";
     case SessionEnd::kError: return "error";
+    case SessionEnd::kTelemetryLost: return "telemetry-lost";
   }
   return "unknown";
 }
@@ -288,11 +290,18 @@ SessionResult run_session(const SessionOptions& o) {
     if (!o.out_dir.empty()) t.csv_path = (std::filesystem::path(o.out_dir) / "telemetry.csv").string();
     t.keep_in_memory = o.keep_telemetry;
     t.expected_records = o.keep_telemetry ? static_cast<std::size_t>(max_cycles) : 0;
+    configure_records(t, board, r.realtime);
     telemetry = std::make_unique<TelemetryWriter>(t);
   } catch (const std::exception& e) {
     return refuse(e.what());
   }
   r.telemetry_ring_capacity = telemetry->ring_capacity();
+  if (r.realtime) {
+    if (auto w = ring_sizing_warning(telemetry->ring_capacity(), board.loop.rate_hz)) {
+      std::fprintf(stderr, "llrr-firmware: warning: %s\n", w->c_str());
+      r.warnings.push_back(*w);
+    }
+  }
   if (o.stall_telemetry_consumer) telemetry->set_paused(true);
 
   const hal::TimeNs period_ns = static_cast<hal::TimeNs>(std::llround(1e9 * period_s));
@@ -303,7 +312,10 @@ SessionResult run_session(const SessionOptions& o) {
   ControlLoop loop(lopt, clock, *backend.hardware, cycle, telemetry.get(), &hook);
 
   // The writer thread starts first so it does not inherit the loop's real-time priority.
-  telemetry->start();
+  if (const std::string w = telemetry->start(); !w.empty()) {
+    std::fprintf(stderr, "llrr-firmware: warning: %s\n", w.c_str());
+    r.warnings.push_back(w);
+  }
   // On the real clock, setting up took real time that the simulated limb would have spent
   // falling with its drives off; put the simulated limb back at rest so the session starts
   // where the exercise was planned from (the plant's time origin is the loop's first read).
@@ -361,6 +373,10 @@ SessionResult run_session(const SessionOptions& o) {
   r.final_state = supervisor.state();
   r.telemetry_dropped = telemetry->dropped();
   r.telemetry_written = telemetry->written();
+  r.telemetry_dropped_intervals = telemetry->dropped_intervals();
+  r.fault_window = telemetry->fault_window().records();
+  r.fault_windows = telemetry->fault_window().windows();
+  r.fault_window_lost = telemetry->fault_window().lost();
   if (o.keep_telemetry) r.telemetry = telemetry->take_records();
 
   if (!within_cap) {
@@ -380,17 +396,13 @@ SessionResult run_session(const SessionOptions& o) {
                                                                                    : SessionEnd::kError;
     r.reason = cycle.failure() != nullptr ? cycle.failure() : "the lifecycle ended early";
   }
+  note_telemetry_loss(r);
   if (telemetry->write_failed()) {
-    r.warnings.push_back("writing telemetry.csv failed (disk full?)");
-    if (r.end == SessionEnd::kCompleted) {
-      r.end = SessionEnd::kError;
-      r.reason = "writing telemetry.csv failed";
-    }
-  }
-  if (!o.out_dir.empty()) {
+    note_write_failure(r, telemetry->write_error());
+  } else if (!o.out_dir.empty()) {
     r.files.push_back((std::filesystem::path(o.out_dir) / "telemetry.csv").string());
-    write_session_files(o.out_dir, r, o.plots);
   }
+  if (!o.out_dir.empty()) write_session_files(o.out_dir, r, o.plots);
   return r;
 }
 

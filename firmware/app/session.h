@@ -11,6 +11,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "firmware/app/injection.h"
@@ -18,6 +19,7 @@
 #include "firmware/loop/control_loop.h"
 #include "firmware/safety/supervisor.h"
 #include "firmware/telemetry/telemetry_record.h"
+#include "firmware/telemetry/telemetry_writer.h"
 
 namespace llrr::hal {
 class PlantHardware;
@@ -56,7 +58,8 @@ struct SessionOptions {
   CycleHook* test_hook = nullptr;
   // For tests: ground truth and the supervisor, after every cycle (see SessionProbe).
   SessionProbe* probe = nullptr;
-  // For tests: the telemetry consumer takes nothing until the loop has ended.
+  // For tests: the telemetry consumer takes nothing until the loop has ended. A full ring
+  // then drops records even in virtual time (waiting for a paused consumer would never end).
   bool stall_telemetry_consumer = false;
 };
 
@@ -64,7 +67,8 @@ enum class SessionEnd : std::uint8_t {
   kCompleted = 0,  // ran as planned, drives disabled at the end: exit 0
   kRefused = 1,    // never enabled: bad board, exercise, controller, arguments...: exit 1
   kFault = 2,      // a latched fault ended it: exit 2
-  kError = 3,      // anything else (time cap, files): exit 3
+  kError = 3,      // anything else (time cap, an output that could not be written): exit 3
+  kTelemetryLost = 5,  // ran as planned, but telemetry records were lost: exit 5
 };
 const char* session_end_name(SessionEnd e) noexcept;
 
@@ -108,7 +112,13 @@ struct SessionResult {
   std::uint64_t telemetry_dropped = 0;
   std::uint64_t telemetry_written = 0;
   std::size_t telemetry_ring_capacity = 0;
+  std::vector<DropInterval> telemetry_dropped_intervals;  // when records were lost, in loop time
   std::vector<TelemetryRecord> telemetry;  // when keep_telemetry
+  // The records around every fault (firmware/telemetry/fault_window.h), whatever the ring
+  // dropped; DIR/fault_windows.csv. Windows as [t_first_s, t_last_s].
+  std::vector<TelemetryRecord> fault_window;
+  std::vector<std::pair<double, double>> fault_windows;
+  std::uint64_t fault_window_lost = 0;
   std::vector<std::string> warnings;       // printed once to stderr as they happen, too
   std::vector<std::string> files;          // written into out_dir
 

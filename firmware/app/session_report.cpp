@@ -1,18 +1,22 @@
 #include "firmware/app/session_report.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "firmware/app/session_records.h"
+#include "firmware/telemetry/telemetry_csv.h"
 #include "host_tools/plot/plot.h"
+#include "sim/files/atomic_file.h"
 
 namespace llrr::firmware {
 namespace {
 
 using nlohmann::json;
 namespace plot = llrr::tools::plot;
+namespace files = llrr::sim::files;
 
 json joint_array(const std::array<double, 3>& v) { return json::array({v[0], v[1], v[2]}); }
 
@@ -41,6 +45,21 @@ plot::Figure three_series(const std::string& title, const std::string& y, const 
   for (int j = 1; j <= 3; ++j) p.series.push_back({prefix + std::to_string(j) + suffix, names[j - 1]});
   f.panels.push_back(p);
   return f;
+}
+
+// The records around every fault: telemetry.csv's columns after a `window` number (1, 2...).
+void write_fault_windows_csv(const std::filesystem::path& path, const SessionResult& r) {
+  files::AtomicFile f(path, 1 << 20);
+  f.write("window," + telemetry_csv_header() + "\n");
+  char row[kTelemetryCsvRowMaxChars + 16];
+  std::size_t window = 0;
+  for (const TelemetryRecord& rec : r.fault_window) {
+    while (window + 1 < r.fault_windows.size() && rec.t_s >= r.fault_windows[window + 1].first) ++window;
+    const int n = std::snprintf(row, 16, "%zu,", window + 1);
+    const std::size_t len = static_cast<std::size_t>(n) + format_telemetry_csv_row(row + n, rec);
+    f.write(std::string_view(row, len));
+  }
+  f.commit();
 }
 
 }  // namespace
@@ -84,9 +103,18 @@ std::string summary_json(const SessionResult& r) {
                  {"period_max_us", r.timing.period_max_us},   {"compute_p50_us", r.timing.compute_p50_us},
                  {"compute_p99_us", r.timing.compute_p99_us}, {"compute_max_us", r.timing.compute_max_us},
                  {"max_consecutive_overruns", r.timing.max_consecutive_overruns}};
+  json intervals = json::array();
+  for (const DropInterval& d : r.telemetry_dropped_intervals) intervals.push_back({d.t_first_s, d.t_last_s, d.records});
+  json windows = json::array();
+  for (const auto& [t0, t1] : r.fault_windows) windows.push_back({t0, t1});
   j["telemetry"] = {{"written", r.telemetry_written},
                     {"dropped", r.telemetry_dropped},
-                    {"ring_capacity", r.telemetry_ring_capacity}};
+                    {"dropped_intervals", intervals},
+                    {"ring_capacity", r.telemetry_ring_capacity},
+                    {"fault_windows", {{"file", r.fault_window.empty() ? json(nullptr) : json("fault_windows.csv")},
+                                       {"windows", windows},
+                                       {"records", r.fault_window.size()},
+                                       {"lost", r.fault_window_lost}}}};
   j["warnings"] = r.warnings;
   return j.dump(2) + "\n";
 }
@@ -94,7 +122,19 @@ std::string summary_json(const SessionResult& r) {
 void write_session_files(const std::string& dir, SessionResult& r, bool plots) {
   const std::filesystem::path d(dir);
   const std::filesystem::path csv = d / "telemetry.csv";
-  if (plots && std::filesystem::exists(csv) && r.cycles > 0) {
+  if (!r.fault_window.empty()) {
+    const std::filesystem::path fw = d / "fault_windows.csv";
+    try {
+      write_fault_windows_csv(fw, r);
+      r.files.push_back(fw.string());
+    } catch (const files::FileError& e) {
+      files::remove_stale(fw);
+      note_write_failure(r, e.what());
+    }
+  }
+  // Only this session's telemetry.csv: after a failed write the file is not there (or stale).
+  const bool have_csv = std::find(r.files.begin(), r.files.end(), csv.string()) != r.files.end();
+  if (plots && have_csv && r.cycles > 0) {
     const std::pair<const char*, plot::Figure> figures[] = {
         {"angles.png", angle_figure()},
         {"currents.png", three_series("measured motor currents", "current (A)", "i", "_A")},
@@ -104,6 +144,8 @@ void write_session_files(const std::string& dir, SessionResult& r, bool plots) {
       try {
         plot::render_png(fig, csv, d / name);
         r.files.push_back((d / name).string());
+      } catch (const files::FileError& e) {
+        note_write_failure(r, e.what());
       } catch (const std::exception& e) {
         const std::string w = std::string("plot ") + name + " not written: " + e.what();
         std::fprintf(stderr, "llrr-firmware: warning: %s\n", w.c_str());
@@ -111,10 +153,14 @@ void write_session_files(const std::string& dir, SessionResult& r, bool plots) {
       }
     }
   }
-  r.files.push_back((d / "summary.json").string());
-  std::ofstream out(d / "summary.json");
-  out << summary_json(r);
-  if (!out) std::fprintf(stderr, "llrr-firmware: error: cannot write %s\n", (d / "summary.json").c_str());
+  const std::filesystem::path summary = d / "summary.json";
+  try {
+    files::write_file_atomically(summary, summary_json(r));
+    r.files.push_back(summary.string());
+  } catch (const files::FileError& e) {
+    files::remove_stale(summary);
+    note_write_failure(r, e.what());
+  }
 }
 
 std::string format_session_report(const SessionResult& r) {
@@ -134,6 +180,8 @@ std::string format_session_report(const SessionResult& r) {
     << r.timing.period_max_us << "; compute us p50/p99/max " << r.timing.compute_p50_us << " / "
     << r.timing.compute_p99_us << " / " << r.timing.compute_max_us << "\n";
   s << "  telemetry records " << r.telemetry_written << ", dropped " << r.telemetry_dropped << "\n";
+  if (const std::string loss = describe_telemetry_loss(r); !loss.empty()) s << "  TELEMETRY LOST: " << loss << "\n";
+  for (const auto& [t0, t1] : r.fault_windows) s << "  fault window " << t0 << " .. " << t1 << " s kept\n";
   for (const SessionFault& f : r.faults) {
     s << "  fault " << fault_name(f.code) << " (" << static_cast<int>(f.code) << ")"
       << (f.joint >= 0 ? std::string(" on ") + hal::kJointNames[static_cast<std::size_t>(f.joint)] : std::string())

@@ -75,7 +75,7 @@ TEST(RealtimeRules, StalledTelemetryDropsAndCountsButNeverBlocksTheLoop) {
   o.edit_board = [](BoardConfig& b) { b.telemetry_ring_capacity = 16; };
   o.stall_telemetry_consumer = true;
   const SessionResult stalled = run_session(o);
-  ASSERT_EQ(stalled.end, SessionEnd::kCompleted) << stalled.reason;
+  ASSERT_EQ(stalled.end, SessionEnd::kTelemetryLost) << stalled.reason;  // completed, records lost: exit 5
   EXPECT_EQ(stalled.telemetry_ring_capacity, 16u);
   // The loop ran exactly as without the stall (same cycles, no overrun), the ring kept the
   // first 16 records and every other one was dropped and counted.
