@@ -14,6 +14,9 @@ class CpmPlayer final : public ExercisePlayer {
  private:
   Sample3 motion(double t_s) const noexcept override { return plan_.sample(t_s); }
   double motion_duration_s() const noexcept override { return plan_.duration_s(); }
+  PlanRepetition motion_repetition() const noexcept override {
+    return {0.0, plan_.cycle_duration_s(), plan_.repetitions()};
+  }
 
   SegmentPlan plan_{Vec3::Zero()};  // anatomical angles
   double sweep_s_ = 0.0;

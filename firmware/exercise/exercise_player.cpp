@@ -57,13 +57,20 @@ void ExercisePlayer::request_stop_from(double t_s, const Vec3& q_rad, const Vec3
   stop_ = SoftStop::from_state(measured, stop_settings_);
 }
 
+PlanRepetition ExercisePlayer::repetition() const noexcept {
+  PlanRepetition r = motion_repetition();
+  r.start_s += start_s_;
+  return r;
+}
+
 bool ExercisePlayer::finished(double t_s) const noexcept {
   if (stopping_) return t_s >= stop_end_s();
   return t_s >= duration_s();
 }
 
 std::unique_ptr<ExercisePlayer> compile_exercise(const Exercise& exercise, const Posture& posture,
-                                                 const ExerciseLimits& limits, const Vec3& q_start_rad) {
+                                                 const ExerciseLimits& limits, const Vec3& q_start_rad,
+                                                 double until_s) {
   std::unique_ptr<ExercisePlayer> player;
   switch (exercise.type) {
     case ExerciseType::kCpm:
@@ -73,7 +80,9 @@ std::unique_ptr<ExercisePlayer> compile_exercise(const Exercise& exercise, const
       player = std::make_unique<GaitPlayer>(exercise, posture, limits, q_start_rad);
       break;
   }
-  if (const std::optional<std::string> error = validate(*player, limits)) throw ExerciseRefused(*error);
+  ValidationOptions v;
+  if (until_s > 0.0) v.until_s = until_s;
+  if (const std::optional<std::string> error = validate(*player, limits, v)) throw ExerciseRefused(*error);
   return player;
 }
 

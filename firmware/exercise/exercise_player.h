@@ -8,6 +8,7 @@
 
 #include "firmware/exercise/exercise.h"
 #include "firmware/exercise/exercise_limits.h"
+#include "firmware/exercise/plan_windows.h"
 #include "firmware/exercise/posture.h"
 #include "firmware/exercise/reference_source.h"
 #include "firmware/trajectory/segment_plan.h"
@@ -42,6 +43,10 @@ class ExercisePlayer : public ReferenceSource {
   ExerciseType type() const noexcept { return type_; }
   const Posture& posture() const noexcept { return posture_; }
   const SoftStopSettings& stop_settings() const noexcept { return stop_settings_; }
+  // Where the plan repeats itself (player time): `count` copies of [start_s, start_s + period_s)
+  // back to back, so any point of a later copy is a point of the first one. Validation walks
+  // the first and the last copy only (plan_windows.h).
+  PlanRepetition repetition() const noexcept;
 
  protected:
   ExercisePlayer(const Exercise& exercise, const Posture& posture, const ExerciseLimits& limits);
@@ -51,6 +56,8 @@ class ExercisePlayer : public ReferenceSource {
   // The exercise proper, in ANATOMICAL angles, t from its own start.
   virtual Sample3 motion(double t_s) const noexcept = 0;
   virtual double motion_duration_s() const noexcept = 0;
+  // The same, in the exercise's own time; by default the plan does not repeat.
+  virtual PlanRepetition motion_repetition() const noexcept { return {}; }
 
  private:
   std::string name_;
@@ -65,10 +72,12 @@ class ExercisePlayer : public ReferenceSource {
   SoftStop stop_{};
 };
 
-// Builds the player and checks every point of it (validate()). Throws ExerciseRefused if it
-// does not fit `limits` from the measured pose q_start_rad (model angles); nothing is returned
-// then, so nothing can move.
+// Builds the player and checks it (validate()). Throws ExerciseRefused if it does not fit
+// `limits` from the measured pose q_start_rad (model angles); nothing is returned then, so
+// nothing can move. until_s > 0: the session ends (soft stop) by then, so only the plan up to
+// until_s and the stop from there are checked.
 std::unique_ptr<ExercisePlayer> compile_exercise(const Exercise& exercise, const Posture& posture,
-                                                 const ExerciseLimits& limits, const Vec3& q_start_rad);
+                                                 const ExerciseLimits& limits, const Vec3& q_start_rad,
+                                                 double until_s = 0.0);
 
 }  // namespace llrr::firmware

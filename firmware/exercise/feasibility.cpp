@@ -8,6 +8,7 @@
 #include "firmware/control/drive_model.h"
 #include "firmware/exercise/exercise_player.h"
 #include "firmware/exercise/joint_names.h"
+#include "firmware/exercise/validation.h"
 #include "sim/dynamics/rigid_model.h"
 
 namespace llrr::firmware {
@@ -73,23 +74,28 @@ class InverseDrive {
   Vec3 prev_i_smooth_A_ = Vec3::Zero();
 };
 
-// Calls visit(sample, demand, t_s, stop_t0_s) for every point of the plan (stop_t0_s < 0),
-// then, if stops, for every point of a soft stop requested every dts along it.
+// Calls visit(sample, demand, t_s, stop_t0_s) for every point of the plan that `scope` covers
+// (stop_t0_s < 0), then, if stops, for every point of a soft stop requested every dts along it.
+// Returns the number of plan points visited.
 template <typename Visit>
-void walk(const ExercisePlayer& player, const llrr::sim::RobotParams& robot, bool stops, double dt, double dts,
-          Visit&& visit) {
+std::uint64_t walk(const ExercisePlayer& player, const llrr::sim::RobotParams& robot, const PlanScope& scope,
+                   bool stops, double dt, double dts, Visit&& visit) {
   InverseDrive inv(robot);
-  const double end = player.duration_s();
-  const auto steps = static_cast<long>(std::ceil(end / dt));
-  for (long i = 0; i <= steps; ++i) {
-    const double t = std::min(end, static_cast<double>(i) * dt);
+  const std::uint64_t visited = for_each_grid_time(scope, dt, [&](std::int64_t i, double t, bool first) {
+    if (first) {
+      // A window resumes the plan: prime L di/dt with the grid point before it, as the
+      // exhaustive walk has it.
+      inv.restart();
+      if (i > 0) {
+        const double tp = static_cast<double>(i - 1) * dt;
+        inv.at(player.nominal(tp), tp);
+      }
+    }
     const Sample3 m = player.nominal(t);
     visit(m, inv.at(m, t), t, -1.0);
-  }
-  if (!stops) return;
-  const auto count = static_cast<long>(std::ceil(end / dts));
-  for (long i = 0; i <= count; ++i) {
-    const double t0 = std::min(end, static_cast<double>(i) * dts);
+  });
+  if (!stops) return visited;
+  for_each_grid_time(scope, dts, [&](std::int64_t, double t0, bool) {
     const Sample3 from = player.nominal(t0);
     const SoftStop stop = SoftStop::from_state(from, player.stop_settings());
     inv.restart();
@@ -99,7 +105,8 @@ void walk(const ExercisePlayer& player, const llrr::sim::RobotParams& robot, boo
       const Sample3 m = stop.eval(tau);
       visit(m, inv.at(m, t0 + tau), t0 + tau, t0);
     }
-  }
+  });
+  return visited;
 }
 
 enum class Kind { kNonFinite, kVoltage, kCurrent };
@@ -129,12 +136,16 @@ std::string vec_text(const Vec3& v, int decimals) {
 
 std::array<JointDriveDemand, 3> drive_demand(const ExercisePlayer& player, const llrr::sim::RobotParams& robot,
                                              bool include_soft_stops, double sample_period_s,
-                                             double stop_check_period_s) {
+                                             double stop_check_period_s, bool exhaustive) {
   std::array<JointDriveDemand, 3> out{};
   auto keep = [](DrivePeak& p, double value, double t_s, double stop_t0_s) {
     if (value > p.value || !std::isfinite(value)) p = DrivePeak{value, t_s, stop_t0_s};
   };
-  walk(player, robot, include_soft_stops, sample_period_s, stop_check_period_s,
+  ExerciseLimits grid;
+  grid.sample_period_s = sample_period_s;
+  grid.stop_check_period_s = stop_check_period_s;
+  const PlanScope scope = validation_scope(player, grid, std::numeric_limits<double>::infinity(), exhaustive);
+  walk(player, robot, scope, include_soft_stops, sample_period_s, stop_check_period_s,
        [&](const Sample3&, const Demand& d, double t_s, double stop_t0_s) {
          for (std::size_t j = 0; j < 3; ++j) {
            const auto e = static_cast<Eigen::Index>(j);
@@ -147,7 +158,8 @@ std::array<JointDriveDemand, 3> drive_demand(const ExercisePlayer& player, const
 
 std::optional<std::string> check_drive_feasibility(const ExercisePlayer& player, const llrr::sim::RobotParams& robot,
                                                    const DriveFeasibilityLimits& limits,
-                                                   const std::string& posture_name) {
+                                                   const std::string& posture_name,
+                                                   const FeasibilityOptions& options) {
   const double u_max_V = limits.voltage_margin * limits.supply_V;
   std::optional<Failure> worst;
   // The first (joint, kind) that fails is the one reported, at its worst point.
@@ -156,7 +168,10 @@ std::optional<std::string> check_drive_feasibility(const ExercisePlayer& player,
     worst = f;
   };
   // The plan only (soft start + exercise), not the soft stops: see feasibility.h.
-  walk(player, robot, false, 0.001, 0.005, [&](const Sample3& m, const Demand& d, double t_s, double stop_t0_s) {
+  const ExerciseLimits grid;  // the validation's grid: 1 ms, stops every 5 ms
+  const PlanScope scope = validation_scope(player, grid, options.until_s, options.exhaustive);
+  const std::uint64_t visited = walk(player, robot, scope, false, grid.sample_period_s, grid.stop_check_period_s,
+                                     [&](const Sample3& m, const Demand& d, double t_s, double stop_t0_s) {
     for (std::size_t j = 0; j < 3; ++j) {
       const auto e = static_cast<Eigen::Index>(j);
       const double u = std::abs(d.voltage_V[e]);
@@ -177,6 +192,7 @@ std::optional<std::string> check_drive_feasibility(const ExercisePlayer& player,
       }
     }
   });
+  if (options.plan_samples != nullptr) *options.plan_samples = visited;
   if (!worst) return std::nullopt;
 
   const Failure& f = *worst;

@@ -21,6 +21,8 @@
 // brakes in supine cpm-knee), the hip's output saturates for part of the stop while the leg
 // comes to rest (not measured in closed loop). drive_demand() still reports them.
 #include <array>
+#include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -54,18 +56,27 @@ struct JointDriveDemand {
 
 // The peak steady demand of each joint over the plan (soft start and exercise sampled every
 // sample_period_s) and, if include_soft_stops, over a soft stop requested every
-// stop_check_period_s along it (32 samples per stop, as validation does).
+// stop_check_period_s along it (32 samples per stop, as validation does). Of a repeating plan
+// only the first and last copy are walked (validation.h), unless exhaustive.
 std::array<JointDriveDemand, 3> drive_demand(const ExercisePlayer& player, const llrr::sim::RobotParams& robot,
                                              bool include_soft_stops = true, double sample_period_s = 0.001,
-                                             double stop_check_period_s = 0.005);
+                                             double stop_check_period_s = 0.005, bool exhaustive = false);
+
+struct FeasibilityOptions {
+  double until_s = std::numeric_limits<double>::infinity();  // the session ends by then
+  bool exhaustive = false;                    // walk every repetition (for tests)
+  std::uint64_t* plan_samples = nullptr;      // the number of plan points walked (for tests)
+};
 
 // std::nullopt when every sample fits; otherwise a message naming the exercise, the posture,
 // the first joint that fails and its worst point, e.g.
 //   exercise 'gait' is beyond the hip drive in the supine posture: it needs 36.8 V (limit 95 %
 //   of the 24 V supply = 22.8 V) and 24.4 A at t = 1.416 s during the exercise (model q = ...)
-// Samples the plan (soft start + exercise) every 1 ms, as drive_demand() does.
+// Samples the plan (soft start + exercise) every 1 ms, as drive_demand() does, on the
+// validation's stretches: the first and last copy of a repeating plan, up to until_s.
 std::optional<std::string> check_drive_feasibility(const ExercisePlayer& player, const llrr::sim::RobotParams& robot,
                                                    const DriveFeasibilityLimits& limits,
-                                                   const std::string& posture_name);
+                                                   const std::string& posture_name,
+                                                   const FeasibilityOptions& options = {});
 
 }  // namespace llrr::firmware

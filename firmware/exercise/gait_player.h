@@ -12,6 +12,10 @@ class GaitPlayer final : public ExercisePlayer {
  private:
   Sample3 motion(double t_s) const noexcept override { return pattern_.eval(t_s); }
   double motion_duration_s() const noexcept override { return pattern_.duration_s(); }
+  // The full-amplitude cycles, between the fade-in and the fade-out period.
+  PlanRepetition motion_repetition() const noexcept override {
+    return {pattern_.period_s(), pattern_.period_s(), pattern_.cycles()};
+  }
 
   GaitPattern pattern_{};  // anatomical angles
 };

@@ -1,11 +1,13 @@
 #include "firmware/exercise/validation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
 
 #include "firmware/exercise/exercise_player.h"
 #include "firmware/exercise/joint_names.h"
+#include "firmware/exercise/peak_refiner.h"
 
 namespace llrr::firmware {
 namespace {
@@ -105,7 +107,8 @@ class Checker {
  private:
   void record(std::size_t j, Kind kind, double excess, const Sample3& m, double t_s, const char* phase_fmt,
               double phase_arg) {
-    if (worst_ && (worst_->joint != j || worst_->kind != kind || !(excess > worst_->excess))) return;
+    // Ties within rounding keep the earliest point (the same peak recurs in every copy).
+    if (worst_ && (worst_->joint != j || worst_->kind != kind || !(excess > worst_->excess + 1e-12 * (1.0 + std::abs(worst_->excess))))) return;
     worst_ = Violation{j, kind, excess, t_s, m, format(phase_fmt, phase_arg)};
   }
 
@@ -126,27 +129,57 @@ class Checker {
 
 }  // namespace
 
-std::optional<std::string> validate(const ExercisePlayer& player, const ExerciseLimits& limits) {
+PlanScope validation_scope(const ExercisePlayer& player, const ExerciseLimits& limits, double until_s,
+                           bool exhaustive) {
+  const double margin_s = 2.0 * std::max(limits.sample_period_s, limits.stop_check_period_s);
+  return plan_scope(player.duration_s(), player.repetition(), until_s, margin_s, exhaustive);
+}
+
+std::optional<std::string> validate(const ExercisePlayer& player, const ExerciseLimits& limits,
+                                    const ValidationOptions& options) {
+  ValidationWork local;
+  ValidationWork& work = options.work != nullptr ? *options.work : local;
+  work = {};
   Checker checker(player, limits);
-  const double end = player.duration_s();
+  const PlanScope scope = validation_scope(player, limits, options.until_s, options.exhaustive);
+  // The first copy stands for the skipped ones: its peaks between samples are found too.
+  auto in_first_copy = [&scope](double t, double dt) {
+    return scope.skips && t >= scope.repeat_begin_s - dt && t <= scope.repeat_end_s + dt;
+  };
+  PeakRefiner refiner;
   const double dt = limits.sample_period_s;
-  const auto steps = static_cast<long>(std::ceil(end / dt));
-  for (long i = 0; i <= steps; ++i) {
-    const double t = std::min(end, static_cast<double>(i) * dt);
-    checker.check(player.nominal(t), t, checker.phase_fmt_at(t).c_str());
-  }
+  auto plan_at = [&player](double t) { return watched_of(player.nominal(t)); };
+  auto check_plan = [&](double t) { checker.check(player.nominal(t), t, checker.phase_fmt_at(t).c_str()); };
+  work.plan_samples = for_each_grid_time(scope, dt, [&](std::int64_t, double t, bool) {
+    const Sample3 m = player.nominal(t);
+    checker.check(m, t, checker.phase_fmt_at(t).c_str());
+    if (in_first_copy(t, dt)) work.refined_samples += refiner.feed(t, watched_of(m), plan_at, check_plan);
+  });
   if (checker.failed()) return checker.message();
   // Only once the plan itself fits: a soft stop requested at any moment must fit as well.
-  const double dts = limits.stop_check_period_s;
-  const auto stops = static_cast<long>(std::ceil(end / dts));
-  for (long i = 0; i <= stops; ++i) {
-    const double t0 = std::min(end, static_cast<double>(i) * dts);
-    const SoftStop stop = SoftStop::from_state(player.nominal(t0), player.stop_settings());
+  auto stop_from = [&player](double t0) { return SoftStop::from_state(player.nominal(t0), player.stop_settings()); };
+  auto stop_at = [&](double t0) {
+    const SoftStop stop = stop_from(t0);
+    Watched w = watched_of(stop.eval(0.0));
+    for (int k = 1; k <= kStopSamples; ++k) w = max_of(w, watched_of(stop.eval(stop.duration_s() * k / kStopSamples)));
+    return w;
+  };
+  auto check_stop = [&](double t0) {
+    const SoftStop stop = stop_from(t0);
     for (int k = 1; k <= kStopSamples; ++k) {
       const double tau = stop.duration_s() * k / kStopSamples;
       checker.check(stop.eval(tau), t0 + tau, "during a soft stop requested at t = %.3f s", t0);
     }
-  }
+  };
+  const double dts = limits.stop_check_period_s;
+  refiner.reset();
+  std::uint64_t refined_stops = 0;
+  work.stops = for_each_grid_time(scope, dts, [&](std::int64_t, double t0, bool) {
+    check_stop(t0);
+    if (in_first_copy(t0, dts)) refined_stops += refiner.feed(t0, stop_at(t0), stop_at, check_stop);
+  });
+  work.refined_samples += refined_stops * static_cast<std::uint64_t>(kStopSamples);
+  work.stop_samples = work.stops * static_cast<std::uint64_t>(kStopSamples);
   if (checker.failed()) return checker.message();
   return std::nullopt;
 }

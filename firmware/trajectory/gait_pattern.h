@@ -20,6 +20,7 @@ class GaitPattern {
   Sample3 eval(double t_s) const noexcept;
   double duration_s() const noexcept { return period_s_ * (cycles_ + 2); }
   double period_s() const noexcept { return period_s_; }
+  int cycles() const noexcept { return cycles_; }
 
  private:
   std::array<PeriodicSpline, 3> curves_{};
