@@ -10,6 +10,7 @@
 #include "firmware/app/option_checks.h"
 #include "firmware/app/session_records.h"
 #include "firmware/app/session_report.h"
+#include "firmware/config/session_bounds.h"
 #include "firmware/control/controller_factory.h"
 #include "firmware/estimation/joint_estimator.h"
 #include "firmware/exercise/exercise.h"
@@ -17,6 +18,7 @@
 #include "firmware/exercise/exercise_player.h"
 #include "firmware/exercise/feasibility.h"
 #include "firmware/exercise/posture.h"
+#include "firmware/exercise/validation.h"
 #include "firmware/loop/monotonic_clock.h"
 #include "firmware/loop/realtime_setup.h"
 #include "firmware/loop/virtual_clock.h"
@@ -120,6 +122,19 @@ class SessionHook final : public CycleHook {
   std::vector<PendingTorque> torques_;
   int stall_cycles_ = 0;
 };
+
+struct SessionLength {
+  double planned_s = 0.0;
+  std::string origin;  // what sets it, for messages
+};
+
+// Settle + exercise (soft start included), or --duration when it ends the session earlier.
+SessionLength session_length(const SessionOptions& o, double settle_s, const ExercisePlayer* player,
+                             const std::string& exercise_name) {
+  const double planned_s = settle_s + (player != nullptr ? player->duration_s() : 0.0);
+  if (o.duration_s > 0.0 && (player == nullptr || o.duration_s < planned_s)) return {o.duration_s, "--duration"};
+  return {planned_s, "exercise '" + exercise_name + "' with its soft start and settle"};
+}
 
 SessionResult refused(SessionResult r, const std::string& why) {
   r.end = SessionEnd::kRefused;
@@ -244,14 +259,32 @@ SessionResult run_session(const SessionOptions& o) {
     const JointState s0 = probe.update(fb0, 1.0 / board.loop.rate_hz);
     if (exercise) {
       try {
-        player = compile_exercise(*exercise, *posture, exercise_limits(board, *posture), s0.q_rad);
-        if (auto why = check_drive_feasibility(*player, board.robot, drive_feasibility_limits(board), board.posture)) {
-          throw ExerciseRefused(*why);
-        }
+        player = make_exercise_player(*exercise, *posture, exercise_limits(board, *posture), s0.q_rad);
       } catch (const std::exception& e) {
         backend.hardware->stop();
         return refuse(std::string("exercise refused: ") + e.what());
       }
+    }
+  }
+  // Before the checks below, whose cost grows with the session's length.
+  const SessionLength length = session_length(o, CyclePlan{}.settle_s, player.get(), r.exercise);
+  if (auto why = session_length_refusal(board, length.planned_s, length.origin)) {
+    backend.hardware->stop();
+    return refuse(*why);
+  }
+  if (player) {
+    // A session cut short (--duration) only plays, and so only checks, the plan until then.
+    ValidationOptions v;
+    FeasibilityOptions f;
+    if (o.duration_s > 0.0) v.until_s = f.until_s = o.duration_s;
+    try {
+      if (auto why = validate(*player, exercise_limits(board, *posture), v)) throw ExerciseRefused(*why);
+      if (auto why = check_drive_feasibility(*player, board.robot, drive_feasibility_limits(board), board.posture, f)) {
+        throw ExerciseRefused(*why);
+      }
+    } catch (const std::exception& e) {
+      backend.hardware->stop();
+      return refuse(std::string("exercise refused: ") + e.what());
     }
   }
 
@@ -270,8 +303,7 @@ SessionResult run_session(const SessionOptions& o) {
   ControlCycle cycle(plan, estimator, *controller, supervisor, player.get());
 
   // A cap on the session's length, so a lifecycle that never ends cannot run forever.
-  double planned_s = plan.settle_s + (player ? player->duration_s() : 0.0);
-  if (o.duration_s > 0.0 && (player == nullptr || o.duration_s < planned_s)) planned_s = o.duration_s;
+  const double planned_s = session_length(o, plan.settle_s, player.get(), r.exercise).planned_s;
   if (auto why = event_after_end(o, planned_s)) {
     backend.hardware->stop();
     return refuse(*why);
@@ -282,6 +314,13 @@ SessionResult run_session(const SessionOptions& o) {
   }
   const double cap_s = planned_s + 5.0;
   const auto max_cycles = static_cast<std::uint64_t>(std::ceil(cap_s * board.loop.rate_hz));
+  if (!o.out_dir.empty()) {
+    const auto free_bytes = o.free_disk_bytes ? o.free_disk_bytes(o.out_dir) : free_disk_bytes(o.out_dir);
+    if (auto why = telemetry_space_refusal(o.out_dir, max_cycles, free_bytes)) {
+      backend.hardware->stop();
+      return refuse(*why);
+    }
+  }
 
   std::unique_ptr<TelemetryWriter> telemetry;
   try {

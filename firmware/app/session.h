@@ -61,6 +61,8 @@ struct SessionOptions {
   // For tests: the telemetry consumer takes nothing until the loop has ended. A full ring
   // then drops records even in virtual time (waiting for a paused consumer would never end).
   bool stall_telemetry_consumer = false;
+  // For tests: the free bytes under out_dir, instead of statvfs (a test cannot fill the disk).
+  std::function<std::optional<std::uint64_t>(const std::string& dir)> free_disk_bytes;
 };
 
 enum class SessionEnd : std::uint8_t {

@@ -152,6 +152,7 @@ void visit_board_config(ConfigReader& r, const std::string& base_dir, BoardConfi
   }
   r.choice("posture", c.posture, {"supine", "seated", "standing"});
   r.number("supply_V", c.supply_V, 1.0, 60.0, "V");
+  r.number("max_session_s", c.max_session_s, 1.0, kMaxSessionCeiling_s, "s");
   visit_loop(r.child("loop"), c.loop, c.limits);
   visit_backend(r.required_child("backend"), c.backend);
   visit_encoders(r.child("encoders"), c.encoders);

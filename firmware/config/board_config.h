@@ -51,6 +51,11 @@ struct EncoderBoardConfig {
   std::array<int, 3> direction{1, 1, 1};
 };
 
+// max_session_s: the longest session (exercise, or --duration) the board accepts; the default
+// fits a long therapy session, the ceiling bounds what one session can record (README.md).
+inline constexpr double kDefaultMaxSession_s = 4.0 * 3600.0;
+inline constexpr double kMaxSessionCeiling_s = 24.0 * 3600.0;
+
 struct BoardConfig {
   std::string file;        // path as given
   std::string board;       // board name
@@ -58,6 +63,7 @@ struct BoardConfig {
   sim::RobotParams robot{};
   std::string posture = "supine";
   double supply_V = 24.0;
+  double max_session_s = kDefaultMaxSession_s;
   LoopConfig loop{};
   BackendConfig backend{};
   EncoderBoardConfig encoders{};

@@ -68,18 +68,19 @@ bool ExercisePlayer::finished(double t_s) const noexcept {
   return t_s >= duration_s();
 }
 
+std::unique_ptr<ExercisePlayer> make_exercise_player(const Exercise& exercise, const Posture& posture,
+                                                     const ExerciseLimits& limits, const Vec3& q_start_rad) {
+  switch (exercise.type) {
+    case ExerciseType::kCpm: return std::make_unique<CpmPlayer>(exercise, posture, limits, q_start_rad);
+    case ExerciseType::kGait: return std::make_unique<GaitPlayer>(exercise, posture, limits, q_start_rad);
+  }
+  throw ExerciseRefused("exercise '" + exercise.name + "': unknown type");
+}
+
 std::unique_ptr<ExercisePlayer> compile_exercise(const Exercise& exercise, const Posture& posture,
                                                  const ExerciseLimits& limits, const Vec3& q_start_rad,
                                                  double until_s) {
-  std::unique_ptr<ExercisePlayer> player;
-  switch (exercise.type) {
-    case ExerciseType::kCpm:
-      player = std::make_unique<CpmPlayer>(exercise, posture, limits, q_start_rad);
-      break;
-    case ExerciseType::kGait:
-      player = std::make_unique<GaitPlayer>(exercise, posture, limits, q_start_rad);
-      break;
-  }
+  std::unique_ptr<ExercisePlayer> player = make_exercise_player(exercise, posture, limits, q_start_rad);
   ValidationOptions v;
   if (until_s > 0.0) v.until_s = until_s;
   if (const std::optional<std::string> error = validate(*player, limits, v)) throw ExerciseRefused(*error);

@@ -72,6 +72,11 @@ class ExercisePlayer : public ReferenceSource {
   SoftStop stop_{};
 };
 
+// Builds the player without checking it: compile_exercise() below, or validate() before use.
+// Throws ExerciseRefused only for a plan that cannot be built.
+std::unique_ptr<ExercisePlayer> make_exercise_player(const Exercise& exercise, const Posture& posture,
+                                                     const ExerciseLimits& limits, const Vec3& q_start_rad);
+
 // Builds the player and checks it (validate()). Throws ExerciseRefused if it does not fit
 // `limits` from the measured pose q_start_rad (model angles); nothing is returned then, so
 // nothing can move. until_s > 0: the session ends (soft stop) by then, so only the plan up to

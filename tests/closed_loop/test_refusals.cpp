@@ -11,6 +11,7 @@
 #include <string>
 
 #include "firmware/app/session.h"
+#include "firmware/config/session_bounds.h"
 #include "tests/support/run_command.h"
 
 namespace llrr::firmware {
@@ -258,6 +259,139 @@ TEST(SessionRefusals, InProcessRefusalNeverEnablesADrive) {
   EXPECT_NE(r.reason.find("exercise refused"), std::string::npos) << r.reason;
   EXPECT_EQ(r.cycles, 0u);
   EXPECT_TRUE(r.telemetry.empty());
+}
+
+// --- bounded sessions: max_session_s and the telemetry's size, refused before anything moves ---
+
+// boards/sim/board.yaml (and its robot) copied into its own directory, with `extra` appended.
+std::string board_with(const std::string& name, const std::string& extra) {
+  const auto dir = std::filesystem::path(::testing::TempDir()) / ("llrr_board_" + name);
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy_file(std::string(LLRR_SOURCE_DIR) + "/boards/sim/robot.yaml", dir / "robot.yaml",
+                             std::filesystem::copy_options::overwrite_existing);
+  std::ifstream in(kBoard);
+  std::ofstream out(dir / "board.yaml");
+  out << in.rdbuf() << "\n" << extra;
+  return (dir / "board.yaml").string();
+}
+
+nlohmann::json summary_of(const std::string& out_dir) {
+  std::ifstream in(out_dir + "/summary.json");
+  return in.good() ? nlohmann::json::parse(in) : nlohmann::json{};
+}
+
+// knee 0 -> 60 deg at 0.1 deg/s, 1000 times: 1.2 million seconds (two weeks).
+const char* kSlowThousand = "name: slow\ntype: cpm\njoint: knee\nfrom_deg: 0\nto_deg: 60\nspeed_deg_s: 0.1\n"
+                            "repetitions: 1000\n";
+
+TEST(CliRefusals, ASessionLongerThanTheBoardsMaxSessionIsRefused) {
+  const std::string board = board_with("short", "max_session_s: 3\n");
+  const std::string out = temp_dir("max_session");
+  // cpm-knee: 5 s of exercise after the 0.2 s settle.
+  const CliRun r = run_cli("--board " + board + " --exercise cpm-knee --out " + out + " --no-plots");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("session of 5.2 s (exercise 'cpm-knee' with its soft start and settle) is longer than "
+                          "max_session_s = 3 s in the board file " + board),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(summary_of(out)["end"], "refused");
+  EXPECT_EQ(summary_of(out)["cycles"], 0);
+  EXPECT_FALSE(std::filesystem::exists(out + "/telemetry.csv"));
+  // A --duration beyond the cap names --duration; within it, the session runs.
+  const CliRun hold = run_cli("--board " + board + " --exercise gait --duration 10 --out " +
+                              temp_dir("max_session_hold") + " --no-plots");
+  EXPECT_EQ(hold.exit_code, 1) << hold.output;
+  EXPECT_NE(hold.output.find("session of 10.0 s (--duration) is longer than max_session_s = 3 s"), std::string::npos)
+      << hold.output;
+  const CliRun cut = run_cli("--board " + board + " --exercise cpm-knee --duration 2 --out " +
+                             temp_dir("max_session_cut") + " --no-plots");
+  EXPECT_EQ(cut.exit_code, 0) << cut.output;
+}
+
+TEST(CliRefusals, AThousandSlowRepetitionsAreRefusedByTheDefaultCapAndRunCutShort) {
+  const std::string f = write_exercise("slow-thousand", kSlowThousand);
+  const std::string out = temp_dir("slow");
+  const CliRun r = run_cli("--board " + kBoard + " --exercise " + f + " --out " + out + " --no-plots");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("session of 1200000.2 s (exercise 'slow' with its soft start and settle) is longer than "
+                          "max_session_s = 14400 s in the board file " + kBoard),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(summary_of(out)["cycles"], 0);
+  // --duration 2: only the first 2 s (and the stop from there) are validated, and it runs.
+  const std::string cut = temp_dir("slow_cut");
+  const CliRun c = run_cli("--board " + kBoard + " --exercise " + f + " --duration 2 --out " + cut + " --no-plots");
+  EXPECT_EQ(c.exit_code, 0) << c.output;
+  EXPECT_EQ(summary_of(cut)["end"], "completed");
+}
+
+TEST(BoardFile, MaxSessionOutOfItsRangeIsRefusedWithTheKeyAndTheRange) {
+  const std::string board = board_with("too_long", "max_session_s: 100000\n");
+  try {
+    (void)load_board_config(board);
+    FAIL() << "accepted";
+  } catch (const std::exception& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(board), std::string::npos) << m;
+    EXPECT_NE(m.find("max_session_s = 100000"), std::string::npos) << m;
+    EXPECT_NE(m.find("[1, 86400] s"), std::string::npos) << m;
+  }
+  EXPECT_EQ(load_board_config(kBoard).max_session_s, 14400.0);
+}
+
+TEST(SessionRefusals, TelemetryLargerThanTheFreeDiskSpaceIsRefused) {
+  SessionOptions o;
+  o.board_path = kBoard;
+  o.exercise = "cpm-knee";
+  o.plots = false;
+  o.out_dir = temp_dir("disk_full");
+  o.free_disk_bytes = [](const std::string&) -> std::optional<std::uint64_t> { return 1000; };
+  const SessionResult r = run_session(o);
+  EXPECT_EQ(r.end, SessionEnd::kRefused);
+  EXPECT_EQ(r.cycles, 0u);
+  // 5.2 s planned + the 5 s time cap at 1 kHz: 10 200 rows at most.
+  EXPECT_NE(r.reason.find("the session's records would need up to "), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("(10200 rows of telemetry.csv x at most " + std::to_string(telemetry_row_bytes_bound()) +
+                          " bytes"),
+            std::string::npos)
+      << r.reason;
+  EXPECT_NE(r.reason.find("but only 1.0 kB is free in " + o.out_dir), std::string::npos) << r.reason;
+  EXPECT_FALSE(std::filesystem::exists(o.out_dir + "/telemetry.csv"));
+  EXPECT_EQ(summary_of(o.out_dir)["end"], "refused");
+}
+
+TEST(SessionRefusals, TheTelemetryEstimateBoundsWhatASessionWrites) {
+  SessionOptions o;
+  o.board_path = kBoard;
+  o.exercise = "gait";
+  o.duration_s = 3.0;
+  o.plots = false;
+  o.keep_telemetry = false;
+  o.out_dir = temp_dir("disk_estimate");
+  std::uint64_t estimate = 0;
+  // Exactly the estimate free: accepted (the estimate is all a session may need).
+  o.free_disk_bytes = [&estimate](const std::string&) -> std::optional<std::uint64_t> {
+    estimate = telemetry_size_estimate_bytes(8000);  // (3 s + the 5 s cap) at 1 kHz
+    return estimate;
+  };
+  const SessionResult r = run_session(o);
+  ASSERT_EQ(r.end, SessionEnd::kCompleted) << r.reason;
+  std::ifstream csv(o.out_dir + "/telemetry.csv");
+  std::string line;
+  std::size_t longest = 0, rows = 0;
+  std::getline(csv, line);  // header
+  while (std::getline(csv, line)) {
+    longest = std::max(longest, line.size() + 1);
+    ++rows;
+  }
+  EXPECT_GT(rows, 2000u);
+  EXPECT_LE(longest, telemetry_row_bytes_bound());
+  // The bound by hand: 17 (t_s, %.6f below 1e9 s) + 3 + 1 + 10 + 12 x 14 (%.7g) + 9 x 12 (%.5g)
+  // + 6 x 5 + 10, 31 commas and the newline.
+  EXPECT_LE(telemetry_row_bytes_bound(), 379u);
+  EXPECT_LE(std::filesystem::file_size(o.out_dir + "/telemetry.csv"), estimate);
+  EXPECT_TRUE(free_disk_bytes(o.out_dir).has_value());
+  EXPECT_FALSE(free_disk_bytes(o.out_dir + "/no/such/dir").has_value());
 }
 
 }  // namespace
