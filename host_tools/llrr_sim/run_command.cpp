@@ -55,6 +55,13 @@ sim::ScenarioRequest make_run_request(const RunArguments& args) {
       throw UsageError(std::string("--dt: ") + e.what());
     }
   }
+  if (args.duration_s || args.dt_s) {
+    try {
+      (void)sim::step_count(req.duration_s, req.dt_s);
+    } catch (const sim::ScenarioError& e) {
+      throw UsageError(std::string(args.dt_s ? "--dt" : "--duration") + ": " + e.what());
+    }
+  }
   if (args.q0_rad) req.q0_rad = parse_triple(*args.q0_rad, "--q0");
   if (args.voltages_V) {
     if (!sc->options.motors) {

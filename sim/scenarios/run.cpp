@@ -62,6 +62,23 @@ std::size_t sample_count(double duration_s) {
   return static_cast<std::size_t>(whole);
 }
 
+std::size_t step_count(double duration_s, double dt_s) {
+  const std::size_t samples = sample_count(duration_s);
+  const std::size_t stride = steps_per_sample(dt_s);
+  // In floating point: samples * stride can overflow size_t long before it is refused.
+  const double steps = static_cast<double>(samples) * static_cast<double>(stride);
+  if (steps > static_cast<double>(kMaxSteps)) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "%.4g s at a %.4g s step is %.3g RK4 steps, more than the cap of %.3g (%g s at a %g s step); "
+                  "use a larger --dt or a shorter --duration",
+                  duration_s, dt_s, steps, static_cast<double>(kMaxSteps), kMaxDuration_s,
+                  kMaxDuration_s / static_cast<double>(kMaxSteps));
+    throw ScenarioError(buf);
+  }
+  return samples * stride;
+}
+
 ScenarioRequest default_request(const ScenarioDefinition& scenario) {
   ScenarioRequest r;
   r.scenario = &scenario;
@@ -77,6 +94,7 @@ ScenarioResult run_scenario(const ScenarioRequest& request) {
   const ScenarioDefinition& sc = *request.scenario;
   const std::size_t stride = steps_per_sample(request.dt_s);
   const std::size_t samples = sample_count(request.duration_s);
+  (void)step_count(request.duration_s, request.dt_s);
   check_finite(request.q0_rad, "q0");
   check_finite(request.voltages_V, "voltages");
 

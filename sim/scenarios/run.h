@@ -37,6 +37,13 @@ std::size_t steps_per_sample(double dt_s);
 // whole number of milliseconds (to within rounding).
 std::size_t sample_count(double duration_s);
 
+// Most RK4 steps one run may take: the longest run (600 s) at a 10 us step, about 1.5 min at
+// the 1.5 us a step costs on the 2-core reference machine (host_tools/llrr_sim/README.md).
+inline constexpr std::size_t kMaxSteps = 60'000'000;
+// Steps of a run of duration_s at dt_s (both valid as above); throws ScenarioError, naming
+// the count and the cap, above kMaxSteps.
+std::size_t step_count(double duration_s, double dt_s);
+
 struct ScenarioRequest {
   const ScenarioDefinition* scenario = nullptr;
   RobotParams params{};

@@ -6,7 +6,8 @@ llrr_add_test(NAME llrr_scenario_tests SOURCES scenario_test.cpp independent_mod
 
 # Drives the built binary through popen, so it must exist before the tests run.
 llrr_add_test(NAME llrr_sim_cli_tests
-              SOURCES cli_dynamics_test.cpp cli_run_test.cpp cli_errors_test.cpp cli_outputs_test.cpp cli_support.cpp
+              SOURCES cli_dynamics_test.cpp cli_run_test.cpp cli_errors_test.cpp cli_outputs_test.cpp
+                      cli_step_cap_test.cpp cli_support.cpp
                       independent_model.cpp
               LIBS llrr_sim nlohmann_json::nlohmann_json llrr_test_run_command LABELS host_tools TIMEOUT 600)
 add_dependencies(llrr_sim_cli_tests llrr-sim)
