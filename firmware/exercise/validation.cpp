@@ -107,8 +107,9 @@ class Checker {
  private:
   void record(std::size_t j, Kind kind, double excess, const Sample3& m, double t_s, const char* phase_fmt,
               double phase_arg) {
+    if (worst_ && (worst_->joint != j || worst_->kind != kind)) return;
     // Ties within rounding keep the earliest point (the same peak recurs in every copy).
-    if (worst_ && (worst_->joint != j || worst_->kind != kind || !(excess > worst_->excess + 1e-12 * (1.0 + std::abs(worst_->excess))))) return;
+    if (worst_ && !(excess > worst_->excess + 1e-12 * (1.0 + std::abs(worst_->excess)))) return;
     worst_ = Violation{j, kind, excess, t_s, m, format(phase_fmt, phase_arg)};
   }
 
