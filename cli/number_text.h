@@ -1,7 +1,8 @@
 #pragma once
 // One syntax for every number typed on a command line of the project (option values and
 // the numbers inside specs such as --inject estop@2.5):
-//   [+|-] digits [. digits] [e|E [+|-] digits]   (std::from_chars' general format, plus '+')
+//   [+|-] (digits [. [digits]] | . digits) [(e|E) [+|-] digits]
+// (std::from_chars' general format, plus a leading '+'): "2.5", "-1e-3", "+5", ".5", "5.".
 // The whole text must be the number: no spaces, no units, no hexadecimal, no separators.
 // "nan", "inf", "infinity" and magnitudes beyond the largest double (1.8e308) are numbers
 // but not finite; tiny magnitudes (1e-320) round to the nearest double (subnormal or 0).
