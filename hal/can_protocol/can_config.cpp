@@ -10,11 +10,8 @@ namespace {
 using sim::yaml::ConfigError;
 using sim::yaml::ConfigReader;
 
-void read_id(ConfigReader& r, const char* key, std::uint32_t& id) {
-  std::int64_t v = id;
-  r.integer(key, v, 0, kCanStandardIdMax);
-  id = static_cast<std::uint32_t>(v);
-}
+// CAN ids are the one place hexadecimal is meant (0x200, as in the DBC and candump).
+void read_id(ConfigReader& r, const char* key, std::uint32_t& id) { r.integer_or_hex(key, id, 0, kCanStandardIdMax); }
 
 }  // namespace
 

@@ -1,8 +1,11 @@
 #include "sim/yaml/config_reader.h"
 
-#include <cctype>
-#include <cmath>
 #include <sstream>
+#include <string_view>
+
+#include "sim/yaml/config_text.h"
+#include "sim/yaml/number_syntax.h"
+#include "sim/yaml/strict_document.h"
 
 namespace llrr::sim::yaml {
 namespace {
@@ -24,40 +27,64 @@ std::string scalar_text(const YAML::Node& n) {
 
 }  // namespace
 
-ConfigReader ConfigReader::load_file(const std::string& path) {
+ConfigReader ConfigReader::parse(const std::string& text, const std::string& file_label) {
+  check_config_text(text, file_label);
   try {
-    return ConfigReader(YAML::LoadFile(path), path, "");
-  } catch (const YAML::BadFile&) {
-    throw ConfigError(path + ": cannot open file");
+    check_yaml_structure(text, file_label);
+    return ConfigReader(YAML::Load(text), file_label, "");
   } catch (const YAML::ParserException& e) {
-    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-                      ": malformed YAML: " + e.msg);
+    throw ConfigError(position(file_label, e.mark) + ": malformed YAML: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(position(file_label, e.mark) + ": malformed YAML: " + e.msg);
   }
 }
 
+ConfigReader ConfigReader::load_file(const std::string& path) { return parse(read_config_file(path), path); }
+
 ConfigReader ConfigReader::load_string(const std::string& text, const std::string& file_label) {
-  try {
-    return ConfigReader(YAML::Load(text), file_label, "");
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(file_label + ":" + std::to_string(e.mark.line + 1) + ":" +
-                      std::to_string(e.mark.column + 1) + ": malformed YAML: " + e.msg);
-  }
+  return parse(text, file_label);
 }
 
 ConfigReader::ConfigReader(YAML::Node node, std::string file, std::string path)
+    : ConfigReader(node, std::move(file), std::move(path), node.Mark()) {}
+
+ConfigReader::ConfigReader(YAML::Node node, std::string file, std::string path, const YAML::Mark& mark)
     : node_(std::move(node)),
+      mark_(mark),
       file_(std::move(file)),
       path_(std::move(path)),
       visited_(std::make_shared<std::set<std::string>>()) {
   if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap()) {
-    throw ConfigError(file_ + ": " + (path_.empty() ? std::string("top level") : path_) +
+    throw ConfigError(position(file_, mark_) + ": " + (path_.empty() ? std::string("top level") : path_) +
                       ": expected a map of key: value, got " + scalar_text(node_));
   }
 }
 
+YAML::Mark ConfigReader::mark_of(const char* key) const {
+  if (!node_.IsMap()) return mark_;
+  std::string_view k(key);
+  std::size_t index = 0;
+  bool indexed = false;
+  const std::size_t bracket = k.find('[');
+  if (bracket != std::string_view::npos && k.back() == ']') {
+    const std::string_view digits = k.substr(bracket + 1, k.size() - bracket - 2);
+    indexed = !digits.empty() && digits.size() < 10;
+    for (const char c : digits) {
+      if (c < '0' || c > '9') indexed = false;
+      index = index * 10 + static_cast<std::size_t>(c - '0');
+    }
+    k = k.substr(0, bracket);
+  }
+  const YAML::Node& map = node_;  // const: a lookup must not insert the key
+  const YAML::Node v = map[std::string(k)];
+  if (!v.IsDefined()) return mark_;
+  if (indexed && v.IsSequence() && index < v.size()) return v[index].Mark();
+  return v.Mark();
+}
+
 std::string ConfigReader::where(const char* key) const {
   std::string p = path_.empty() ? std::string(key) : path_ + "." + key;
-  return file_ + ": " + p;
+  return position(file_, mark_of(key)) + ": " + p;
 }
 
 void ConfigReader::fail(const char* key, const std::string& value, const std::string& what) const {
@@ -74,24 +101,51 @@ YAML::Node ConfigReader::get(const char* key) {
 
 double ConfigReader::parse_number(const YAML::Node& n, const char* key) const {
   if (!n.IsScalar()) fail(key, scalar_text(n), "expected a number");
-  const std::string& s = n.Scalar();
-  // YAML spells non-finite floats .inf / -.inf / .nan (any case): refuse them as such rather
-  // than as "not a number", which would mislead.
-  std::string lower;
-  for (const char c : s) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (lower == ".inf" || lower == "+.inf" || lower == "-.inf" || lower == ".nan") {
-    fail(key, s, "must be a finite number");
-  }
-  std::size_t used = 0;
   double v = 0.0;
-  try {
-    v = std::stod(s, &used);
-  } catch (const std::exception&) {
-    fail(key, s, "expected a number");
-  }
-  if (used != s.size()) fail(key, s, "expected a number");
-  if (!std::isfinite(v)) fail(key, s, "must be a finite number");
+  if (const char* why = parse_decimal_real(n.Scalar(), v)) fail(key, n.Scalar(), why);
   return v;
+}
+
+std::int64_t ConfigReader::parse_integer(const YAML::Node& n, const char* key, bool hex_allowed, std::int64_t min,
+                                         std::int64_t max) const {
+  if (!n.IsScalar()) fail(key, scalar_text(n), "expected an integer");
+  const std::string& s = n.Scalar();
+  std::int64_t v = 0;
+  if (const char* why = hex_allowed ? parse_integer_or_hex(s, v) : parse_decimal_integer(s, v)) fail(key, s, why);
+  if (v < min || v > max) {
+    std::string range = "out of range, allowed [" + std::to_string(min) + ", " + std::to_string(max) + "]";
+    if (hex_allowed && min >= 0) {
+      std::ostringstream h;
+      h << std::hex << std::uppercase << " (0x" << min << "..0x" << max << ")";
+      range += h.str();
+    }
+    fail(key, s, range);
+  }
+  return v;
+}
+
+void ConfigReader::integer(const char* key, std::int64_t& value, std::int64_t min, std::int64_t max) {
+  YAML::Node n = get(key);
+  if (!n.IsDefined()) return;
+  value = parse_integer(n, key, false, min, max);
+}
+
+void ConfigReader::integer(const char* key, int& value, int min, int max) {
+  std::int64_t v = value;
+  integer(key, v, min, max);
+  value = static_cast<int>(v);
+}
+
+void ConfigReader::integer_or_hex(const char* key, std::int64_t& value, std::int64_t min, std::int64_t max) {
+  YAML::Node n = get(key);
+  if (!n.IsDefined()) return;
+  value = parse_integer(n, key, true, min, max);
+}
+
+void ConfigReader::integer_or_hex(const char* key, std::uint32_t& value, std::uint32_t min, std::uint32_t max) {
+  std::int64_t v = value;
+  integer_or_hex(key, v, min, max);
+  value = static_cast<std::uint32_t>(v);
 }
 
 void ConfigReader::number(const char* key, double& value, double min, double max, const char* unit) {
@@ -105,31 +159,6 @@ void ConfigReader::number(const char* key, double& value, double min, double max
 void ConfigReader::required_number(const char* key, double& value, double min, double max, const char* unit) {
   if (!has(key)) fail(key, "<missing>", "required key, " + format_range(min, max, unit));
   number(key, value, min, max, unit);
-}
-
-void ConfigReader::integer(const char* key, std::int64_t& value, std::int64_t min, std::int64_t max) {
-  YAML::Node n = get(key);
-  if (!n.IsDefined()) return;
-  if (!n.IsScalar()) fail(key, scalar_text(n), "expected an integer");
-  const std::string& s = n.Scalar();
-  std::size_t used = 0;
-  long long v = 0;
-  try {
-    v = std::stoll(s, &used, 0);
-  } catch (const std::exception&) {
-    fail(key, s, "expected an integer");
-  }
-  if (used != s.size()) fail(key, s, "expected an integer");
-  if (v < min || v > max) {
-    fail(key, s, "out of range, allowed [" + std::to_string(min) + ", " + std::to_string(max) + "]");
-  }
-  value = v;
-}
-
-void ConfigReader::integer(const char* key, int& value, int min, int max) {
-  std::int64_t v = value;
-  integer(key, v, min, max);
-  value = static_cast<int>(v);
 }
 
 void ConfigReader::boolean(const char* key, bool& value) {
@@ -207,9 +236,11 @@ void ConfigReader::number_list(const char* key, std::vector<double>& value, std:
 ConfigReader ConfigReader::child(const char* key) {
   YAML::Node n = get(key);
   const std::string p = path_.empty() ? std::string(key) : path_ + "." + key;
-  if (!n.IsDefined() || n.IsNull()) return ConfigReader(YAML::Node(YAML::NodeType::Map), file_, p);
+  if (!n.IsDefined() || n.IsNull()) {
+    return ConfigReader(YAML::Node(YAML::NodeType::Map), file_, p, n.IsDefined() ? n.Mark() : mark_);
+  }
   if (!n.IsMap()) fail(key, scalar_text(n), "expected a map");
-  return ConfigReader(n, file_, p);
+  return ConfigReader(n, file_, p, n.Mark());
 }
 
 ConfigReader ConfigReader::required_child(const char* key) {
@@ -225,8 +256,8 @@ std::vector<ConfigReader> ConfigReader::children(const char* key) {
   const std::string p = path_.empty() ? std::string(key) : path_ + "." + key;
   for (std::size_t i = 0; i < n.size(); ++i) {
     const std::string pi = p + "[" + std::to_string(i) + "]";
-    if (!n[i].IsMap()) throw ConfigError(file_ + ": " + pi + ": expected a map");
-    out.emplace_back(n[i], file_, pi);
+    if (!n[i].IsMap()) throw ConfigError(position(file_, n[i].Mark()) + ": " + pi + ": expected a map");
+    out.push_back(ConfigReader(n[i], file_, pi, n[i].Mark()));
   }
   return out;
 }
@@ -234,16 +265,17 @@ std::vector<ConfigReader> ConfigReader::children(const char* key) {
 std::vector<std::string> ConfigReader::keys() const {
   std::vector<std::string> out;
   if (!node_.IsMap()) return out;
-  for (const auto& kv : node_) out.push_back(kv.first.as<std::string>());
+  for (const auto& kv : node_) out.push_back(kv.first.Scalar());
   return out;
 }
 
 void ConfigReader::finish() const {
   if (!node_.IsMap()) return;
   for (const auto& kv : node_) {
-    const std::string k = kv.first.as<std::string>();
+    const std::string k = kv.first.Scalar();
     if (visited_->count(k) == 0) {
-      throw ConfigError(where(k.c_str()) + ": unknown key (check spelling)");
+      const std::string p = path_.empty() ? k : path_ + "." + k;
+      throw ConfigError(position(file_, kv.first.Mark()) + ": " + p + ": unknown key (check spelling)");
     }
   }
 }

@@ -14,6 +14,7 @@ namespace llrr::firmware {
 namespace {
 
 using ::testing::AllOf;
+using ::testing::ContainsRegex;
 using ::testing::HasSubstr;
 constexpr double kDeg = std::numbers::pi / 180.0;
 const Posture kSupine = Posture::supine();
@@ -127,9 +128,9 @@ TEST(ExerciseRefusal, SoftStopThatWouldOvershootALimit) {
 
 TEST(ExerciseFile, UnknownJoint) {
   EXPECT_THAT(load_error("elbow.yaml", cpm_with("joint: knee", "joint: elbow")),
-              AllOf(HasSubstr("elbow.yaml: joint = elbow"), HasSubstr("allowed values: hip, knee, ankle")));
+              AllOf(ContainsRegex("elbow\\.yaml:[0-9]+:[0-9]+: joint = elbow"), HasSubstr("allowed values: hip, knee, ankle")));
   EXPECT_THAT(load_error("pose.yaml", std::string(kCpm) + "hold_pose_deg: {hip: 0, wrist: 10}\n"),
-              AllOf(HasSubstr("pose.yaml: hold_pose_deg.wrist = 10"), HasSubstr("unknown joint 'wrist'"),
+              AllOf(ContainsRegex("pose\\.yaml:[0-9]+:[0-9]+: hold_pose_deg\\.wrist = 10"), HasSubstr("unknown joint 'wrist'"),
                     HasSubstr("allowed: hip, knee, ankle")));
   EXPECT_THAT(load_error("self.yaml", std::string(kCpm) + "hold_pose_deg: {knee: 10}\n"),
               HasSubstr("hold_pose_deg.knee = 10: the knee is the CPM joint"));
@@ -144,25 +145,25 @@ TEST(ExerciseFile, MalformedYamlGivesFileLineColumn) {
 
 TEST(ExerciseFile, MissingKeys) {
   EXPECT_THAT(load_error("nospeed.yaml", cpm_with("speed_deg_s: 30\n", "")),
-              AllOf(HasSubstr("nospeed.yaml: speed_deg_s = <missing>"), HasSubstr("allowed [0.1, 360] deg/s")));
-  EXPECT_THAT(load_error("notype.yaml", "name: x\n"), HasSubstr("notype.yaml: type = <missing>"));
+              AllOf(ContainsRegex("nospeed\\.yaml:[0-9]+:[0-9]+: speed_deg_s = <missing>"), HasSubstr("allowed [0.1, 360] deg/s")));
+  EXPECT_THAT(load_error("notype.yaml", "name: x\n"), ContainsRegex("notype\\.yaml:[0-9]+:[0-9]+: type = <missing>"));
   EXPECT_THAT(load_error("nojoint.yaml", cpm_with("joint: knee\n", "")),
               AllOf(HasSubstr("joint = <missing>"), HasSubstr("hip, knee, ankle")));
   EXPECT_THAT(load_error("nocurve.yaml", "type: gait\nperiod_s: 2\ncurves:\n  hip: {phase_pct: [0, 30, 60], "
                                          "angle_deg: [0, 10, 0]}\n"),
-              HasSubstr("nocurve.yaml: curves.knee = <missing>"));
+              ContainsRegex("nocurve\\.yaml:[0-9]+:[0-9]+: curves\\.knee = <missing>"));
 }
 
 TEST(ExerciseFile, WrongTypesAndValues) {
   EXPECT_THAT(load_error("t1.yaml", cpm_with("speed_deg_s: 30", "speed_deg_s: fast")),
-              HasSubstr("t1.yaml: speed_deg_s = fast: expected a number"));
+              ContainsRegex("t1\\.yaml:[0-9]+:[0-9]+: speed_deg_s = fast: expected a number"));
   EXPECT_THAT(load_error("t2.yaml", cpm_with("speed_deg_s: 30", "speed_deg_s: 0")),
               HasSubstr("speed_deg_s = 0: out of range, allowed [0.1, 360] deg/s"));
   EXPECT_THAT(load_error("t3.yaml", std::string(kCpm) + "repetitions: 2.5\n"),
               HasSubstr("repetitions = 2.5: expected an integer"));
   EXPECT_THAT(load_error("t4.yaml", cpm_with("type: cpm", "type: yoga")),
               HasSubstr("type = yoga: allowed values: cpm, gait"));
-  EXPECT_THAT(load_error("t5.yaml", std::string(kCpm) + "sped: 3\n"), HasSubstr("t5.yaml: sped: unknown key"));
+  EXPECT_THAT(load_error("t5.yaml", std::string(kCpm) + "sped: 3\n"), ContainsRegex("t5\\.yaml:[0-9]+:[0-9]+: sped: unknown key"));
   EXPECT_THAT(load_error("t6.yaml", cpm_with("to_deg: 60", "to_deg: 0")), HasSubstr("to_deg = 0: equals from_deg"));
   EXPECT_THAT(load_error("t7.yaml", "type: gait\nperiod_s: 2\ncurves:\n"
                                     "  hip: {phase_pct: [0, 50, 40], angle_deg: [0, 10, 0]}\n"),

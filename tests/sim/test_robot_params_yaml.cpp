@@ -137,7 +137,7 @@ TEST_F(RobotYamlFile, UnknownKeys) {
   EXPECT_THAT(error_of("links: {hip: {mass: 3.2}}\n"), HasSubstr("links.hip.mass: unknown key"));
   EXPECT_THAT(error_of("links: {thigh: {mass_kg: 3.2}}\n"), HasSubstr("links.thigh: unknown key"));
   EXPECT_THAT(error_of("drives: {hip: {gear: 19}}\n"), HasSubstr("drives.hip.gear: unknown key"));
-  EXPECT_THAT(error_of("gravity: [0, -9.81]\n"), HasSubstr(path_ + ": gravity: unknown key"));
+  EXPECT_THAT(error_of("gravity: [0, -9.81]\n"), HasSubstr(path_ + ":1:1: gravity: unknown key"));
 }
 
 TEST_F(RobotYamlFile, WrongTypes) {
@@ -186,7 +186,7 @@ TEST(RobotParamsYamlEmbedded, VisitorReadsASectionOfALargerFile) {
   try {
     visit_robot_params(bad_robot, p);
   } catch (const yaml::ConfigError& e) {
-    EXPECT_THAT(std::string(e.what()), HasSubstr("board.yaml: robot.links.hip.mass_kg = 0"));
+    EXPECT_THAT(std::string(e.what()), HasSubstr("board.yaml:2:26: robot.links.hip.mass_kg = 0"));
   }
 }
 
