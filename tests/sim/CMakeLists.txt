@@ -8,3 +8,8 @@ llrr_add_test(NAME test_sim_noalloc
   SOURCES test_plant_noalloc.cpp
   LIBS llrr_sim llrr_test_allocation_counter
   LABELS sim)
+# The strict configuration reader through the real loaders (board, robot, can, exercise).
+llrr_add_test(NAME test_config_reader_strict
+  SOURCES test_config_reader_strict.cpp
+  LIBS llrr_firmware llrr_can_protocol llrr_sim
+  LABELS sim)
