@@ -1,4 +1,4 @@
-# cmake -DCLANGXX=... -DROOT=<repo> -DWORK=<dir> -DSECONDS=N -P run_bounded.cmake
+# cmake -DCLANGXX=... -DROOT=<repo> -DWORK=<dir> -DSECONDS=N [-DINCLUDES=a;b] -P run_bounded.cmake
 # Builds each fuzz target with clang/libFuzzer/ASan/UBSan, runs it for SECONDS on a copy of
 # its seed corpus. Skipped (ctest SKIP_REGULAR_EXPRESSION) only when no clang++ exists; any
 # other problem fails.
@@ -7,14 +7,19 @@ if(NOT CLANGXX OR NOT EXISTS "${CLANGXX}")
   message("fuzz_bounded: SKIPPED: no clang++ found (install clang; .ci/install-deps does)")
   return()
 endif()
-list(TRANSFORM LLRR_FUZZ_SOURCES PREPEND ${ROOT}/)
+set(_includes ${INCLUDES})
+list(TRANSFORM _includes PREPEND -I)
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 foreach(_name IN LISTS LLRR_FUZZ_TARGETS)
   set(_bin ${WORK}/fuzz_${_name})
+  set(_sources ${LLRR_FUZZ_SOURCES_${_name}})
+  list(TRANSFORM _sources PREPEND ${ROOT}/)
+  set(_libs ${LLRR_FUZZ_LIBS_${_name}})
+  list(TRANSFORM _libs PREPEND -l)
   execute_process(
-    COMMAND ${CLANGXX} -std=c++20 -O1 -g ${LLRR_FUZZ_FLAGS} -I${ROOT}
-            ${ROOT}/tests/fuzz/fuzz_${_name}.cpp ${LLRR_FUZZ_SOURCES} -o ${_bin}
+    COMMAND ${CLANGXX} -std=c++20 -O1 -g ${LLRR_FUZZ_FLAGS} -I${ROOT} ${_includes} -DLLRR_SOURCE_DIR="${ROOT}"
+            ${ROOT}/tests/fuzz/fuzz_${_name}.cpp ${_sources} ${_libs} -o ${_bin}
     RESULT_VARIABLE _rc)
   if(NOT _rc EQUAL 0)
     message(FATAL_ERROR "fuzz_bounded: building fuzz_${_name} failed (${_rc})")

@@ -1,0 +1,73 @@
+# Board: the CAN bench in a VM. The firmware runs against drive emulators on the virtual CAN
+# interface vcan0 (CAN details: can.yaml, llrr.dbc), in virtual time by default: each cycle
+# waits (up to feedback_wait_ms of wall time) for the drives' answers, and the emulated plant
+# advances one period per command answered, so the bench is deterministic however slowly the
+# VM runs (a vcan round trip takes ~ms under qemu TCG, more than a 1 kHz period).
+# --realtime paces the loop on the monotonic clock instead (then feedback_wait_ms must fit
+# in the period; see hal/socketcan/README.md for what the VM achieves). VM timing is noisy,
+# so the overrun policy is looser than on the real controller.
+# Schema: firmware/README.md. Angles are MODEL angles (sim/ convention), degrees in this file.
+board: vcan-bench
+robot: robot.yaml          # relative to this file; h-sim's robot description
+posture: standing           # supine | seated | standing (firmware/exercise/posture.h)
+supply_V: 24
+
+loop:
+  rate_hz: 1000
+  max_consecutive_overruns: 50  # VM scheduling: tolerate bursts, still catch a stalled loop
+  realtime: false               # virtual time (see above); --realtime for monotonic pacing
+  fifo_priority: 80
+  cpu: -1
+
+backend:
+  type: socketcan
+  socketcan:                    # read by the SocketCAN backend's own loader
+    iface: vcan0
+    can: can.yaml
+    # Virtual time: how long (wall clock) a cycle may wait for the answers before a joint
+    # counts as not fresh. Far above the VM's round trip (p99 ~2 ms) and its scheduling
+    # hiccups (with candump writing over 9p, 20 ms was exceeded 3 cycles in a row in 1 of 4
+    # captures), so only a missing answer runs into it. Detection is counted in cycles.
+    feedback_wait_ms: 50
+  # The emulated drives' plant (llrr-drive-emu reads this section, the firmware does not):
+  # the same as boards/sim/board.yaml, so the bench and the simulation drive the same limb.
+  plant:
+    dt_s: 0.0001                # RK4 step of the plant
+    enable_delay_s: 0.002       # drive: enable request -> bridge on (the limb sags meanwhile)
+    drive_trip_current_A: 24    # drive's own overcurrent trip (above the firmware limits)
+    current_noise_A: 0.0        # std dev of the simulated sensor noise
+    noise_seed: 1
+
+encoders:
+  counts_per_motor_rev: 4096    # quadrature counts (4 x 1024 lines) on the motor shaft
+  zero_offset_counts: [0, 0, 0]
+  direction: [1, 1, 1]
+
+current_sensor:
+  resolution_A: 0.01
+
+estimator:
+  velocity_bandwidth_Hz: 50
+  velocity_damping: 1.0
+
+# Standing model angles: hip q1 = hip flexion - 90, knee q2 = -knee flexion, ankle q3 = 90 + dorsiflexion.
+limits:
+  hip:   {soft_min_deg: -100, soft_max_deg: 0,   hard_min_deg: -105, hard_max_deg: 5,
+          velocity_max_deg_s: 250, current_max_A: 22, tracking_error_max_deg: 5}
+  knee:  {soft_min_deg: -120, soft_max_deg: 2,   hard_min_deg: -125, hard_max_deg: 7,
+          velocity_max_deg_s: 250, current_max_A: 15, tracking_error_max_deg: 5}
+  ankle: {soft_min_deg: 60,   soft_max_deg: 120, hard_min_deg: 55,   hard_max_deg: 125,
+          velocity_max_deg_s: 250, current_max_A: 10, tracking_error_max_deg: 5}
+  # Counts unchanged this long while the reference moves AND the motor's back-EMF says the
+  # joint moved: a dead encoder (stiction alone does not trip it; firmware/safety/README.md).
+  frozen_encoder_cycles: 20
+  frozen_min_ref_speed_deg_s: 5
+  stale_timeout_ms: 3
+  enable_timeout_ms: 200
+  stop_time_s: 0.3
+
+controller:
+  type: computed-torque
+
+telemetry:
+  ring_capacity: 8192
