@@ -32,9 +32,7 @@ ConfigReader ConfigReader::parse(const std::string& text, const std::string& fil
   try {
     check_yaml_structure(text, file_label);
     return ConfigReader(YAML::Load(text), file_label, "");
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(position(file_label, e.mark) + ": malformed YAML: " + e.msg);
-  } catch (const YAML::Exception& e) {
+  } catch (const YAML::Exception& e) {  // ParserException and DeepRecursion among them
     throw ConfigError(position(file_label, e.mark) + ": malformed YAML: " + e.msg);
   }
 }
