@@ -327,6 +327,9 @@ TEST(StrictDocument, AnchorsAliasesSecondDocumentsAndComplexKeysRefused) {
   EXPECT_THAT(refusal("? [a, b]\n: 1\n"), HasSubstr("a key must be a plain scalar, not a sequence"));
   EXPECT_THAT(refusal("a:\n  - {x: 1, x: 2}\n"), HasSubstr("d.yaml:2:12: duplicate key 'a[0].x' (first at d.yaml:2:6)"));
   EXPECT_THAT(refusal("a: [1, 2\n"), HasSubstr("d.yaml:"));
+  // Nesting deeper than yaml-cpp's guard is a ConfigError, not a stack overflow.
+  EXPECT_THAT(refusal("a: " + std::string(5000, '[') + std::string(5000, ']') + "\n"),
+              AllOf(HasSubstr("d.yaml:1:"), HasSubstr("malformed YAML")));
   EXPECT_EQ(refusal("# only a comment\n"), "<loaded>");
   EXPECT_EQ(refusal(""), "<loaded>");
 }
