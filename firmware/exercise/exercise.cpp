@@ -143,10 +143,12 @@ Exercise load_exercise(const std::string& name_or_path) {
     ConfigReader r = ConfigReader::load_string(b->yaml, std::string("built-in ") + b->file);
     return read_exercise(r, b->name);
   }
+  // Something at that path (a directory, a FIFO, an unreadable file) is refused by the
+  // reader with its own reason; only a name that is nothing at all gets the list.
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(name_or_path, ec)) {
+  if (!std::filesystem::exists(name_or_path, ec)) {
     throw ConfigError("exercise '" + name_or_path + "': neither a built-in exercise (" + builtin_list() +
-                      ") nor a readable file");
+                      ") nor a file");
   }
   ConfigReader r = ConfigReader::load_file(name_or_path);
   return read_exercise(r, std::filesystem::path(name_or_path).stem().string());

@@ -237,6 +237,15 @@ TEST_F(StrictConfig, DirectoryAsRobotPathIsRefusedByPath) {
                     HasSubstr(robot + ": is a directory, not a configuration file")));
 }
 
+TEST_F(StrictConfig, DirectoryAsExerciseIsRefusedByPathNotAsAnUnknownName) {
+  const fs::path d = dir_ / "gait_dir";
+  fs::create_directory(d);
+  EXPECT_EQ(error_of([&] { (void)firmware::load_exercise(d.string()); }),
+            d.string() + ": is a directory, not a configuration file");
+  EXPECT_THAT(error_of([&] { (void)firmware::load_exercise((dir_ / "absent.yaml").string()); }),
+              HasSubstr("neither a built-in exercise (cpm-knee"));
+}
+
 TEST_F(StrictConfig, FifoIsRefusedWithoutBlocking) {
   const fs::path fifo = dir_ / "fifo.yaml";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
