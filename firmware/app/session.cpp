@@ -22,6 +22,7 @@
 #include "firmware/loop/monotonic_clock.h"
 #include "firmware/loop/realtime_setup.h"
 #include "firmware/loop/virtual_clock.h"
+#include "firmware/safety/enable_refusal.h"
 #include "firmware/telemetry/telemetry_writer.h"
 
 namespace llrr::firmware {
@@ -434,6 +435,9 @@ SessionResult run_session(const SessionOptions& o) {
     r.end = cycle.phase() == LifecyclePhase::kRefused && r.tracking_samples == 0 ? SessionEnd::kRefused
                                                                                    : SessionEnd::kError;
     r.reason = cycle.failure() != nullptr ? cycle.failure() : "the lifecycle ended early";
+    if (cycle.start_refusal().why != EnableRefusal::kNone) {
+      r.reason = "drive enable refused: " + describe_enable_block(cycle.start_refusal(), board.limits);
+    }
   }
   note_telemetry_loss(r);
   if (telemetry->write_failed()) {

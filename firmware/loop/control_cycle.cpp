@@ -119,6 +119,14 @@ void ControlCycle::advance_lifecycle(double t_s, const SupervisorVerdict& v, con
     phase_ = p;
     phase_t0_s_ = t_s;
   };
+  if (v.state == SafetyState::kFault && phase_ == LifecyclePhase::kStarting) {
+    // A fault before anything was enabled (a drive fault or an over-current reading at
+    // power-up, the e-stop...): recorded by the supervisor, and the start is refused for it.
+    start_refusal_ = supervisor_.enable_block();
+    enter(LifecyclePhase::kRefused);
+    failure_ = "drive enable refused: a fault at power-up";
+    return;
+  }
   if (v.state == SafetyState::kFault && phase_ != LifecyclePhase::kFault) {
     enter(LifecyclePhase::kFault);
     failure_ = "fault";
@@ -131,8 +139,9 @@ void ControlCycle::advance_lifecycle(double t_s, const SupervisorVerdict& v, con
       if (supervisor_.request_enable()) {
         enter(LifecyclePhase::kEnabling);
       } else if (t_s - phase_t0_s_ >= plan_.start_timeout_s) {
+        start_refusal_ = supervisor_.enable_block();
         enter(LifecyclePhase::kRefused);
-        failure_ = "drive enable refused by the supervisor (limb outside soft limits, e-stop or stale feedback)";
+        failure_ = "drive enable refused by the supervisor";
       }
       break;
     case LifecyclePhase::kEnabling:

@@ -65,6 +65,8 @@ class ControlCycle {
   }
   // Why the session did not end as planned (static text), or nullptr.
   const char* failure() const noexcept { return failure_; }
+  // Phase kRefused at the start: what refused the enable (why == kNone otherwise).
+  const EnableBlock& start_refusal() const noexcept { return start_refusal_; }
   const TrackingStats& tracking() const noexcept { return tracking_; }
   double run_started_s() const noexcept { return run_t0_s_; }
   const JointState& state() const noexcept { return state_; }
@@ -85,6 +87,7 @@ class ControlCycle {
   bool stop_requested_ = false;
   bool fault_epilogue_over_ = false;
   const char* failure_ = nullptr;
+  EnableBlock start_refusal_{};
   double phase_t0_s_ = 0.0;
   double run_t0_s_ = -1.0;
   Vec3 hold_q_rad_ = Vec3::Zero();

@@ -27,6 +27,10 @@ constexpr std::uint32_t kPowered =
              FC::kHardLimitPredicted, FC::kOverspeed, FC::kBusError});
 constexpr std::uint32_t kArmed = bits_of({FC::kDriveFault, FC::kVelocityLimit, FC::kSoftLimit,
                                           FC::kEncoderFrozen, FC::kTrackingError});
+// Raisable while DISABLED too: a drive that reports a fault, or a current reading beyond
+// the limit, before it is enabled is a fault on record, not just a refused enable (the
+// enable's rising edge would clear the drive's sticky fault bits unrecorded).
+constexpr std::uint32_t kAtRest = bits_of({FC::kDriveFault, FC::kOvercurrent});
 // Conditions that refuse reset() while present. Not the drive fault bits: the drives keep
 // them until disabled and re-enabled, so they are checked again by the enable sequence.
 constexpr std::uint32_t kResetBlocking =
@@ -106,13 +110,53 @@ bool Supervisor::configure(const SafetyLimits& limits, const JointGeometry& geom
   return true;
 }
 
+EnableBlock Supervisor::enable_block() const noexcept {
+  EnableBlock b;
+  if (!configured_) {
+    b.why = EnableRefusal::kNotConfigured;
+  } else if (latched_) {
+    b.why = EnableRefusal::kLatched;
+    b.code = first_fault_.code;
+    b.joint = first_fault_.joint;
+    b.value = first_fault_.value;
+  } else if (state_ != SafetyState::kDisabled || drives_.phase() == DriveEnableSequencer::Phase::kEnabling) {
+    b.why = EnableRefusal::kBusy;
+  }
+  if (b.why != EnableRefusal::kNone) return b;
+  for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+    if (!have_sample_[j]) {
+      b.why = EnableRefusal::kNoFeedback;
+      b.joint = static_cast<std::int8_t>(j);
+      return b;
+    }
+  }
+  for (FC code : kRaiseOrder) {
+    const std::uint32_t bit = fault_bit(code);
+    if ((bit & kResetBlocking) == 0) continue;
+    for (std::size_t k = 0; k < kSlots; ++k) {
+      const std::size_t slot = (k + kRobotSlot) % kSlots;  // robot, hip, knee, ankle
+      if ((present_[slot] & bit) == 0) continue;
+      b.why = EnableRefusal::kCondition;
+      b.code = code;
+      b.joint = slot == kRobotSlot ? std::int8_t{-1} : static_cast<std::int8_t>(slot);
+      b.value = present_value_[slot][bit_index(code)];
+      return b;
+    }
+  }
+  if (!last_within_soft_) {
+    b.why = EnableRefusal::kOutsideSoftLimits;
+    for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+      if ((present_[j] & fault_bit(FC::kSoftLimit)) == 0) continue;
+      b.joint = static_cast<std::int8_t>(j);
+      b.value = present_value_[j][bit_index(FC::kSoftLimit)];
+      break;
+    }
+  }
+  return b;
+}
+
 bool Supervisor::request_enable() noexcept {
-  bool blocked = false;
-  for (std::size_t s = 0; s < kSlots; ++s) blocked = blocked || (present_[s] & kResetBlocking) != 0;
-  bool seen_all = true;
-  for (bool h : have_sample_) seen_all = seen_all && h;
-  if (state_ != SafetyState::kDisabled || latched_ || !configured_ || blocked || !seen_all ||
-      !last_within_soft_ || drives_.phase() == DriveEnableSequencer::Phase::kEnabling) {
+  if (enable_block().why != EnableRefusal::kNone) {
     ++counters_.refused_requests;
     return false;
   }
@@ -174,7 +218,9 @@ bool Supervisor::reset() noexcept {
   latched_ = false;
   first_fault_ = FaultRecord{};
   fault_bits_ = 0;
-  recorded_ = {};
+  // Drive fault bits still shown are acknowledged by the reset: the drives keep them until
+  // the next enable's rising edge clears them, so they are not raised again meanwhile.
+  for (std::size_t s = 0; s < kSlots; ++s) recorded_[s] &= fault_bit(FC::kDriveFault);
   for (auto& f : frozen_) f.reset();
   ++counters_.resets;
   return true;
@@ -357,7 +403,7 @@ void Supervisor::observe(const SupervisorInput& in) noexcept {
     if (drive_faulted) advisories_ |= advisory::kDriveFaultBits;
     const bool dropped_enable = drives_.phase() == DriveEnableSequencer::Phase::kEnabled &&
                                 (f.status & hal::status::kEnabled) == 0;
-    if (armed() && (drive_faulted || dropped_enable)) {
+    if (drive_faulted || (armed() && dropped_enable)) {
       present(FC::kDriveFault, j, static_cast<double>(f.faults));
     }
   }
@@ -382,8 +428,9 @@ SupervisorVerdict Supervisor::update(const SupervisorInput& in) noexcept {
 
   observe(in);
 
-  const std::uint32_t raisable =
-      kAlways | (armed_at_start || enabling ? kPowered : 0u) | (armed_at_start ? kArmed : 0u);
+  const std::uint32_t raisable = kAlways | (armed_at_start || enabling ? kPowered : 0u) |
+                                 (armed_at_start ? kArmed : 0u) |
+                                 (state_ == SafetyState::kDisabled ? kAtRest : 0u);
   bool immediate = false;
   bool controlled = false;
   bool from_measured = false;

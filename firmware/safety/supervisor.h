@@ -114,6 +114,24 @@ inline constexpr std::uint32_t kDriveFaultBits = 1u << 6;     // a drive shows f
 inline constexpr std::uint32_t kEnabling = 1u << 7;           // enable sequence in progress
 }  // namespace advisory
 
+// Why request_enable() would be refused now: the first cause found, in this order.
+enum class EnableRefusal : std::uint8_t {
+  kNone = 0,
+  kNotConfigured,
+  kLatched,            // a fault is latched (before the first enable: a fault at power-up)
+  kBusy,               // not DISABLED, or the enable sequence is already running
+  kCondition,          // a reset-blocking condition is present (e-stop, stale feedback...)
+  kNoFeedback,         // the drive of `joint` has never reported
+  kOutsideSoftLimits,  // `joint` is outside its soft limits (value: its angle, rad)
+};
+
+struct EnableBlock {
+  EnableRefusal why = EnableRefusal::kNone;
+  FaultCode code = FaultCode::kNone;  // kLatched: the first fault; kCondition: the condition
+  std::int8_t joint = -1;
+  double value = 0.0;  // the offending measurement (SI), as in FaultRecord
+};
+
 struct SupervisorCounters {
   std::uint64_t cycles = 0;
   std::uint64_t overrun_cycles = 0;      // cycles that came in with consecutive_overruns > 0
@@ -138,6 +156,8 @@ class Supervisor {
   // cycle saw a reset-blocking condition (e-stop, stale data...) or a joint outside its soft
   // limits (move the limb back by hand: the drives are back-drivable when disabled).
   bool request_enable() noexcept;
+  // What refuses request_enable() now (why == kNone: it would be accepted). Real-time.
+  EnableBlock enable_block() const noexcept;
   bool request_run() noexcept;      // ENABLED -> RUNNING
   bool request_stop() noexcept;     // RUNNING -> STOPPING -> ENABLED (idempotent while STOPPING)
   bool request_disable() noexcept;  // any -> DISABLED (through a controlled stop when RUNNING)

@@ -10,8 +10,8 @@ llrr_add_test(NAME test_closed_loop_refusals SOURCES test_refusals.cpp
               LIBS llrr_firmware_app nlohmann_json::nlohmann_json llrr_test_run_command
               LABELS closed_loop)
 add_dependencies(test_closed_loop_refusals llrr-firmware)
-llrr_add_test(NAME test_closed_loop_session_start SOURCES test_session_start.cpp LIBS llrr_firmware_app
-              LABELS closed_loop)
+llrr_add_test(NAME test_closed_loop_session_start SOURCES test_session_start.cpp
+              LIBS llrr_firmware_app nlohmann_json::nlohmann_json LABELS closed_loop)
 
 # Colleagues' closed-loop suites (e.g. the fault tests) register themselves in *.cmake files here.
 file(GLOB _closed_loop_suites CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)

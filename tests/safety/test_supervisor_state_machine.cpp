@@ -203,5 +203,85 @@ TEST(SupervisorStates, StateNamesAreDistinct) {
   EXPECT_STREQ(safety_state_name(static_cast<SafetyState>(99)), "unknown");
 }
 
+TEST(SupervisorStates, EnableBlockNamesEachCauseOfARefusal) {
+  Supervisor unconfigured;
+  EXPECT_EQ(unconfigured.enable_block().why, EnableRefusal::kNotConfigured);
+
+  SyntheticWorld w;
+  EXPECT_EQ(w.sup.enable_block().why, EnableRefusal::kNoFeedback);
+  EXPECT_EQ(w.sup.enable_block().joint, 0);
+  w.dropped[2] = true;  // the ankle drive never answers
+  w.step();
+  EXPECT_EQ(w.sup.enable_block().why, EnableRefusal::kNoFeedback);
+  EXPECT_EQ(w.sup.enable_block().joint, 2);
+  w.dropped[2] = false;
+  w.q_rad << 0.0, 1.05, 0.0;  // beyond the knee's soft_max of 1.0
+  w.step();
+  EnableBlock b = w.sup.enable_block();
+  EXPECT_EQ(b.why, EnableRefusal::kOutsideSoftLimits);
+  EXPECT_EQ(b.joint, 1);
+  EXPECT_DOUBLE_EQ(b.value, 1.05);
+  w.q_rad << 0.0, 0.0, 1.25;  // beyond the ankle's hard limit: a reset-blocking condition first
+  w.step();
+  b = w.sup.enable_block();
+  EXPECT_EQ(b.why, EnableRefusal::kCondition);
+  EXPECT_EQ(b.code, FaultCode::kHardLimit);
+  EXPECT_EQ(b.joint, 2);
+  EXPECT_FALSE(w.sup.latched()) << "a limit crossed while disabled is not raised";
+  w.q_rad.setZero();
+  w.step();
+  EXPECT_EQ(w.sup.enable_block().why, EnableRefusal::kNone);
+  ASSERT_TRUE(w.sup.request_enable());
+  EXPECT_EQ(w.sup.enable_block().why, EnableRefusal::kBusy);
+}
+
+TEST(SupervisorStates, DriveFaultWhileDisabledIsRecordedLatchesAndRefusesTheEnable) {
+  SyntheticWorld w;
+  w.drive_faults[1] = hal::drive_fault::kUndervoltage;
+  const SupervisorVerdict v = w.step();
+  EXPECT_TRUE(v.new_fault);
+  EXPECT_EQ(v.fault, FaultCode::kDriveFault);
+  EXPECT_EQ(v.state, SafetyState::kFault);
+  EXPECT_FALSE(v.drives_enabled);
+  ASSERT_EQ(w.sup.fault_count(), 1u);
+  EXPECT_EQ(w.sup.faults()[0].joint, 1);
+  EXPECT_EQ(w.sup.faults()[0].value, static_cast<double>(hal::drive_fault::kUndervoltage));
+  EXPECT_FALSE(w.sup.request_enable());
+  const EnableBlock b = w.sup.enable_block();
+  EXPECT_EQ(b.why, EnableRefusal::kLatched);
+  EXPECT_EQ(b.code, FaultCode::kDriveFault);
+  EXPECT_EQ(b.joint, 1);
+  // Reset acknowledges the bits the drive still shows: not raised again, and the enable's
+  // rising edge clears them in the drive.
+  ASSERT_TRUE(w.sup.reset());
+  w.steps(5);
+  EXPECT_EQ(w.sup.state(), SafetyState::kDisabled);
+  EXPECT_EQ(w.sup.fault_count(), 1u);
+  EXPECT_TRUE(w.enable());
+  EXPECT_EQ(w.drive_faults[1], 0);
+  // A fault that comes back after that is a new one.
+  w.sup.request_disable();
+  w.steps(3);
+  w.drive_faults[1] = hal::drive_fault::kOvertemperature;
+  EXPECT_TRUE(w.step().new_fault);
+  EXPECT_EQ(w.sup.fault_count(), 2u);
+}
+
+TEST(SupervisorStates, OvercurrentReadingWhileDisabledIsRecordedAndLatches) {
+  SyntheticWorld w;
+  w.current_A[0] = 12.0f;
+  const SupervisorVerdict v = w.step();
+  EXPECT_EQ(v.fault, FaultCode::kOvercurrent);
+  EXPECT_EQ(v.state, SafetyState::kFault);
+  ASSERT_EQ(w.sup.fault_count(), 1u);
+  EXPECT_EQ(w.sup.faults()[0].joint, 0);
+  EXPECT_DOUBLE_EQ(w.sup.faults()[0].value, 12.0);
+  EXPECT_FALSE(w.sup.reset()) << "reset-blocking while the reading stays";
+  w.current_A[0] = 0.0f;
+  w.step();
+  EXPECT_TRUE(w.sup.reset());
+  EXPECT_TRUE(w.enable());
+}
+
 }  // namespace
 }  // namespace llrr::firmware
