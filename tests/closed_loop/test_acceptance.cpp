@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "firmware/app/session.h"
+#include "firmware/config/board_config.h"
 
 namespace llrr::firmware {
 namespace {
@@ -92,11 +93,20 @@ TEST(Acceptance, CpmKneeComputedTorqueTracksSupineToo) {
   }
 }
 
-// The PID-only figures, for the report; on the supine board PID cannot hold the straight leg
-// without a fault (no gravity model: the integrator has to build ~22 V while the leg drops).
+// The PID-only figures, for the report. On the supine board PID cannot hold the straight leg:
+// with no gravity model the hip's integrator winds up while the leg drops, and the hip current
+// passes its limit (the static hold alone needs most of it) before the exercise begins. That
+// is an over-current fault on the hip, an immediate disable, exit 2.
 TEST(Acceptance, PidFiguresForTheRecord) {
   const SessionResult supine = run(kSupine, "cpm-knee", "pid");
-  EXPECT_NE(supine.end, SessionEnd::kError) << supine.reason;
+  EXPECT_EQ(supine.end, SessionEnd::kFault) << supine.reason;
+  EXPECT_EQ(supine.exit_code(), 2);
+  ASSERT_FALSE(supine.faults.empty());
+  EXPECT_EQ(supine.faults.front().code, FaultCode::kOvercurrent);
+  EXPECT_EQ(supine.faults.front().joint, 0);
+  const double hip_limit_A = load_board_config(kSupine).limits.joints[0].current_max_A;
+  EXPECT_GT(std::fabs(supine.faults.front().value), hip_limit_A);
+  EXPECT_EQ(supine.tracking_samples, 0u) << "the fault came while holding, before the exercise ran";
   const SessionResult standing = run(kBoard, "cpm-knee", "pid");
   ASSERT_EQ(standing.end, SessionEnd::kCompleted) << standing.reason;
   const SessionResult gait = run(kBoard, "gait", "pid");
