@@ -2,6 +2,9 @@
 // it never allocates, and telemetry never blocks it.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <new>
+
 #include "firmware/app/session.h"
 #include "tests/support/allocation_counter.h"
 
@@ -37,6 +40,46 @@ TEST(CounterSelfTest, CountsAnAllocationOfTheArmedThread) {
   EXPECT_EQ(llrr::test::allocation_count() - before, 1u);
 }
 
+// Every C allocation function, called through volatile pointers so no call can be elided or
+// folded into another; each counts once, and only on an armed thread.
+TEST(CounterSelfTest, CountsEveryCAllocationFunction) {
+  void* (*volatile c_malloc)(std::size_t) = &std::malloc;
+  void* (*volatile c_calloc)(std::size_t, std::size_t) = &std::calloc;
+  void* (*volatile c_realloc)(void*, std::size_t) = &std::realloc;
+  void* (*volatile c_aligned_alloc)(std::size_t, std::size_t) = &std::aligned_alloc;
+  int (*volatile c_posix_memalign)(void**, std::size_t, std::size_t) = &posix_memalign;
+  const std::uint64_t before = llrr::test::allocation_count();
+  llrr::test::arm_allocation_counter(true);
+  void* a = c_malloc(24);
+  void* b = c_calloc(4, 8);
+  void* c = c_realloc(a, 4096);
+  void* d = c_aligned_alloc(64, 128);
+  void* e = nullptr;
+  const int rc = c_posix_memalign(&e, 64, 128);
+  llrr::test::arm_allocation_counter(false);
+  void* f = c_malloc(24);  // disarmed: not counted
+  EXPECT_EQ(llrr::test::allocation_count() - before, 5u);
+  EXPECT_EQ(rc, 0);
+  for (void* p : {b, c, d, e, f}) {
+    EXPECT_NE(p, nullptr);
+    std::free(p);
+  }
+}
+
+TEST(CounterSelfTest, CountsAlignedAndArrayNew) {
+  struct alignas(64) Wide {
+    char bytes[64];
+  };
+  const std::uint64_t before = llrr::test::allocation_count();
+  llrr::test::arm_allocation_counter(true);
+  void* volatile p = ::operator new(sizeof(Wide), std::align_val_t{alignof(Wide)});
+  void* volatile q = ::operator new[](32);
+  llrr::test::arm_allocation_counter(false);
+  ::operator delete(p, std::align_val_t{alignof(Wide)});
+  ::operator delete[](q);
+  EXPECT_EQ(llrr::test::allocation_count() - before, 2u);
+}
+
 void expect_no_allocation(const std::string& board, const std::string& exercise, const std::string& controller,
                           const std::vector<std::string>& injections = {}) {
   ArmingHook hook(5);  // the first cycles may touch lazily initialised library state
@@ -52,7 +95,7 @@ void expect_no_allocation(const std::string& board, const std::string& exercise,
   const SessionResult r = run_session(o);
   llrr::test::arm_allocation_counter(false);
   EXPECT_GT(hook.cycles_, 1000u);
-  EXPECT_EQ(llrr::test::allocation_count() - before, 0u) << "operator new called inside the cycle (" << exercise << ", " << controller
+  EXPECT_EQ(llrr::test::allocation_count() - before, 0u) << "heap allocation inside the cycle (" << exercise << ", " << controller
                                       << ")";
   EXPECT_GT(r.tracking_samples, 0u) << r.reason;
 }
@@ -77,15 +120,42 @@ TEST(RealtimeRules, StalledTelemetryDropsAndCountsButNeverBlocksTheLoop) {
   const SessionResult stalled = run_session(o);
   ASSERT_EQ(stalled.end, SessionEnd::kTelemetryLost) << stalled.reason;  // completed, records lost: exit 5
   EXPECT_EQ(stalled.telemetry_ring_capacity, 16u);
-  // The loop ran exactly as without the stall (same cycles, no overrun), the ring kept the
-  // first 16 records and every other one was dropped and counted.
+  // The loop ran exactly as without the stall (same cycles), the ring kept the first 16
+  // records and every other one was dropped and counted. (Virtual time never charges compute,
+  // so overruns say nothing here: the monotonic-clock case below is the timing proof.)
   EXPECT_EQ(stalled.cycles, normal.cycles);
-  EXPECT_EQ(stalled.overruns, 0u);
   EXPECT_EQ(stalled.telemetry_written, 16u);
   EXPECT_EQ(stalled.telemetry_dropped, stalled.cycles - 16u);
   ASSERT_EQ(stalled.telemetry.size(), 16u);
   EXPECT_DOUBLE_EQ(stalled.telemetry.front().t_s, 0.0);
   EXPECT_DOUBLE_EQ(stalled.rms_error_deg[1], normal.rms_error_deg[1]);  // stats never depend on telemetry
+}
+
+// The same on the monotonic clock, where a push that waited for the stalled consumer would
+// stall the loop for good (the consumer resumes only once the loop has ended): the session
+// still ends on time, with every record past the ring's 16 dropped and counted.
+TEST(RealtimeRules, StalledTelemetryNeverBlocksTheLoopOnTheMonotonicClock) {
+  SessionOptions o;
+  o.board_path = kBoard;
+  o.duration_s = 0.5;  // a hold on the real clock
+  o.realtime = true;
+  o.edit_board = [](BoardConfig& b) {
+    b.telemetry_ring_capacity = 16;
+    b.limits.max_consecutive_overruns = 1000;  // a loaded machine's own overruns are not the question
+  };
+  o.stall_telemetry_consumer = true;
+  const SessionResult stalled = run_session(o);
+  ASSERT_TRUE(stalled.realtime);
+  ASSERT_EQ(stalled.end, SessionEnd::kTelemetryLost) << stalled.reason;  // completed, records lost: exit 5
+  EXPECT_GT(stalled.cycles, 16u);
+  EXPECT_EQ(stalled.telemetry_written, 16u);
+  EXPECT_EQ(stalled.telemetry_dropped, stalled.cycles - 16u);
+  ASSERT_EQ(stalled.telemetry.size(), 16u);
+  for (std::size_t k = 0; k < 16; ++k) EXPECT_LT(stalled.telemetry[k].t_s, 0.1) << "the oldest are kept";
+  // Loop time, from the first cycle to the last, is the hold plus the enable and disable
+  // sequences: never the writer's (unbounded) stall.
+  EXPECT_GE(stalled.duration_s, 0.5);
+  EXPECT_LT(stalled.duration_s, 2.0);
 }
 
 }  // namespace

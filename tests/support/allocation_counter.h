@@ -1,14 +1,18 @@
 #pragma once
-// A test binary that links llrr_test_allocation_counter has its global operator new/delete
-// replaced by counting ones: the proof that real-time code never allocates. Only threads that
-// armed the counter are counted (a session's loop thread, not its telemetry writer).
+// A test binary that links llrr_test_allocation_counter counts every heap allocation: operator
+// new in all its forms and the C allocator (malloc, calloc, realloc, aligned_alloc,
+// posix_memalign, memalign, valloc), the proof that real-time code never allocates. Only
+// threads that armed the counter are counted (a session's loop thread, not its telemetry
+// writer). Plain builds define the C functions in the binary (forwarding to glibc's
+// __libc_malloc...); under ASan, which owns malloc, its allocator hook counts instead
+// (allocation_counter.cpp).
 #include <cstdint>
 
 namespace llrr::test {
 
 // Arms or disarms counting on the calling thread. Real-time safe.
 void arm_allocation_counter(bool armed) noexcept;
-// operator new calls made on armed threads since the program started.
+// Heap allocations made on armed threads since the program started.
 std::uint64_t allocation_count() noexcept;
 
 // Counts the allocations of the calling thread while it lives.
