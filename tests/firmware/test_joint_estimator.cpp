@@ -53,6 +53,37 @@ ObserverSs observer_ss(double wn, double zeta, double dt) {
   return s;
 }
 
+// sum |h_k| of the observer's velocity impulse response in closed form, from its
+// characteristic polynomial (not by iterating the matrices): with a = 2 zeta wn dt and
+// c = wn^2 dt^2, z^2 - (2 - a - c) z + (1 - a) has real roots l1 > l2 for zeta = 1 (the
+// discriminant is 4 x^3 + x^4 > 0, x = wn dt), so h_k = p l1^k + r l2^k with h_0 = wn^2 dt,
+// h_1 = h_0 (1 - a - c). Type 2: sum h_k = H(1) = 0, and h changes sign once (at K), so
+// sum |h_k| = 2 sum_{k<K} h_k, two finite geometric sums. As dt -> 0 this tends to the
+// continuous value: h(t) = wn^2 (1 - wn t) e^(-wn t), whose L1 norm is 2 wn / e.
+double observer_l1_closed_form(double wn, double zeta, double dt) {
+  const double a = 2.0 * zeta * wn * dt, c = wn * wn * dt * dt;
+  const double tr = 2.0 - a - c, det = 1.0 - a, disc = tr * tr - 4.0 * det;
+  EXPECT_GT(disc, 0.0) << "closed form written for real roots (zeta >= 1)";
+  const double l1 = 0.5 * (tr + std::sqrt(disc)), l2 = 0.5 * (tr - std::sqrt(disc));
+  const double h0 = wn * wn * dt, h1 = h0 * (1.0 - a - c);
+  const double p = (h1 - h0 * l2) / (l1 - l2), r = h0 - p;
+  EXPECT_LT(p, 0.0);
+  // p and r grow as the roots close in (small dt): judge the sum against its terms' size.
+  const double sum_p = p / (1.0 - l1), sum_r = r / (1.0 - l2);
+  EXPECT_NEAR(sum_p + sum_r, 0.0, 1e-12 * (std::fabs(sum_p) + std::fabs(sum_r))) << "H(1) = 0";
+  // h_k < 0 from K on: p l1^k + r l2^k < 0  <=>  (l1 / l2)^k > -r / p.
+  const double K = std::floor(std::log(-r / p) / std::log(l1 / l2)) + 1.0;
+  return 2.0 * (p * (1.0 - std::pow(l1, K)) / (1.0 - l1) + r * (1.0 - std::pow(l2, K)) / (1.0 - l2));
+}
+
+TEST(JointEstimator, ObserverL1ClosedFormTendsToTheContinuousValue) {
+  const double wn = 2.0 * kPi * 50.0;
+  for (double dt : {1e-6, 1e-7}) {
+    // The discrete sum differs from the integral by O(wn dt).
+    EXPECT_NEAR(observer_l1_closed_form(wn, 1.0, dt) / (2.0 * wn / std::numbers::e), 1.0, 2.0 * wn * dt) << dt;
+  }
+}
+
 TEST(JointEstimator, AngleConversionIsExact) {
   EstimatorConfig cfg;
   cfg.zero_offset_counts = {1000, -5000, 0};
@@ -128,7 +159,12 @@ TEST(JointEstimator, RampVelocityConvergesWithinQuantisationBound) {
     x = ss.A * x;
   }
   const double bound = 0.5 * kDelta * l1;
-  EXPECT_NEAR(l1, 2.0 * wn / std::numbers::e, 0.35 * 2.0 * wn / std::numbers::e) << "derivation check";
+  // Derivation check: the iterated sum against the closed form (20000 terms leave a tail
+  // below l1^20000, nothing at double precision).
+  ASSERT_DOUBLE_EQ(cfg.velocity_damping, 1.0);
+  const double l1_closed = observer_l1_closed_form(wn, cfg.velocity_damping, kDt);
+  EXPECT_NEAR(l1, l1_closed, 1e-12 * l1_closed) << "derivation check";
+  RecordProperty("observer_l1_over_continuous", std::to_string(l1 / (2.0 * wn / std::numbers::e)));
 
   for (double v : {0.05, 0.3, -1.0, 2.5}) {
     est.reset(feedback_of({0, 0, 0}));
