@@ -1,6 +1,10 @@
-# Safety supervisor unit tests: synthetic SupervisorInput sequences, no plant, no loop.
+# Safety supervisor unit tests: synthetic SupervisorInput sequences, no loop; the checks
+# whose physics matter (frozen encoder) against the plant.
 foreach(_t test_supervisor_faults test_supervisor_state_machine test_fault_log_and_codes
            test_supervisor_realtime test_command_gate test_drive_enable test_frozen_encoder)
   llrr_add_test(NAME ${_t} SOURCES ${_t}.cpp LIBS llrr_firmware LABELS safety TIMEOUT 60)
 endforeach()
 target_link_libraries(test_supervisor_realtime PRIVATE llrr_test_allocation_counter)
+# The frozen-encoder cases run against the plant (plant_rig.h): the sim board and its backend.
+target_link_libraries(test_frozen_encoder PRIVATE llrr_firmware_app)
+target_link_libraries(test_supervisor_faults PRIVATE llrr_firmware_app)

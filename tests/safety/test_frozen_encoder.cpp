@@ -1,56 +1,93 @@
-// The frozen-encoder detector on its own: the back-EMF integral against known motor physics.
+// The frozen-encoder detector on its own. Its physics (the back-EMF integral recovers the
+// travel) is tested against the plant (sim::Plant through hal::PlantHardware: sampled and
+// quantised current, RK4 electrical and mechanical dynamics, friction), never against its own
+// equation; its window logic with scripted inputs.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "firmware/safety/frozen_encoder.h"
-#include "tests/safety/synthetic_world.h"
+#include "tests/safety/plant_rig.h"
 
 namespace llrr::firmware {
 namespace {
 
 constexpr double kDt = 1e-3;
 
-FrozenEncoderDetector detector(bool with_model = true) {
+FrozenEncoderDetector detector(const MotorModel& m) {
   FrozenEncoderDetector d;
-  d.configure(FrozenEncoderDetector::Settings{20, 0.05, 0.005},
-              with_model ? test::test_motor() : MotorModel{});
+  d.configure(FrozenEncoderDetector::Settings{20, 0.05, 0.005}, m);
   return d;
 }
 
-TEST(FrozenEncoder, BackEmfIntegralRecoversTheTravelWhileTheCountsStand) {
-  const MotorModel m = test::test_motor();
-  FrozenEncoderDetector d = detector();
-  const double qd = 0.7, i = 3.0;
-  d.update(true, 100, qd, i, std::nan(""), kDt);  // seeds the window
-  for (int k = 1; k <= 30; ++k) {
-    d.update(true, 100, qd, i, m.resistance_Ohm * i + m.back_emf_V_s * m.gear_ratio * qd, kDt);
-    EXPECT_NEAR(d.back_emf_motion_rad(), k * kDt * qd, 1e-9) << k;
+// The estimate's error bound (quantised current, trapezoid of an exponentially relaxing
+// current) is derived in PlantRig::frozen_travel_bound_rad().
+TEST(FrozenEncoder, BackEmfIntegralRecoversThePlantsTravelWhileTheCountsStand) {
+  test::PlantRig rig;
+  ASSERT_TRUE(rig.configured);
+  ASSERT_TRUE(rig.run());
+  rig.move[1] = true;
+  rig.qd_target_rad_s << 0.0, -0.5, 0.0;  // knee flexion
+  for (int k = 0; k < 200; ++k) rig.step();
+  const MotorModel m = rig.motor(1);
+  FrozenEncoderDetector d = detector(m);
+  rig.plant().freeze_encoder(1, true);
+  rig.mark_window(1);
+  const std::int32_t frozen_counts = rig.fb.joints[1].encoder_counts;
+  d.update(true, frozen_counts, rig.qd_target_rad_s[1], rig.state.current_A[1], std::nan(""), kDt);  // seeds the window
+  const double q0 = rig.truth().q_rad[1];
+  for (int k = 1; k <= 40; ++k) {
+    const double u = rig.applied_V[1];  // held over the period the next step simulates
+    rig.step();
+    ASSERT_EQ(rig.fb.joints[1].encoder_counts, frozen_counts);
+    d.update(rig.fb.joints[1].fresh, rig.fb.joints[1].encoder_counts, rig.qd_target_rad_s[1], rig.state.current_A[1],
+             u, kDt);
+    const double travel = rig.truth().q_rad[1] - q0;
+    EXPECT_NEAR(d.back_emf_motion_rad(), travel, rig.frozen_travel_bound_rad(1, k)) << k;
+    // The 20th unchanged sample, with the joint really moving far beyond 5 mrad by then.
+    if (k == 20) {
+      ASSERT_GT(std::fabs(travel), 0.005 + rig.frozen_travel_bound_rad(1, k));
+    }
     EXPECT_EQ(d.frozen(), k >= 20) << k;
   }
 }
 
-TEST(FrozenEncoder, InductiveCurrentRiseIsNotMistakenForMotion) {
-  // Joint standing still while the controller ramps the current up: U = R i + L di/dt.
-  const MotorModel m = test::test_motor();
-  FrozenEncoderDetector d = detector();
-  d.update(true, 7, 0.4, 0.0, 0.0, kDt);
+TEST(FrozenEncoder, InductiveCurrentRiseInAHeldJointIsNotMistakenForMotion) {
+  // The knee held still (static friction and the patient's torque against the motor's) while
+  // the current ramps to 8 A: its counts stand because it stands. U = R i + L di/dt; an
+  // integral of U - R i without the L term would read L * 8 A / (Ke Kg) = 3.8 mrad of motion.
+  test::PlantRig rig;
+  ASSERT_TRUE(rig.run());
+  const MotorModel m = rig.motor(1);
+  const double torque_per_A = rig.board().robot.drives[1].torque_constant_Nm_A * m.gear_ratio;  // Kg Km
+  rig.qd_target_rad_s << 0.0, 0.4, 0.0;  // the reference moves on
+  FrozenEncoderDetector d = detector(m);
+  d.update(true, rig.fb.joints[1].encoder_counts, 0.4, rig.state.current_A[1], std::nan(""), kDt);
+  rig.mark_window(1);
+  const double q0 = rig.truth().q_rad[1];
   double i_prev = 0.0;
   for (int k = 1; k <= 100; ++k) {
-    const double i = std::fmin(8.0, 0.5 * k);
-    const double u = m.resistance_Ohm * 0.5 * (i + i_prev) + m.inductance_H * (i - i_prev) / kDt;
-    d.update(true, 7, 0.4, i, u, kDt);
+    const double i = std::fmin(8.0, 0.1 * k);
+    rig.voltage_V[1] = m.resistance_Ohm * 0.5 * (i + i_prev) + m.inductance_H * (i - i_prev) / kDt;
+    rig.plant().set_external_torque(1, -torque_per_A * 0.5 * (i + i_prev));
+    const double u = rig.applied_V[1];
+    rig.step();
+    d.update(rig.fb.joints[1].fresh, rig.fb.joints[1].encoder_counts, 0.4, rig.state.current_A[1], u, kDt);
     i_prev = i;
-    EXPECT_NEAR(d.back_emf_motion_rad(), 0.0, 1e-9) << k;
+    const double travel = rig.truth().q_rad[1] - q0;
+    ASSERT_LT(std::fabs(travel), 1e-4) << "the knee was meant to stand, cycle " << k;
+    EXPECT_NEAR(d.back_emf_motion_rad(), travel, rig.frozen_travel_bound_rad(1, k)) << k;
     EXPECT_FALSE(d.frozen()) << k;
   }
-  EXPECT_EQ(d.unchanged_cycles(), 100);
+  EXPECT_GT(rig.state.current_A[1], 7.9);
+  EXPECT_GE(d.unchanged_cycles(), 20) << "the counts stood: only the back-EMF told it apart";
 }
 
+// Window logic, with scripted inputs (the voltage is only an input here, not a physics claim).
 TEST(FrozenEncoder, ChangingCountsSlowReferenceOrUnknownVoltageRestartTheWindow) {
-  const MotorModel m = test::test_motor();
-  const double u_moving = m.back_emf_V_s * m.gear_ratio * 1.0;  // 1 rad/s at zero current
-  FrozenEncoderDetector d = detector();
+  const MotorModel m = test::PlantRig().motor(0);
+  const double u_moving = m.back_emf_V_s * m.gear_ratio * 1.0;
+  FrozenEncoderDetector d = detector(m);
   d.update(true, 0, 1.0, 0.0, u_moving, kDt);
   for (int k = 0; k < 15; ++k) d.update(true, 0, 1.0, 0.0, u_moving, kDt);
   EXPECT_EQ(d.unchanged_cycles(), 15);
@@ -67,7 +104,7 @@ TEST(FrozenEncoder, ChangingCountsSlowReferenceOrUnknownVoltageRestartTheWindow)
 }
 
 TEST(FrozenEncoder, WithoutAModelCountsAloneDecide) {
-  FrozenEncoderDetector d = detector(false);
+  FrozenEncoderDetector d = detector(MotorModel{});
   EXPECT_FALSE(d.cross_checked());
   d.update(true, 5, 0.3, 0.0, std::nan(""), kDt);
   for (int k = 1; k <= 20; ++k) {

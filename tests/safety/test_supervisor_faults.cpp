@@ -5,8 +5,10 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "firmware/safety/supervisor.h"
+#include "tests/safety/plant_rig.h"
 #include "tests/safety/synthetic_world.h"
 
 namespace llrr::firmware {
@@ -87,53 +89,104 @@ TEST(SupervisorFault, EncoderStepBelowTheLimitAndCountWrapAreNotJumps) {
   EXPECT_LT(w2.fb.joints[2].encoder_counts, 0);  // it did wrap
 }
 
-TEST(SupervisorFault, FrozenEncoderDetectedWithin20CyclesWhileTheReferenceMoves) {
-  SyntheticWorld w;
-  ASSERT_TRUE(w.run());
-  w.qd_rad_s << 0.5, 0.0, 0.0;  // reference follows: |qd_ref| = 0.5 > 0.05 rad/s
-  w.current_A[0] = 2.0f;
-  w.steps(30);
-  w.freeze(0);  // the joint goes on moving, its counts do not
-  const int n = w.cycles_until_fault(100);
+// The frozen-encoder cases run against the plant (plant_rig.h): the back-EMF cross-check is
+// only worth something against a motor it does not model exactly.
+
+TEST(SupervisorFault, FrozenEncoderDetectedWithin20CyclesWhileTheJointMoves) {
+  test::PlantRig rig;
+  ASSERT_TRUE(rig.run());
+  rig.move[1] = true;
+  rig.qd_target_rad_s << 0.0, -0.5, 0.0;  // |qd_ref| = 0.5 > 0.05 rad/s
+  for (int k = 0; k < 200; ++k) ASSERT_FALSE(rig.step().new_fault) << k;
+  rig.plant().freeze_encoder(1, true);  // the knee goes on moving, its counts do not
+  rig.mark_window(1);
+  const double q0 = rig.truth().q_rad[1];
+  std::vector<double> travel;
+  const int n = rig.cycles_until_fault(100, [&](int) { travel.push_back(rig.truth().q_rad[1] - q0); });
   ASSERT_GT(n, 0);
-  // Unchanged for frozen_encoder_cycles consecutive samples (the 20th frozen sample), by which
-  // time the back-EMF shows 20 x 0.5 mrad = 10 mrad of travel, above the 5 mrad threshold.
-  EXPECT_EQ(n, w.limits.frozen_encoder_cycles);
-  EXPECT_NEAR(w.sup.first_fault().value, 20 * 0.5e-3, 1e-6);
-  expect_immediate_disable(w.verdict, FaultCode::kEncoderFrozen);
-  EXPECT_EQ(w.sup.first_fault().joint, 0);
-  w.qd_rad_s.setZero();
-  expect_latched(w, 50);
-  EXPECT_TRUE(w.sup.reset());
+  // The first frozen sample starts the window; the 20th unchanged one after it decides, and
+  // by then the knee has truly moved well beyond the 5 mrad the back-EMF must show.
+  EXPECT_EQ(n, rig.limits.frozen_encoder_cycles);
+  ASSERT_GT(std::fabs(travel[static_cast<std::size_t>(n - 1)]),
+            rig.limits.frozen_min_motion_rad + rig.frozen_travel_bound_rad(1, n));
+  const FaultRecord f = rig.sup.first_fault();
+  EXPECT_EQ(f.code, FaultCode::kEncoderFrozen);
+  EXPECT_EQ(f.joint, 1);
+  // The recorded value is the travel the back-EMF saw: the plant's own, within the bound.
+  EXPECT_NEAR(f.value, travel[static_cast<std::size_t>(n - 1)], rig.frozen_travel_bound_rad(1, n));
+  expect_immediate_disable(rig.verdict, FaultCode::kEncoderFrozen);
 }
 
 TEST(SupervisorFault, SlowlyMovingFrozenJointIsFlaggedOnceItHasTravelledTheThreshold) {
-  SyntheticWorld w;
-  ASSERT_TRUE(w.run());
-  w.qd_rad_s << 0.0, 0.0, 0.1;
-  w.steps(30);
-  w.freeze(2);
-  const int n = w.cycles_until_fault(500);
-  // 5 mrad of travel at 0.1 mrad per cycle: the first cycle beyond it (allow rounding).
-  const int expected = static_cast<int>(w.limits.frozen_min_motion_rad / 0.1e-3) + 1;
-  EXPECT_NEAR(n, expected, 1);
-  EXPECT_EQ(w.verdict.fault, FaultCode::kEncoderFrozen);
-  EXPECT_EQ(w.sup.first_fault().joint, 2);
+  test::PlantRig rig;
+  ASSERT_TRUE(rig.run());
+  rig.move[1] = true;
+  rig.qd_target_rad_s << 0.0, -0.1, 0.0;
+  for (int k = 0; k < 300; ++k) ASSERT_FALSE(rig.step().new_fault) << k;
+  rig.plant().freeze_encoder(1, true);
+  rig.mark_window(1);
+  const double q0 = rig.truth().q_rad[1];
+  std::vector<double> travel;
+  const int n = rig.cycles_until_fault(1000, [&](int) { travel.push_back(rig.truth().q_rad[1] - q0); });
+  ASSERT_GT(n, 0);
+  // Expected from the truth: the first cycle whose travel is beyond 5 mrad (allowing the
+  // estimate's bound either way), not before the 20th unchanged sample.
+  const double thr = rig.limits.frozen_min_motion_rad;
+  const double bound = rig.frozen_travel_bound_rad(1, n);
+  int earliest = -1, latest = -1;
+  for (std::size_t k = 0; k < travel.size(); ++k) {
+    if (earliest < 0 && std::fabs(travel[k]) > thr - bound) earliest = static_cast<int>(k) + 1;
+    if (latest < 0 && std::fabs(travel[k]) > thr + bound) latest = static_cast<int>(k) + 1;
+  }
+  ASSERT_GT(earliest, rig.limits.frozen_encoder_cycles) << "the joint should be slow enough for the motion to decide";
+  EXPECT_GE(n, earliest);
+  if (latest > 0) {
+    EXPECT_LE(n, latest);
+  }
+  EXPECT_EQ(rig.sup.first_fault().code, FaultCode::kEncoderFrozen);
+  EXPECT_EQ(rig.sup.first_fault().joint, 1);
 }
 
-TEST(SupervisorFault, FrozenEncoderNotFlaggedWhenTheJointShouldRestOrMovesSlowly) {
-  SyntheticWorld w;
-  ASSERT_TRUE(w.run());
-  // Reference slower than frozen_min_ref_speed: unchanged counts are expected.
-  w.qd_rad_s << 0.04, 0.0, 0.0;
-  w.freeze(0);
-  w.reference_is_truth = true;
-  for (int i = 0; i < 500; ++i) ASSERT_FALSE(w.step().new_fault) << i;
-  // Slow true motion just above the threshold changes the counts less than once a cycle
-  // (0.06 rad/s is ~0.74 counts/ms); that is not a frozen encoder.
-  w.frozen[0] = false;
-  w.qd_rad_s << 0.06, -0.06, 0.06;
-  for (int i = 0; i < 2000; ++i) ASSERT_FALSE(w.step().new_fault) << i;
+TEST(SupervisorFault, FrozenEncoderNotFlaggedWhenTheJointShouldRestMovesSlowlyOrIsHeld) {
+  {
+    // Reference slower than frozen_min_ref_speed: unchanged counts are expected.
+    test::PlantRig rig;
+    ASSERT_TRUE(rig.run());
+    rig.move[1] = true;
+    rig.qd_target_rad_s << 0.0, -0.04, 0.0;
+    rig.plant().freeze_encoder(1, true);
+    for (int i = 0; i < 500; ++i) ASSERT_FALSE(rig.step().new_fault) << i;
+  }
+  {
+    // Slow true motion just above the threshold changes the counts less than once a cycle
+    // (0.06 rad/s is ~0.74 counts/ms); that is not a frozen encoder.
+    test::PlantRig rig;
+    ASSERT_TRUE(rig.run());
+    rig.move[1] = true;
+    rig.qd_target_rad_s << 0.0, -0.06, 0.0;
+    const double q0 = rig.truth().q_rad[1];
+    for (int i = 0; i < 2000; ++i) ASSERT_FALSE(rig.step().new_fault) << i;
+    EXPECT_LT(rig.truth().q_rad[1] - q0, -0.05) << "it did move";
+  }
+  {
+    // The knee held still (static friction and the patient's torque against the motor's)
+    // against a reference that moves: its counts stand because it stands.
+    test::PlantRig rig;
+    ASSERT_TRUE(rig.run());
+    const MotorModel m = rig.motor(1);
+    const double torque_per_A = rig.board().robot.drives[1].torque_constant_Nm_A * m.gear_ratio;
+    rig.qd_target_rad_s << 0.0, 0.4, 0.0;
+    const std::int32_t counts = rig.fb.joints[1].encoder_counts;
+    double i_prev = 0.0;
+    for (int k = 1; k <= 500; ++k) {
+      const double i = std::fmin(8.0, 0.1 * k);
+      rig.voltage_V[1] = m.resistance_Ohm * 0.5 * (i + i_prev) + m.inductance_H * (i - i_prev) / 1e-3;
+      rig.plant().set_external_torque(1, -torque_per_A * 0.5 * (i + i_prev));
+      ASSERT_FALSE(rig.step().new_fault) << k;
+      i_prev = i;
+    }
+    EXPECT_EQ(rig.fb.joints[1].encoder_counts, counts) << "the counts stood the whole time";
+  }
 }
 
 TEST(SupervisorFault, StaleFeedbackDetectedAfterTheTimeout) {
