@@ -4,9 +4,11 @@
 #include <fstream>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "firmware/app/backend_factory.h"
 #include "firmware/app/injection.h"
+#include "firmware/app/session.h"
 #include "firmware/config/board_config.h"
 #include "firmware/loop/cycle_stats.h"
 #include "firmware/loop/monotonic_clock.h"
@@ -35,6 +37,88 @@ TEST(MonotonicClock, SleepsUntilAnAbsoluteTime) {
   const hal::TimeNs t0 = c.now();
   c.sleep_until(t0 + 2'000'000);
   EXPECT_GE(c.now(), t0 + 2'000'000);
+}
+
+// Stalls chosen cycles on the monotonic clock for 2.5 periods from their wake-up, and keeps
+// what the loop cannot report itself: every cycle's start and each stall's end.
+class StallingHook final : public CycleHook {
+ public:
+  StallingHook(std::vector<std::uint64_t> stall_at, hal::TimeNs period_ns)
+      : stall_at_(std::move(stall_at)), period_ns_(period_ns) {
+    t_s_.reserve(10000);
+  }
+  void before_cycle(std::uint64_t index, double t_s) noexcept override {
+    // now >= the loop's start, so times measured from t0_ns_ are never early.
+    if (index == 0) t0_ns_ = clock_.now();
+    wake_ns_ = t0_ns_ + static_cast<hal::TimeNs>(std::llround(t_s * 1e9));
+    if (t_s_.size() < t_s_.capacity()) t_s_.push_back(t_s);
+  }
+  void after_cycle(std::uint64_t index) noexcept override {
+    for (std::size_t i = 0; i < stall_at_.size(); ++i) {
+      if (stall_at_[i] != index) continue;
+      const hal::TimeNs until = wake_ns_ + period_ns_ * 5 / 2;
+      clock_.sleep_until(until);
+      stall_end_s_[i] = static_cast<double>(clock_.now() - t0_ns_) * 1e-9;
+    }
+  }
+  std::vector<std::uint64_t> stall_at_;
+  std::array<double, 8> stall_end_s_{};
+  std::vector<double> t_s_;  // each cycle's loop time, as the loop passed it
+
+ private:
+  MonotonicClock clock_;
+  hal::TimeNs period_ns_;
+  hal::TimeNs t0_ns_ = 0;
+  hal::TimeNs wake_ns_ = 0;
+};
+
+// The overrun path on the real clock: a cycle that runs 2.5 periods long is counted, the next
+// cycle starts at once, and the loop skips the slots it lost (no catch-up burst): the cycle
+// after that waits for the first period boundary past the stall. Only properties that hold
+// on any machine slower than expected are asserted (extra overruns only add skips).
+TEST(ControlLoop, OverrunOnTheMonotonicClockIsCountedAndSkipsToTheNextPeriodBoundary) {
+  const BoardConfig board = load_board_config(kSimBoard);
+  const double period_s = 1.0 / board.loop.rate_hz;
+  const auto period_ns = static_cast<hal::TimeNs>(std::llround(1e9 * period_s));
+  StallingHook hook({50, 150}, period_ns);
+  SessionOptions o;
+  o.board_path = kSimBoard;
+  o.duration_s = 0.3;  // a hold: the stalls are all this test is about
+  o.realtime = true;
+  // A loaded machine may add overruns of its own; they must not end the session early.
+  o.edit_board = [](BoardConfig& b) { b.limits.max_consecutive_overruns = 1000; };
+  o.test_hook = &hook;
+  const SessionResult r = run_session(o);
+  ASSERT_TRUE(r.realtime);
+  ASSERT_EQ(r.end, SessionEnd::kCompleted) << r.reason;
+  ASSERT_EQ(r.telemetry.size(), r.cycles);
+  ASSERT_EQ(hook.t_s_.size(), r.cycles);
+  ASSERT_GT(r.cycles, 152u);
+
+  std::uint64_t flagged = 0;
+  for (const TelemetryRecord& t : r.telemetry) flagged += t.overrun ? 1 : 0;
+  EXPECT_EQ(flagged, r.overruns) << "the count and the records agree";
+  EXPECT_GE(r.overruns, 2u);
+  const double eps = 1e-9;
+  for (std::size_t i = 0; i < hook.stall_at_.size(); ++i) {
+    const std::size_t k = hook.stall_at_[i];
+    const double end = hook.stall_end_s_[i];
+    EXPECT_TRUE(r.telemetry[k].overrun) << "stalled cycle " << k;
+    EXPECT_GE(end - hook.t_s_[k], 2.5 * period_s - eps);
+    // Cycle k+1 was due before the stall ended: it starts without sleeping, after it.
+    EXPECT_GE(hook.t_s_[k + 1], end - eps) << k;
+    // Cycle k+2 starts on the grid again: not before the first boundary after the stall.
+    const double boundary = (std::floor(end / period_s + eps) + 1.0) * period_s;
+    EXPECT_GE(hook.t_s_[k + 2], boundary - eps) << "catch-up burst after cycle " << k;
+  }
+  // Each cycle starts no earlier than its slot on the absolute grid, and every stall lost at
+  // least one slot (2.5 periods long: the next slot but one at the earliest).
+  std::size_t lost = 0;
+  for (std::size_t k = 0; k < hook.t_s_.size(); ++k) {
+    if (k > hook.stall_at_[0]) lost = 1;
+    if (k > hook.stall_at_[1]) lost = 2;
+    ASSERT_GE(hook.t_s_[k], static_cast<double>(k + lost) * period_s - eps) << "cycle " << k;
+  }
 }
 
 TEST(DurationHistogram, PercentilesAreBinEdgesAndMaxIsExact) {
