@@ -38,7 +38,8 @@ std::string describe_condition(FaultCode code, std::int8_t joint, double value, 
       const auto bits = static_cast<std::uint16_t>(std::lround(std::isfinite(value) ? value : 0.0));
       char hex[16];
       std::snprintf(hex, sizeof hex, "0x%04x", static_cast<unsigned>(bits));
-      what = "the " + j + " drive reports a fault: " + drive_fault_names(bits) + ", drive fault bits " + hex;
+      what = bits != 0 ? "the " + j + " drive reports a fault: " + drive_fault_names(bits) + ", drive fault bits " + hex
+                       : "the " + j + " drive shows its fault status or dropped its enable (no fault bits)";
       break;
     }
     case FaultCode::kOvercurrent:

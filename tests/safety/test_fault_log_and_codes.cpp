@@ -5,6 +5,7 @@
 #include <set>
 #include <string>
 
+#include "firmware/safety/enable_refusal.h"
 #include "firmware/safety/fault_codes.h"
 #include "firmware/safety/supervisor.h"
 #include "tests/safety/synthetic_world.h"
@@ -125,6 +126,29 @@ TEST(FaultLog, OverflowIsCountedAndNeverGrows) {
   EXPECT_EQ(w.sup.fault_count(), Supervisor::kFaultLogCapacity);
   EXPECT_EQ(w.sup.dropped_fault_count(), 100u - Supervisor::kFaultLogCapacity);
   EXPECT_EQ(w.sup.faults()[0].code, FaultCode::kEstop);
+}
+
+TEST(EnableRefusal, DriveFaultBitsAreNamedAndUnknownOnesShownInHex) {
+  EXPECT_EQ(drive_fault_names(0), "none");
+  EXPECT_EQ(drive_fault_names(hal::drive_fault::kOvertemperature | hal::drive_fault::kEncoder),
+            "overtemperature, encoder");
+  EXPECT_EQ(drive_fault_names(static_cast<std::uint16_t>(hal::drive_fault::kInternal | 0x8000u)),
+            "internal, unknown bits 0x8000");
+}
+
+TEST(EnableRefusal, EachCauseIsWordedWithItsJointValueAndLimit) {
+  SafetyLimits l;
+  l.joints[2].current_max_A = 10.0;
+  EXPECT_EQ(describe_enable_block({EnableRefusal::kNone, FaultCode::kNone, -1, 0.0}, l), "");
+  EXPECT_EQ(describe_enable_block({EnableRefusal::kCondition, FaultCode::kOvercurrent, 2, -12.5}, l),
+            "over-current on the ankle: -12.5 A measured, limit 10 A (fault overcurrent, code 20)");
+  EXPECT_EQ(describe_enable_block({EnableRefusal::kCondition, FaultCode::kStaleFeedback, 0, 0.25}, l),
+            "the hip drive's feedback is stale: last sample 0.250 s old (fault stale-feedback, code 23)");
+  EXPECT_EQ(describe_enable_block({EnableRefusal::kNoFeedback, FaultCode::kNone, 1, 0.0}, l),
+            "no feedback from the knee drive");
+  EXPECT_EQ(describe_enable_block({EnableRefusal::kLatched, FaultCode::kDriveFault, 1, 0.0}, l),
+            "fault latched: the knee drive shows its fault status or dropped its enable (no fault bits) (fault "
+            "drive-fault, code 30)");
 }
 
 }  // namespace
