@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "hal/socketcan/can_socket.h"
+#include "hal/socketcan/socketcan_hardware.h"
 #include "host_tools/drive_emu/emulator_config.h"
 #include "host_tools/drive_emu/emulator_runner.h"
 
@@ -28,6 +29,16 @@ inline const std::string kBenchBoard = LLRR_SOURCE_DIR "/boards/vcan-bench/board
 inline tools::EmulatorConfig bench_emulator_config() {
   tools::EmulatorConfig c = tools::emulator_config_from_board(kBenchBoard);
   c.command_timeout_ns = 2'000'000'000;
+  return c;
+}
+
+// The SocketCAN backend on the bench interface with the bench board's CAN map.
+inline hal::SocketcanConfig bench_backend_config() {
+  hal::SocketcanConfig c;
+  c.iface = vcan_iface();
+  c.can = hal::load_can_config(LLRR_SOURCE_DIR "/boards/vcan-bench/can.yaml");
+  c.feedback_wait_ns = 20'000'000;
+  c.start_timeout_ns = 1'000'000'000;
   return c;
 }
 

@@ -18,14 +18,7 @@
 namespace llrr {
 namespace {
 
-hal::SocketcanConfig backend_config() {
-  hal::SocketcanConfig c;
-  c.iface = bench::vcan_iface();
-  c.can = hal::load_can_config(LLRR_SOURCE_DIR "/boards/vcan-bench/can.yaml");
-  c.feedback_wait_ns = 20'000'000;
-  c.start_timeout_ns = 1'000'000'000;
-  return c;
-}
+hal::SocketcanConfig backend_config() { return bench::bench_backend_config(); }
 
 TEST(SocketcanBackend, StartsWhenAllThreeDrivesAreHealthyAndStopsThemCleanly) {
   bench::EmulatorThread emu(bench::bench_emulator_config());
