@@ -37,7 +37,6 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 add_subdirectory(sim)
 add_subdirectory(hal)
-add_subdirectory(cli)
 add_subdirectory(firmware)
 add_subdirectory(host_tools)
 

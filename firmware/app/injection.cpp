@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "cli/number_text.h"
+#include "sim/cli/number_text.h"
 
 namespace llrr::firmware {
 namespace {
@@ -24,7 +24,7 @@ int parse_joint(const std::string& s) {
   return -1;
 }
 
-// A whole-text finite number (cli/number_text.h), else a refusal saying which it is not.
+// A whole-text finite number (sim/cli/number_text.h), else a refusal saying which it is not.
 double number(const std::string& option, const std::string& spec, const char* what, const std::string& text,
               const char* forms) {
   const cli::ParsedNumber n = cli::parse_number_text(text);

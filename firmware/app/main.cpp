@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "cli/checks.h"
+#include "sim/cli/checks.h"
 #include "firmware/app/injection.h"
 #include "firmware/app/session.h"
 #include "firmware/app/session_report.h"

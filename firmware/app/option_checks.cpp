@@ -1,6 +1,6 @@
 #include "firmware/app/option_checks.h"
 
-#include "cli/number_text.h"
+#include "sim/cli/number_text.h"
 
 namespace llrr::firmware {
 namespace {

@@ -10,7 +10,7 @@
 #include <iostream>
 #include <string>
 
-#include "cli/checks.h"
+#include "sim/cli/checks.h"
 #include "hal/can_protocol/can_config.h"
 #include "host_tools/candecode/decode_log.h"
 

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "cli/checks.h"
+#include "sim/cli/checks.h"
 #include "hal/can_protocol/bus_load.h"
 #include "hal/can_protocol/can_config.h"
 

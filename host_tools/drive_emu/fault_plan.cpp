@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "cli/number_text.h"
+#include "sim/cli/number_text.h"
 
 namespace llrr::tools {
 namespace {

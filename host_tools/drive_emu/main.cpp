@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "cli/checks.h"
+#include "sim/cli/checks.h"
 #include "host_tools/drive_emu/emulator_config.h"
 #include "host_tools/drive_emu/emulator_runner.h"
 

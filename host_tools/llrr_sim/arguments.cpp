@@ -3,7 +3,7 @@
 #include <exception>
 #include <vector>
 
-#include "cli/number_text.h"
+#include "sim/cli/number_text.h"
 #include "sim/params/robot_params_yaml.h"
 
 namespace llrr::tools {

@@ -1,5 +1,5 @@
 // The shared number syntax (cli/number_text.h): what is a number, what is a finite one.
-#include "cli/number_text.h"
+#include "sim/cli/number_text.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "cli/number_text.h"
+#include "sim/cli/number_text.h"
 
 #include <charconv>
 #include <cmath>

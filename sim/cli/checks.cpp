@@ -1,9 +1,9 @@
-#include "cli/checks.h"
+#include "sim/cli/checks.h"
 
 #include <cstdio>
 #include <exception>
 
-#include "cli/number_text.h"
+#include "sim/cli/number_text.h"
 
 namespace llrr::cli {
 
