@@ -2,7 +2,7 @@
 # llrr.dbc). Real time: SCHED_FIFO, memory locked, loop pinned to CPU 1.
 # Schema: firmware/README.md. Angles are MODEL angles (sim/ convention), degrees in this file.
 board: llrr-controller
-robot: robot.yaml          # relative to this file; h-sim's robot description
+robot: robot.yaml          # relative to this file; the robot description (sim/README.md)
 posture: standing          # how the robot is installed: supine | seated | standing
 supply_V: 24
 

@@ -7,7 +7,7 @@
 # current just to hold the straight leg horizontal, so gait saturates it).
 # Schema: firmware/README.md. Angles are MODEL angles (sim/ convention), degrees in this file.
 board: sim
-robot: robot.yaml          # relative to this file; h-sim's robot description
+robot: robot.yaml          # relative to this file; the robot description (sim/README.md)
 posture: standing           # supine | seated | standing (firmware/exercise/posture.h)
 supply_V: 24
 

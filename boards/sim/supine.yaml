@@ -5,7 +5,7 @@
 # the hip has no voltage left to lift the leg for gait; board.yaml (standing) is the default.
 # Schema: firmware/README.md. Angles are MODEL angles (sim/ convention), degrees in this file.
 board: sim-supine
-robot: robot.yaml          # relative to this file; h-sim's robot description
+robot: robot.yaml          # relative to this file; the robot description (sim/README.md)
 posture: supine            # supine | seated | standing (firmware/exercise/posture.h)
 supply_V: 24
 

@@ -8,7 +8,7 @@
 # so the overrun policy is looser than on the real controller.
 # Schema: firmware/README.md. Angles are MODEL angles (sim/ convention), degrees in this file.
 board: vcan-bench
-robot: robot.yaml          # relative to this file; h-sim's robot description
+robot: robot.yaml          # relative to this file; the robot description (sim/README.md)
 posture: standing           # supine | seated | standing (firmware/exercise/posture.h)
 supply_V: 24
 

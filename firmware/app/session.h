@@ -27,7 +27,7 @@ class PlantHardware;
 
 namespace llrr::firmware {
 
-// For tests (h-safety's closed-loop fault tests): sees the session's supervisor and, on the
+// For tests (the closed-loop fault tests): sees the session's supervisor and, on the
 // plant backend (else null), the plant: ground truth, and its hooks to end an injected
 // condition. Called at the end of every cycle, on the loop thread between cycles, so it may
 // issue supervisor requests (reset()). Real-time rules apply.

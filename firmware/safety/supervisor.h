@@ -1,7 +1,7 @@
 #pragma once
 // The safety supervisor: runs every cycle after the controller and before the write, and
-// decides whether the controller's output may reach the drives. Lead's draft of the
-// contract between the supervisor (h-safety) and the loop (h-runtime); extend, don't rename.
+// decides whether the controller's output may reach the drives. This header is the contract
+// between the supervisor and the loop: extend it, don't rename.
 // The fault table and the state machine are in firmware/safety/README.md.
 #include <array>
 #include <cstddef>

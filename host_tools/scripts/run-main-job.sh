@@ -31,7 +31,7 @@ printf '   %s\n' "${plots[@]}"
 
 # --- later sessions (firmware, ...) are appended below this line ---
 
-# --- firmware session (h-runtime) -------------------------------------------------------
+# --- firmware sessions --------------------------------------------------------------------
 # A default session through the firmware: cpm-knee with computed torque on the sim board
 # (virtual time, plant backend), then the gait cycle.
 llrr_firmware="$bin_dir/llrr-firmware"

@@ -1,4 +1,4 @@
-// Firmware timing targets (issue 3 section 5):
+// Firmware timing targets (README.md, "Measured figures"):
 //  BM_ControlCycle      estimation + computed torque + supervisor for one cycle: <= 2 us.
 //  BM_ClosedLoopSecond  one simulated second, 1 kHz loop + plant at its 0.1 ms step, in
 //                       virtual time: >= 80x faster than real time (counter x_realtime).

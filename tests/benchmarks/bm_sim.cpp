@@ -1,4 +1,4 @@
-// Speed targets of the plant library (issue 2): BM_RigidDynamics <= 150 ns,
+// Speed targets of the plant library (sim/README.md): BM_RigidDynamics <= 150 ns,
 // BM_PlantStep <= 1 us, BM_Simulate10s >= 100x real time (counter "rtf").
 #include <benchmark/benchmark.h>
 

@@ -2,7 +2,8 @@
 // Shared harness of the closed-loop fault tests (fault_*.cpp): one session of the firmware
 // against the plant through run_session(), with a SessionProbe that logs the plant's ground
 // truth every cycle, ends the injected condition a little after the fault, then tries reset().
-// The expectations are the acceptance criteria, not figures read off a run.
+// The expectations are the documented detection latencies (firmware/safety/README.md), not
+// figures read off a run.
 #include <gtest/gtest.h>
 
 #include <array>

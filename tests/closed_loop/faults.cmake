@@ -1,4 +1,4 @@
-# h-safety's closed-loop fault tests: one executable per fault, each a session of the firmware
+# The closed-loop fault tests: one executable per fault, each a session of the firmware
 # against the plant with one injected fault (tests/closed_loop/fault_support.h).
 foreach(_f encoder_jump encoder_freeze drive_fault overcurrent estop overruns tracking_error limit_breach)
   llrr_add_test(NAME test_closed_loop_fault_${_f} SOURCES ${CMAKE_CURRENT_LIST_DIR}/fault_${_f}.cpp

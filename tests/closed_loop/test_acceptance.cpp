@@ -1,5 +1,5 @@
-// Issue 3 section 4 acceptance figures, on the sim boards with the paper's parameters.
-// The expectations are the issue's targets, not figures read off a run.
+// Acceptance figures of the README's tracking table, on the sim boards with the paper's
+// parameters. The expectations are the documented targets, not figures read off a run.
 #include <gtest/gtest.h>
 
 #include <cmath>
