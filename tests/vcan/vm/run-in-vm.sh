@@ -13,7 +13,8 @@
 # LLRR_VM_KERNEL (path to a vmlinuz), LLRR_VM_MEM (MiB, default 1024),
 # LLRR_VM_CPUS (default 1), LLRR_VM_ACCEL (kvm|tcg; default: probe /dev/kvm once),
 # LLRR_VM_KEEP=1 keeps the per-run folder.
-# GTEST_*, CTEST_* and LLRR_* variables are forwarded to CMD.
+# GTEST_*, CTEST_*, LLRR_* and the sanitizer options (ASAN_, UBSAN_, LSAN_OPTIONS) are
+# forwarded to CMD.
 set -euo pipefail
 
 self_dir=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
@@ -243,7 +244,7 @@ squote() { local s=${1//\'/\'\\\'\'}; printf "'%s'" "$s"; }
   echo 'export PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin HOME=/tmp LANG=C.UTF-8'
   while IFS='=' read -r -d '' name value; do
     case "$name" in
-      GTEST_*|CTEST_*|LLRR_*) printf 'export %s=%s\n' "$name" "$(squote "$value")" ;;
+      GTEST_*|CTEST_*|LLRR_*|ASAN_OPTIONS|UBSAN_OPTIONS|LSAN_OPTIONS) printf 'export %s=%s\n' "$name" "$(squote "$value")" ;;
     esac
   done < <(env -0)
   printf 'cd %s || exit 126\n' "$(squote "$PWD")"
