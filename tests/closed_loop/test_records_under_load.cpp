@@ -58,10 +58,14 @@ TEST(RecordsUnderLoad, ARealTimeSessionOfTheShippedBoardDropsNothingWithBothCore
     r = llrr::test::run_command(std::string(LLRR_BIN_DIR) + "/llrr-firmware --board " + board + " --exercise " +
                                 exercise.string() + " --realtime --no-plots --out " + (dir / "out").string());
   }
-  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  // What this test is about is the record, not the session's end. A loop stall of ~0.1 s on
+  // this VM can still end the session in a limit fault (exit 2; the timing policy's concern,
+  // firmware/safety/README.md); its telemetry must be just as complete. A loss would be exit 5.
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 2) << r.out << r.err;
   std::ifstream in(dir / "out" / "summary.json");
   const nlohmann::json j = nlohmann::json::parse(in);
-  ASSERT_GT(j["cycles"].get<int>(), j["telemetry"]["ring_capacity"].get<int>());
+  // Inconclusive unless the session outran the ring: a writer that fell behind would then drop.
+  ASSERT_GT(j["cycles"].get<int>(), j["telemetry"]["ring_capacity"].get<int>()) << r.out << r.err;
   EXPECT_EQ(j["telemetry"]["dropped"], 0);
   EXPECT_EQ(j["telemetry"]["written"], j["cycles"]);
   std::ifstream csv(dir / "out" / "telemetry.csv");
