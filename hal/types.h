@@ -18,6 +18,12 @@ namespace status {
 inline constexpr std::uint16_t kReady = 1u << 0;      // powered, configured, may be enabled
 inline constexpr std::uint16_t kEnabled = 1u << 1;    // bridge enabled, follows duty
 inline constexpr std::uint16_t kFault = 1u << 2;      // see fault bits
+// The drive's safe-torque-off input is open (e-stop pressed or safety chain broken): the
+// bridge is forced off by hardware whatever the controller commands.
+inline constexpr std::uint16_t kSafeTorqueOff = 1u << 3;
+// Motor power (the DC link) is present. Logic power alone keeps the drive answering with
+// this bit clear; the e-stop cuts motor power, so it normally clears together with kReady.
+inline constexpr std::uint16_t kMotorPower = 1u << 4;
 }  // namespace status
 // Drive enable is a polled state machine: the controller holds JointCommand::enable and
 // watches these bits, one read per cycle. A drive goes kReady -> (enable held for its
@@ -43,6 +49,15 @@ struct JointFeedback {
   std::uint16_t faults = 0;         // drive_fault::*
   TimeNs sample_time_ns = 0;        // when the drive sampled encoder and current
   bool fresh = false;               // a new sample arrived since the previous read()
+
+  // Joint-side absolute position sensor (on the gearbox output), raw as the sensor gives
+  // it: 0 .. 2^bits - 1 per joint revolution. Its geometry (bits, zero offset, direction)
+  // is the board's; the firmware converts. It updates more slowly than the motor encoder
+  // (PROTOCOL.md), so it has its own freshness and sample time.
+  std::uint16_t joint_sensor_raw = 0;
+  bool joint_sensor_ok = false;         // the sensor reports a valid reading (magnet in range)
+  bool joint_sensor_fresh = false;      // a new joint-sensor sample arrived since the previous read()
+  TimeNs joint_sensor_time_ns = 0;      // when the drive sampled the joint sensor
 };
 
 struct Feedback {

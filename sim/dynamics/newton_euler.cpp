@@ -49,7 +49,7 @@ Chain build_chain(const RobotParams& params, const Vec3& q) {
     const Eigen::Vector4d com_local(link.com_m - link.length_m, 0.0, 0.0, 1.0);
     ch.com[i] = (T * com_local).head<3>();
     const Mat3d I_local =
-        Eigen::Vector3d(0.0, 1.0, 1.0).asDiagonal() * (link.mass_kg * link.length_m * link.length_m / 12.0);
+        Eigen::Vector3d(0.0, 1.0, 1.0).asDiagonal() * link_inertia_com_kg_m2(link);
     ch.inertia[i] = R * I_local * R.transpose();
     ch.mass[i] = link.mass_kg;
   }

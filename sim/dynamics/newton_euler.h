@@ -3,7 +3,8 @@
 // form in rigid_model.h. It knows nothing of the closed form's structure: it builds the
 // chain from the paper's D-H table (Table 1: alpha_i = 0, a_i = l_i, d_i = 0, theta_i = q_i)
 // as 4x4 homogeneous transforms in 3-D, places each rod's COM and 3x3 inertia tensor
-// (m l^2 / 12 diag(0, 1, 1) in the link frame: a slender rod along its x axis), and runs
+// (I_c diag(0, 1, 1) in the link frame, I_c = link_inertia_com_kg_m2(), a slender rod's
+// m l^2 / 12 by default), and runs
 //   - recursive Newton-Euler inverse dynamics (RNEA), in the base frame, and
 //   - the Jacobian form of the inertia matrix, M = sum_i m_i Jv_i^T Jv_i + Jw_i^T I_i Jw_i
 //     (what the composite-rigid-body algorithm computes, here summed link by link).

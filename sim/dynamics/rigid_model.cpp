@@ -38,9 +38,10 @@ inline Trig make_trig(const Vec3& q) noexcept {
 RigidModel::RigidModel(const RobotParams& params) : params_(params) {
   const auto& L = params_.links;
   const double m1 = L[0].mass_kg, m2 = L[1].mass_kg, m3 = L[2].mass_kg;
-  const double l1 = L[0].length_m, l2 = L[1].length_m, l3 = L[2].length_m;
+  const double l1 = L[0].length_m, l2 = L[1].length_m;
   const double a1 = L[0].com_m, a2 = L[1].com_m, a3 = L[2].com_m;
-  const double i1 = m1 * l1 * l1 / 12.0, i2 = m2 * l2 * l2 / 12.0, i3 = m3 * l3 * l3 / 12.0;
+  const double i1 = link_inertia_com_kg_m2(L[0]), i2 = link_inertia_com_kg_m2(L[1]),
+               i3 = link_inertia_com_kg_m2(L[2]);
   d11_ = m1 * a1 * a1 + i1 + (m2 + m3) * l1 * l1;
   d22_ = m2 * a2 * a2 + i2 + m3 * l2 * l2;
   d33_ = m3 * a3 * a3 + i3;

@@ -9,12 +9,21 @@ namespace llrr::sim {
 
 inline constexpr std::size_t kJointCount = 3;
 
-// A link is a slender rod: COM at com_m from its proximal joint, inertia m l^2 / 12 about it.
+// A link: COM at com_m from its proximal joint, on the line to the distal joint. Its
+// inertia about the COM (normal to the plane) is inertia_com_kg_m2, or, when that is
+// negative (the default), a slender rod's m l^2 / 12.
 struct LinkParams {
   double mass_kg = 0.0;
   double length_m = 0.0;
   double com_m = 0.0;  // a_i, 0 <= a_i <= l_i
+  double inertia_com_kg_m2 = -1.0;
 };
+
+// The inertia about the COM that the dynamics use (see LinkParams).
+inline double link_inertia_com_kg_m2(const LinkParams& link) noexcept {
+  return link.inertia_com_kg_m2 >= 0.0 ? link.inertia_com_kg_m2
+                                       : link.mass_kg * link.length_m * link.length_m / 12.0;
+}
 
 // One drive: brushed DC motor + gearbox + joint-side friction.
 struct DriveParams {

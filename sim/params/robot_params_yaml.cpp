@@ -39,6 +39,8 @@ void visit_link(yaml::ConfigReader r, LinkParams& link) {
   if (link.com_m > link.length_m) {
     r.fail("com_m", fmt(link.com_m), "out of range, allowed [0, length_m = " + fmt(link.length_m) + "] m");
   }
+  // Optional: without it the link is a slender rod (m l^2 / 12 about its COM).
+  if (r.has("inertia_com_kg_m2")) positive(r, "inertia_com_kg_m2", link.inertia_com_kg_m2, 100.0, "kg m^2");
   r.finish();
 }
 
