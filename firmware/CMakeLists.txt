@@ -1,11 +1,12 @@
 # llrr_firmware: everything of the controller but its main() (which lives in app/).
 file(GLOB_RECURSE _fw_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(FILTER _fw_sources EXCLUDE REGEX "/app/")
+list(FILTER _fw_sources EXCLUDE REGEX "/app/|/rtcheck/main\\.cpp$")
 if(_fw_sources)
   add_library(llrr_firmware STATIC ${_fw_sources})
   target_include_directories(llrr_firmware PUBLIC ${LLRR_ROOT})
   target_link_libraries(llrr_firmware PUBLIC llrr_hal llrr_sim Threads::Threads PRIVATE llrr_warnings)
 endif()
+add_subdirectory(rtcheck)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/CMakeLists.txt)
   add_subdirectory(app)
 endif()

@@ -21,11 +21,13 @@ bool ControlLoop::run() noexcept {
   hal::Command cmd{};
   TelemetryRecord rec{};
   t0_ns_ = clock_.now();
-  hal::TimeNs next = t0_ns_;
+  CyclePacer pacer(period_ns_);
+  pacer.start(t0_ns_);
   hal::TimeNs last_wake = t0_ns_;
   for (std::uint64_t k = 0;; ++k) {
     if (options_.max_cycles != 0 && k >= options_.max_cycles) return false;
-    clock_.sleep_until(next);
+    const hal::TimeNs due = pacer.next_ns();
+    clock_.sleep_until(due);
     const hal::TimeNs wake = clock_.now();
     const hal::TimeNs wall_start = wall_.now();
     if (k > 0) stats_.period.add(wake - last_wake);
@@ -40,7 +42,7 @@ bool ControlLoop::run() noexcept {
     if (hook_ != nullptr) hook_->before_cycle(k, t_s);
     if (hardware_.read(wake, fb) == hal::IoStatus::kError) ++io_errors_;
     cycle_.step(t_s, wake, dt_s, stats_.consecutive_overruns, fb, cmd, rec);
-    if (hardware_.write(wake, next + period_ns_, cmd) == hal::IoStatus::kError) ++io_errors_;
+    if (hardware_.write(wake, due + period_ns_, cmd) == hal::IoStatus::kError) ++io_errors_;
     const hal::TimeNs wall_compute = wall_.now() - wall_start;
     stats_.compute.add(wall_compute);
     rec.compute_ns = static_cast<std::uint32_t>(std::min<hal::TimeNs>(wall_compute, 0xFFFFFFFF));
@@ -48,17 +50,13 @@ bool ControlLoop::run() noexcept {
 
     ++stats_.cycles;
     const hal::TimeNs end = clock_.now();
-    next += period_ns_;
-    const bool overrun = end > next;
+    const bool overrun = pacer.finish(end) > 0;
     rec.overrun = overrun;
     if (telemetry_ != nullptr) telemetry_->push(rec);
     if (overrun) {
       ++stats_.overruns;
       ++stats_.consecutive_overruns;
       stats_.max_consecutive_overruns = std::max(stats_.max_consecutive_overruns, stats_.consecutive_overruns);
-      // Keep the absolute grid but skip the slots already lost: start the next cycle at once,
-      // never a burst of catch-up cycles.
-      next += ((end - next) / period_ns_) * period_ns_;
     } else {
       stats_.consecutive_overruns = 0;
     }

@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "firmware/loop/control_cycle.h"
+#include "firmware/loop/cycle_pacer.h"
 #include "firmware/loop/cycle_stats.h"
 #include "firmware/loop/monotonic_clock.h"
 #include "firmware/telemetry/telemetry_writer.h"

@@ -37,4 +37,13 @@ hal::TimeNs DurationHistogram::percentile(double p) const noexcept {
   return max_;
 }
 
+std::uint64_t DurationHistogram::count_below(hal::TimeNs d) const noexcept {
+  if (d <= 0) return 0;
+  const auto end = static_cast<std::size_t>(d / kBinNs);
+  if (end >= kBins) return count_;
+  std::uint64_t n = 0;
+  for (std::size_t b = 0; b < end; ++b) n += bins_[b];
+  return n;
+}
+
 }  // namespace llrr::firmware

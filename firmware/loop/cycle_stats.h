@@ -21,6 +21,8 @@ class DurationHistogram {
   // Smallest bin upper edge below which at least fraction p of the samples lie; the exact
   // max when p lands in the overflow bin. 0 when empty.
   hal::TimeNs percentile(double p) const noexcept;
+  // Samples below d (d rounded down to a bin edge; everything when d is past the last bin).
+  std::uint64_t count_below(hal::TimeNs d) const noexcept;
 
  private:
   std::array<std::uint32_t, kBins> bins_{};
