@@ -25,12 +25,20 @@ inline void axpy(PlantState& out, const PlantState& x, double h, const PlantStat
 
 }  // namespace
 
-Plant::Plant(const RobotParams& params, const PlantOptions& options) : model_(params), options_(options) {
+Plant::Plant(const RobotParams& params, const PlantOptions& options, const PlantEnvironment& environment)
+    : model_(params), options_(options), env_(environment) {
   if (!(options_.dt_s > 0.0) || !std::isfinite(options_.dt_s)) {
     throw std::invalid_argument("Plant: dt_s must be a positive finite number of seconds");
   }
-  for (std::size_t j = 0; j < kJointCount; ++j) drive_[j] = make_drive_constants(params.drives[j]);
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    drive_[j] = make_drive_constants(params.drives[j]);
+    resistance_ref_Ohm_[j] = drive_[j].resistance_Ohm;
+    // At least one step: a catch lasts for at least the step that saw it.
+    release_steps_[j] = std::max<std::int64_t>(
+        1, static_cast<std::int64_t>(std::ceil(env_.spasticity[j].release_s / options_.dt_s - 1e-9)));
+  }
   relax_s_ = std::max(kRelaxTime_s, kRelaxMinSteps * options_.dt_s);
+  reset(PlantState{});
 }
 
 void Plant::reset(const PlantState& state, double t_s) noexcept {
@@ -40,6 +48,17 @@ void Plant::reset(const PlantState& state, double t_s) noexcept {
   t_s_ = t_s;
   steps_ = 0;
   held_mask_ = 0;
+  for (std::size_t j = 0; j < kJointCount; ++j) temperature_C_[static_cast<Eigen::Index>(j)] = env_.thermal[j].initial_C;
+  peak_temperature_C_ = temperature_C_;
+  stop_peak_Nm_.setZero();
+  spastic_ = {};
+  prepare_step();
+}
+
+void Plant::set_winding_temperature_C(const Vec3& T_C) noexcept {
+  temperature_C_ = T_C;
+  peak_temperature_C_ = T_C;
+  prepare_step();
 }
 
 void Plant::set_voltage(const Vec3& u_V) noexcept { u_V_ = u_V; }
@@ -48,9 +67,30 @@ void Plant::set_external_torque(const Vec3& tau_Nm) noexcept { tau_ext_Nm_ = tau
 
 void Plant::derivative(const PlantState& x, PlantState& dx) const noexcept { derivative(x, dx, nullptr, nullptr); }
 
+void Plant::add_end_stop_torque(const PlantState& x, Vec3& tau) const noexcept {
+  if (!env_.has_end_stops) return;
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    const auto k = static_cast<Eigen::Index>(j);
+    if (env_.end_stops[j].present) tau[k] += sim::end_stop_torque_Nm(env_.end_stops[j], x.q_rad[k], x.qd_rad_s[k]);
+  }
+}
+
+void Plant::add_patient_torque(const PlantState& x, Vec3& tau) const noexcept {
+  if (!env_.has_patient) return;
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    const auto k = static_cast<Eigen::Index>(j);
+    const double qd = x.qd_rad_s[k];
+    tau[k] += passive_torque_Nm(env_.passive[j], x.q_rad[k], qd) +
+              spastic_torque_Nm(env_.spasticity[j], spastic_[j].caught, qd) + scripted_Nm_[k] +
+              assist_torque_Nm(env_.effort[j], qd);
+  }
+}
+
 void Plant::derivative(const PlantState& x, PlantState& dx, Vec3* friction_Nm, std::uint8_t* held) const noexcept {
   Mat3 M;
   Vec3 tau = tau_ext_Nm_;
+  add_end_stop_torque(x, tau);
+  add_patient_torque(x, tau);
   if (options_.links) {
     RigidTerms r;
     model_.compute(x.q_rad, x.qd_rad_s, r);
@@ -91,12 +131,17 @@ void Plant::derivative(const PlantState& x, PlantState& dx, Vec3* friction_Nm, s
 void Plant::step() noexcept {
   const double h = options_.dt_s;
   PlantState k1, k2, k3, k4, tmp;
+  // i^2 at the four stages with the RK4 weights: the heat of the step by the same quadrature.
+  Vec3 i2 = state_.i_A.cwiseAbs2();
   derivative(state_, k1, nullptr, &held_mask_);
   axpy(tmp, state_, 0.5 * h, k1);
+  i2 += 2.0 * tmp.i_A.cwiseAbs2();
   derivative(tmp, k2);
   axpy(tmp, state_, 0.5 * h, k2);
+  i2 += 2.0 * tmp.i_A.cwiseAbs2();
   derivative(tmp, k3);
   axpy(tmp, state_, h, k3);
+  i2 += tmp.i_A.cwiseAbs2();
   derivative(tmp, k4);
   const double w = h / 6.0;
   state_.q_rad += w * (k1.q_rad + 2.0 * (k2.q_rad + k3.q_rad) + k4.q_rad);
@@ -104,6 +149,81 @@ void Plant::step() noexcept {
   state_.i_A += w * (k1.i_A + 2.0 * (k2.i_A + k3.i_A) + k4.i_A);
   ++steps_;
   t_s_ = t0_s_ + static_cast<double>(steps_) * h;
+  finish_step(i2 / 6.0);
+  prepare_step();
+}
+
+void Plant::prepare_step() noexcept {
+  if (env_.has_thermal) {
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      drive_[j].resistance_Ohm =
+          sim::winding_resistance_Ohm(env_.thermal[j], resistance_ref_Ohm_[j], temperature_C_[static_cast<Eigen::Index>(j)]);
+    }
+  }
+  if (env_.has_patient) {
+    const double t_mid = t_s_ + 0.5 * options_.dt_s;
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      const EffortScript& e = env_.effort[j];
+      scripted_Nm_[static_cast<Eigen::Index>(j)] = e.scripted() ? scripted_torque_Nm(e, t_mid) : 0.0;
+    }
+  }
+}
+
+void Plant::finish_step(const Vec3& mean_i2_A2) noexcept {
+  const double h = options_.dt_s;
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    const auto k = static_cast<Eigen::Index>(j);
+    if (env_.has_thermal) {
+      // Explicit Euler on the slow node (tau >= 1 s = 1e4 steps), with the step's mean heat.
+      const double power_W = mean_i2_A2[k] * drive_[j].resistance_Ohm;
+      temperature_C_[k] += h * winding_temperature_rate_K_s(env_.thermal[j], power_W, temperature_C_[k]);
+      peak_temperature_C_[k] = std::max(peak_temperature_C_[k], temperature_C_[k]);
+    }
+    if (env_.has_end_stops && env_.end_stops[j].present) {
+      const double f = std::fabs(sim::end_stop_torque_Nm(env_.end_stops[j], state_.q_rad[k], state_.qd_rad_s[k]));
+      stop_peak_Nm_[k] = std::max(stop_peak_Nm_[k], f);
+    }
+    if (env_.has_patient && env_.spasticity[j].present) {
+      update_spasticity(env_.spasticity[j], release_steps_[j], state_.qd_rad_s[k], spastic_[j]);
+    }
+  }
+}
+
+Vec3 Plant::winding_resistance_Ohm() const noexcept {
+  return Vec3(drive_[0].resistance_Ohm, drive_[1].resistance_Ohm, drive_[2].resistance_Ohm);
+}
+
+Vec3 Plant::end_stop_torque_Nm(const PlantState& x) const noexcept {
+  Vec3 tau = Vec3::Zero();
+  add_end_stop_torque(x, tau);
+  return tau;
+}
+
+Vec3 Plant::patient_torque_Nm(const PlantState& x) const noexcept {
+  Vec3 tau = Vec3::Zero();
+  add_patient_torque(x, tau);
+  return tau;
+}
+
+double Plant::end_stop_energy_J(const PlantState& x) const noexcept {
+  double e = 0.0;
+  if (!env_.has_end_stops) return e;
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    if (env_.end_stops[j].present) e += sim::end_stop_energy_J(env_.end_stops[j], x.q_rad[static_cast<Eigen::Index>(j)]);
+  }
+  return e;
+}
+
+std::uint8_t Plant::spasticity_caught_mask() const noexcept {
+  std::uint8_t m = 0;
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    if (spastic_[j].caught) m = static_cast<std::uint8_t>(m | (1u << j));
+  }
+  return m;
+}
+
+std::array<std::uint32_t, kJointCount> Plant::spasticity_catch_count() const noexcept {
+  return {spastic_[0].catches, spastic_[1].catches, spastic_[2].catches};
 }
 
 void Plant::advance_to(double t_s) noexcept {

@@ -10,27 +10,9 @@
 
 #include "sim/anthropometry/leg_anthropometry.h"
 #include "sim/params/robot_params.h"
+#include "sim/plant/plant_environment.h"
 
 namespace llrr::sim {
-
-// A stiff spring-damper beyond each hard limit: a runaway ends somewhere physical.
-struct EndStopParams {
-  bool present = true;
-  double min_rad = 0.0;  // contact below this angle
-  double max_rad = 0.0;  // contact above this angle
-  double stiffness_Nm_rad = 3000.0;
-  double damping_Nm_s_rad = 30.0;  // only while in contact, never pulls the joint in
-};
-
-// First-order winding temperature: C dT/dt = i^2 R(T) - (T - T_amb) / R_th, tau = R_th C.
-struct ThermalParams {
-  double ambient_C = 25.0;
-  double initial_C = 25.0;
-  double thermal_resistance_K_W = 4.0;  // winding to ambient
-  double time_constant_s = 600.0;       // winding to ambient
-  double resistance_ref_C = 25.0;       // temperature at which the drive's resistance_Ohm holds
-  double copper_alpha_per_K = 0.0039;   // copper: R rises 0.39 % per kelvin
-};
 
 // Joint-side absolute sensor on the gearbox output. raw = zero_offset_counts +
 // direction * round((q + offset_error) * 2^bits / 2pi) + noise, wrapped to [0, 2^bits).
@@ -44,25 +26,6 @@ struct JointSensorParams {
   double period_s = 0.005;        // the drive samples and sends it at this period
 };
 
-// The patient's leg and behaviour (what the world does; the firmware has its own profile).
-struct PassiveJointParams {
-  // Passive stiffness rising steeply towards the ends of the patient's range of motion
-  // (double-exponential in the manner of Riener and Edrich 1999), plus viscous damping.
-  double rom_min_rad = -3.0;
-  double rom_max_rad = 3.0;
-  double edge_torque_Nm = 2.0;    // torque at the ROM end
-  double edge_width_rad = 0.087;  // it grows e-fold per this angle beyond the end
-  double damping_Nm_s_rad = 0.1;
-};
-
-struct SpasticityParams {
-  bool present = false;
-  double threshold_rad_s = 1.0;  // a catch starts above this stretch speed
-  double gain_Nm_s_rad = 3.0;    // velocity-dependent resistance while caught
-  double catch_torque_max_Nm = 15.0;
-  double release_s = 0.3;        // the catch releases after this time below threshold
-};
-
 struct PatientWorld {
   bool present = true;
   double height_m = 1.75;
@@ -71,7 +34,7 @@ struct PatientWorld {
   double leg_mass_scale = 1.0;  // heavy / light leg worlds
   std::array<PassiveJointParams, kJointCount> passive{};
   std::array<SpasticityParams, kJointCount> spasticity{};
-  // Scripted voluntary effort is loaded by the world loader (sim/world/) into its own type.
+  std::array<EffortScript, kJointCount> effort{};  // scripted voluntary effort
 };
 
 struct StartPose {
@@ -85,6 +48,8 @@ struct StartPose {
 
 struct World {
   std::string path;       // the world file, for the session record
+  std::string description;  // the file's `description`, for the session record
+  std::string robot_file;   // the robot description it names, resolved against the world file
   RobotParams robot{};    // the robot's true links and drives, without the leg
   PatientWorld patient{};
   std::array<EndStopParams, kJointCount> end_stops{};
