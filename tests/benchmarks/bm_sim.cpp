@@ -1,12 +1,15 @@
 // Speed targets of the plant library (sim/README.md): BM_RigidDynamics <= 150 ns,
-// BM_PlantStep <= 1 us, BM_Simulate10s >= 100x real time (counter "rtf").
+// BM_PlantStep and BM_PlantStepWorld <= 1 us, BM_Simulate10s >= 100x real time (counter "rtf").
 #include <benchmark/benchmark.h>
 
 #include <array>
 #include <cmath>
+#include <string>
 
 #include "sim/dynamics/rigid_model.h"
 #include "sim/plant/plant.h"
+#include "sim/world/plant_world.h"
+#include "sim/world/world_yaml.h"
 
 namespace {
 
@@ -80,6 +83,56 @@ void BM_PlantStepContinuous(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_PlantStepContinuous);
+
+// The spastic world (the nominal one plus spastic knee and ankle), with an effort script and a
+// helping patient on the hip on top: every part of the environment is on (leg, end stops,
+// winding temperature, passive, spastic and voluntary torque).
+llrr::sim::World bench_world() {
+  llrr::sim::World w = llrr::sim::load_world(std::string(LLRR_SOURCE_DIR) + "/boards/sim/worlds/spastic.yaml");
+  llrr::sim::EffortScript& e = w.patient.effort[0];
+  e.time.count = 3;
+  e.time.x = {0.0, 1.0, 2.0};
+  e.time.torque_Nm = {0.0, 2.0, 0.0};
+  e.assist_gain_Nm_s_rad = 0.5;
+  return w;
+}
+
+// BM_PlantStep in the world: the same ring of states and voltages, centred on the standing
+// neutral, so the ring crosses the patient's ROM ends and the end stops.
+void BM_PlantStepWorld(benchmark::State& state) {
+  const llrr::sim::World w = bench_world();
+  Plant plant(llrr::sim::plant_robot_params(w), PlantOptions{}, llrr::sim::environment_from(w));
+  const Vec3 neutral(-1.5708, 0.0, 1.5708);
+  auto qs = make_ring(1.0, 0.0);
+  for (auto& q : qs) q += neutral;
+  const auto qds = make_ring(1.5, 3.0);
+  const auto us = make_ring(10.0, 7.0);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    plant.reset(PlantState{qs[k], qds[k], 0.1 * us[k]});
+    plant.set_voltage(us[k]);
+    plant.step();
+    benchmark::DoNotOptimize(plant.state());
+    k = (k + 1) % kStates;
+  }
+}
+BENCHMARK(BM_PlantStepWorld);
+
+// The world plant running on from its own state (catches, contacts and heating happen).
+void BM_PlantStepWorldContinuous(benchmark::State& state) {
+  const llrr::sim::World w = bench_world();
+  Plant plant(llrr::sim::plant_robot_params(w), PlantOptions{}, llrr::sim::environment_from(w));
+  plant.reset(PlantState{Vec3(-1.2, -0.4, 1.6), Vec3::Zero(), Vec3::Zero()});
+  const auto us = make_ring(10.0, 7.0);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    plant.set_voltage(us[k / 16 % kStates]);
+    plant.step();
+    benchmark::DoNotOptimize(plant.state());
+    ++k;
+  }
+}
+BENCHMARK(BM_PlantStepWorldContinuous);
 
 // 10 s of the full plant at the default step under a sinusoidal drive on every joint.
 void BM_Simulate10s(benchmark::State& state) {

@@ -13,9 +13,9 @@ foreach(_name IN LISTS LLRR_FUZZ_TARGETS)
   set_tests_properties(fuzz_replay_${_name} PROPERTIES LABELS "fuzz;fuzz_replay" TIMEOUT 60)
 endforeach()
 
-# Six targets at 10 s: the same 60 s of fuzzing as two at 30 s were. The six clang builds
-# take at most 147 s of CPU (the whole test at 15 s per target used 147 s user+sys), so the
-# test stays within about 3.5 minutes of wall time on an idle 2-core machine.
+# Ten seconds per target. The first six targets' clang builds took at most 147 s of CPU
+# (the whole test at 15 s per target used 147 s user+sys, about 3.5 minutes of wall time on an
+# idle 2-core machine); the world loader, a seventh of the same kind, adds one build and 10 s.
 set(LLRR_FUZZ_SECONDS 10 CACHE STRING "Seconds each fuzzer runs in the fuzz_bounded test")
 # The loaders' headers need Eigen (the robot model); clang is given the same include folders.
 get_target_property(_fuzz_includes Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)

@@ -1,7 +1,7 @@
 # The code under fuzz, compiled into each fuzzer directly so it gets the fuzzer's coverage
 # instrumentation and sanitizers (used by CMakeLists.txt and by run_bounded.cmake).
 # LLRR_FUZZ_SOURCES_<target>: the sources of one target.
-set(LLRR_FUZZ_TARGETS frame_decoder candump_parser board_loader robot_loader exercise_loader can_loader)
+set(LLRR_FUZZ_TARGETS frame_decoder candump_parser board_loader robot_loader exercise_loader can_loader world_loader)
 
 set(_can_decoding
   hal/can_protocol/drive_protocol.cpp
@@ -16,6 +16,7 @@ set(_config_reader
   sim/yaml/number_syntax.cpp
   sim/yaml/strict_document.cpp)
 set(LLRR_FUZZ_SOURCES_robot_loader ${_config_reader} sim/params/robot_params_yaml.cpp)
+set(LLRR_FUZZ_SOURCES_world_loader ${_config_reader} sim/params/robot_params_yaml.cpp sim/world/world_yaml.cpp)
 set(LLRR_FUZZ_SOURCES_can_loader ${_config_reader} hal/can_protocol/can_config.cpp)
 set(LLRR_FUZZ_SOURCES_board_loader ${_config_reader}
   sim/params/robot_params_yaml.cpp
@@ -30,12 +31,13 @@ set(LLRR_FUZZ_SOURCES_exercise_loader ${_config_reader}
   firmware/trajectory/periodic_spline.cpp)
 # What the loader targets link besides their sources (system libraries, uninstrumented), and
 # the project libraries the plain replay build (fuzz_ci.cmake) links instead of the sources.
-foreach(_t board_loader robot_loader exercise_loader can_loader)
+foreach(_t board_loader robot_loader exercise_loader can_loader world_loader)
   set(LLRR_FUZZ_LIBS_${_t} yaml-cpp)
 endforeach()
 set(LLRR_FUZZ_REPLAY_LIBS_frame_decoder llrr_candump)
 set(LLRR_FUZZ_REPLAY_LIBS_candump_parser llrr_candump)
 set(LLRR_FUZZ_REPLAY_LIBS_robot_loader llrr_sim)
+set(LLRR_FUZZ_REPLAY_LIBS_world_loader llrr_sim)
 set(LLRR_FUZZ_REPLAY_LIBS_can_loader llrr_can_protocol)
 set(LLRR_FUZZ_REPLAY_LIBS_board_loader llrr_firmware llrr_hal_socketcan)
 set(LLRR_FUZZ_REPLAY_LIBS_exercise_loader llrr_firmware)

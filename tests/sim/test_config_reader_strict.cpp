@@ -19,6 +19,7 @@
 #include "firmware/exercise/exercise.h"
 #include "hal/can_protocol/can_config.h"
 #include "sim/params/robot_params_yaml.h"
+#include "sim/world/world_yaml.h"
 #include "sim/yaml/config_reader.h"
 
 namespace llrr::sim::yaml {
@@ -346,6 +347,7 @@ TEST(StrictDocument, AnchorsAliasesSecondDocumentsAndComplexKeysRefused) {
 TEST(ShippedFiles, AllBoardsRobotsCanAndBuiltinExercisesLoad) {
   int boards = 0;
   int others = 0;
+  int worlds = 0;
   {
     for (const auto& e : fs::recursive_directory_iterator(kRoot / "boards")) {
       if (e.path().extension() != ".yaml") continue;
@@ -357,6 +359,9 @@ TEST(ShippedFiles, AllBoardsRobotsCanAndBuiltinExercisesLoad) {
       } else if (name == "can.yaml") {
         EXPECT_NO_THROW((void)hal::load_can_config(e.path().string()));
         ++others;
+      } else if (e.path().parent_path().filename() == "worlds") {
+        EXPECT_NO_THROW((void)load_world(e.path().string()));
+        ++worlds;
       } else {
         EXPECT_NO_THROW((void)firmware::load_board_config(e.path().string()));
         ++boards;
@@ -370,9 +375,10 @@ TEST(ShippedFiles, AllBoardsRobotsCanAndBuiltinExercisesLoad) {
     EXPECT_NO_THROW((void)firmware::load_exercise(e.path().string()));
     ++exercises;
   }
-  // Counted from the tree today: 4 board files, 3 robots + 2 can.yaml, 4 exercises.
+  // Counted from the tree today: 4 board files, 3 robots + 2 can.yaml, 8 worlds, 4 exercises.
   EXPECT_GE(boards, 4);
   EXPECT_GE(others, 5);
+  EXPECT_GE(worlds, 8);
   EXPECT_GE(exercises, 4);
 }
 
