@@ -25,17 +25,22 @@ struct BusLoadItem {
 };
 
 struct BusLoad {
-  std::array<BusLoadItem, 5> items{};
+  std::array<BusLoadItem, 6> items{};
   std::size_t item_count = 0;
   double bits_per_cycle = 0;
   double load_percent = 0;
 };
 
 // Everything that may be on the bus in one control cycle at `rate_hz` in OPERATIONAL:
-// the command (+ SYNC when enabled), the three feedbacks, heartbeats amortised over their
-// period, and EMCYs at the most their inhibit time allows. NMT frames are not counted:
-// they are sent only before the first and after the last command of a session.
+// the command (+ SYNC when enabled), the three feedbacks, the joint-sensor frames averaged
+// over their 256-command schedule, heartbeats amortised over their period, and EMCYs at
+// the most their inhibit time allows. NMT frames are not counted: they are sent only
+// before the first and after the last command of a session.
 BusLoad worst_case_bus_load(const CanConfig& c, double rate_hz, double bitrate_bps) noexcept;
+
+// Joint-sensor frames per command, over the schedule's period of 256 sequences
+// (joint_sensor_due()): 154 / 256 for the default period of 5.
+double joint_sensor_frames_per_cycle(const CanConfig& c) noexcept;
 
 inline constexpr double kBusLoadBudgetPercent = 60.0;
 

@@ -16,7 +16,7 @@ void read_id(ConfigReader& r, const char* key, std::uint32_t& id) { r.integer_or
 }  // namespace
 
 const char* check_can_ids(const CanConfig& c) noexcept {
-  std::array<std::uint32_t, 2 + 3 * kJointCount + 1> ids{};
+  std::array<std::uint32_t, 2 + 4 * kJointCount + 1> ids{};
   std::size_t n = 0;
   ids[n++] = kNmtId;
   ids[n++] = c.command_id;
@@ -30,6 +30,7 @@ const char* check_can_ids(const CanConfig& c) noexcept {
     ids[n++] = d.feedback_id;
     ids[n++] = d.emcy_id;
     ids[n++] = d.heartbeat_id;
+    ids[n++] = d.joint_sensor_id;
   }
   for (std::size_t i = 0; i < n; ++i) {
     if (ids[i] > kCanStandardIdMax) return "CAN ids must be 11-bit (<= 0x7FF)";
@@ -51,6 +52,9 @@ void visit_can_config(ConfigReader& r, CanConfig& c) {
   r.integer("emcy_inhibit_ms", c.emcy_inhibit_ms, 1, 6553);
   r.integer("feedback_timeout_cycles", c.feedback_timeout_cycles, 1, 100);
   r.integer("command_timeout_ms", c.command_timeout_ms, 1, 1000);
+  ConfigReader joint_sensor = r.child("joint_sensor");
+  joint_sensor.integer("period_cycles", c.joint_sensor_period_cycles, kJointSensorPeriodMin, kJointSensorPeriodMax);
+  joint_sensor.finish();
 
   ConfigReader drives = r.child("drives");
   for (std::size_t j = 0; j < kJointCount; ++j) {
@@ -62,6 +66,7 @@ void visit_can_config(ConfigReader& r, CanConfig& c) {
     read_id(d, "feedback_id", bus.feedback_id);
     read_id(d, "emcy_id", bus.emcy_id);
     read_id(d, "heartbeat_id", bus.heartbeat_id);
+    read_id(d, "joint_sensor_id", bus.joint_sensor_id);
     d.finish();
     c.drives[j] = bus;
   }

@@ -21,6 +21,7 @@ inline constexpr std::uint32_t kSyncDefaultId = 0x080;
 inline constexpr std::uint32_t kEmcyBase = 0x080;
 inline constexpr std::uint32_t kTpdo1Base = 0x180;
 inline constexpr std::uint32_t kRpdo1Base = 0x200;
+inline constexpr std::uint32_t kTpdo2Base = 0x280;
 inline constexpr std::uint32_t kHeartbeatBase = 0x700;
 
 struct DriveBusConfig {
@@ -28,11 +29,17 @@ struct DriveBusConfig {
   std::uint32_t feedback_id = 0;   // default kTpdo1Base + node_id
   std::uint32_t emcy_id = 0;       // default kEmcyBase + node_id
   std::uint32_t heartbeat_id = 0;  // default kHeartbeatBase + node_id
+  std::uint32_t joint_sensor_id = 0;  // default kTpdo2Base + node_id
 };
 
 constexpr DriveBusConfig default_drive_bus(std::uint8_t node_id) noexcept {
-  return {node_id, kTpdo1Base + node_id, kEmcyBase + node_id, kHeartbeatBase + node_id};
+  return {node_id, kTpdo1Base + node_id, kEmcyBase + node_id, kHeartbeatBase + node_id, kTpdo2Base + node_id};
 }
+
+// joint_sensor.period_cycles: below kJointCount some joint would never be due; above 256
+// (the sequence's period) nothing changes any more.
+inline constexpr int kJointSensorPeriodMin = static_cast<int>(kJointCount);
+inline constexpr int kJointSensorPeriodMax = 256;
 
 struct CanConfig {
   std::int64_t bitrate_bps = 1'000'000;
@@ -41,9 +48,14 @@ struct CanConfig {
   bool sync_enabled = false;  // the command frame already acts as SYNC
   std::uint32_t sync_id = kSyncDefaultId;
   int heartbeat_period_ms = 100;     // drive heartbeat producer time (1017h)
-  int emcy_inhibit_ms = 10;          // min. time between two EMCYs of one drive (1015h)
+  // Min. time between two EMCYs of one drive (1015h). EMCY is informative (the fault bits
+  // are in every feedback), so a long inhibit costs no reaction time and saves bus load.
+  int emcy_inhibit_ms = 100;
   int feedback_timeout_cycles = 3;   // controller: cycles without fresh feedback -> fault
   int command_timeout_ms = 5;        // drive: time without a valid command -> bridge off
+  // Joint j sends its joint-sensor frame after answering a command whose sequence s has
+  // s % joint_sensor_period_cycles == j (joint_sensor_due()): 200 Hz per joint at 1 kHz.
+  int joint_sensor_period_cycles = 5;
   std::array<DriveBusConfig, kJointCount> drives{default_drive_bus(1), default_drive_bus(2),
                                                  default_drive_bus(3)};
 };

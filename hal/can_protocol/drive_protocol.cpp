@@ -36,6 +36,8 @@ void start_frame(CanFrame& f, std::uint32_t id, std::uint8_t len) noexcept {
 }
 
 constexpr std::uint8_t kEnableMask = 0x07;  // bit j: enable joint j
+constexpr std::uint16_t kJointSensorOkBit = 1u << kJointSensorWireBits;  // bit 14
+constexpr std::uint16_t kJointSensorReservedBit = 1u << 15;
 
 }  // namespace
 
@@ -57,6 +59,7 @@ const char* frame_name(FrameType t) noexcept {
   static constexpr const char* kFeedback[] = {"FEEDBACK_HIP", "FEEDBACK_KNEE", "FEEDBACK_ANKLE"};
   static constexpr const char* kEmcy[] = {"EMCY_HIP", "EMCY_KNEE", "EMCY_ANKLE"};
   static constexpr const char* kHeartbeat[] = {"HEARTBEAT_HIP", "HEARTBEAT_KNEE", "HEARTBEAT_ANKLE"};
+  static constexpr const char* kJointSensor[] = {"JOINT_SENSOR_HIP", "JOINT_SENSOR_KNEE", "JOINT_SENSOR_ANKLE"};
   const auto j = static_cast<std::size_t>(t.joint);
   if (j >= kJointCount) return "INVALID";
   switch (t.kind) {
@@ -66,6 +69,7 @@ const char* frame_name(FrameType t) noexcept {
     case FrameKind::kFeedback: return kFeedback[j];
     case FrameKind::kEmcy: return kEmcy[j];
     case FrameKind::kHeartbeat: return kHeartbeat[j];
+    case FrameKind::kJointSensor: return kJointSensor[j];
   }
   return "INVALID";
 }
@@ -96,6 +100,10 @@ bool DriveProtocol::classify(std::uint32_t id, FrameType& out) const noexcept {
     }
     if (id == d.heartbeat_id) {
       out = {FrameKind::kHeartbeat, joint};
+      return true;
+    }
+    if (id == d.joint_sensor_id) {
+      out = {FrameKind::kJointSensor, joint};
       return true;
     }
   }
@@ -250,6 +258,30 @@ DecodeResult DriveProtocol::decode_heartbeat(const CanFrame& in, HeartbeatMessag
   return DecodeResult::kOk;
 }
 
+EncodeResult DriveProtocol::encode_joint_sensor(const JointSensorMessage& msg, CanFrame& out) const noexcept {
+  const auto j = static_cast<std::size_t>(msg.joint);
+  if (j >= kJointCount || msg.raw > kJointSensorRawMax) return EncodeResult::kOutOfRange;
+  start_frame(out, config_.drives[j].joint_sensor_id, kJointSensorLen);
+  put_u16(&out.data[0], static_cast<std::uint16_t>(msg.raw | (msg.ok ? kJointSensorOkBit : 0u)));
+  out.data[2] = msg.sequence;
+  return EncodeResult::kOk;
+}
+
+DecodeResult DriveProtocol::decode_joint_sensor(const CanFrame& in, JointSensorMessage& out) const noexcept {
+  FrameType type;
+  if (const DecodeResult r = check(in, FrameKind::kJointSensor, kJointSensorLen, type); r != DecodeResult::kOk) {
+    return r;
+  }
+  // Every 14-bit value is a valid angle: only the reserved bit can be wrong.
+  const std::uint16_t word = get_u16(&in.data[0]);
+  if (word & kJointSensorReservedBit) return DecodeResult::kReservedBits;
+  out.joint = type.joint;
+  out.raw = static_cast<std::uint16_t>(word & kJointSensorRawMax);
+  out.ok = (word & kJointSensorOkBit) != 0;
+  out.sequence = in.data[2];
+  return DecodeResult::kOk;
+}
+
 EncodeResult DriveProtocol::encode_nmt(const NmtMessage& msg, CanFrame& out) const noexcept {
   if (!valid_nmt_command(static_cast<std::uint8_t>(msg.command)) || msg.node_id > 127) {
     return EncodeResult::kOutOfRange;
@@ -291,6 +323,7 @@ DecodeResult DriveProtocol::decode(const CanFrame& in, DecodedFrame& out) const 
     case FrameKind::kFeedback: return decode_feedback(in, out.feedback);
     case FrameKind::kEmcy: return decode_emcy(in, out.emcy);
     case FrameKind::kHeartbeat: return decode_heartbeat(in, out.heartbeat);
+    case FrameKind::kJointSensor: return decode_joint_sensor(in, out.joint_sensor);
   }
   return DecodeResult::kUnknownId;
 }

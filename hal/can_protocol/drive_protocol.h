@@ -15,11 +15,18 @@ inline constexpr std::uint8_t kEmcyLen = 8;
 inline constexpr std::uint8_t kHeartbeatLen = 1;
 inline constexpr std::uint8_t kNmtLen = 2;
 inline constexpr std::uint8_t kSyncLen = 0;
+inline constexpr std::uint8_t kJointSensorLen = 3;
+
+// The joint-sensor frame carries 14-bit readings; a board whose sensors have more bits
+// cannot be carried and must be refused where the board is loaded.
+inline constexpr int kJointSensorWireBits = 14;
+inline constexpr std::uint16_t kJointSensorRawMax = (1u << kJointSensorWireBits) - 1;
 
 inline constexpr double kDutyScale = 32767.0;     // raw = duty * 32767; raw -32768 is invalid
 inline constexpr double kCurrentScale_mA = 1000.0; // raw = current_A * 1000; raw -32768 is invalid
 
-// DBC message name: COMMAND, SYNC, NMT, FEEDBACK_<JOINT>, EMCY_<JOINT>, HEARTBEAT_<JOINT>.
+// DBC message name: COMMAND, SYNC, NMT, FEEDBACK_<JOINT>, EMCY_<JOINT>, HEARTBEAT_<JOINT>,
+// JOINT_SENSOR_<JOINT>.
 const char* frame_name(FrameType t) noexcept;
 
 class DriveProtocol {
@@ -36,6 +43,7 @@ class DriveProtocol {
   DecodeResult decode_feedback(const CanFrame& in, FeedbackMessage& out) const noexcept;
   DecodeResult decode_emcy(const CanFrame& in, EmcyMessage& out) const noexcept;
   DecodeResult decode_heartbeat(const CanFrame& in, HeartbeatMessage& out) const noexcept;
+  DecodeResult decode_joint_sensor(const CanFrame& in, JointSensorMessage& out) const noexcept;
   EncodeResult encode_nmt(const NmtMessage& msg, CanFrame& out) const noexcept;
   EncodeResult encode_sync(CanFrame& out) const noexcept;
 
@@ -44,6 +52,8 @@ class DriveProtocol {
   EncodeResult encode_feedback(const FeedbackMessage& msg, CanFrame& out) const noexcept;
   EncodeResult encode_emcy(const EmcyMessage& msg, CanFrame& out) const noexcept;
   EncodeResult encode_heartbeat(const HeartbeatMessage& msg, CanFrame& out) const noexcept;
+  // kOutOfRange (nothing written) when raw > kJointSensorRawMax.
+  EncodeResult encode_joint_sensor(const JointSensorMessage& msg, CanFrame& out) const noexcept;
   DecodeResult decode_nmt(const CanFrame& in, NmtMessage& out) const noexcept;
   DecodeResult decode_sync(const CanFrame& in) const noexcept;
 

@@ -30,7 +30,8 @@ inline constexpr std::uint8_t kManufacturer = 1u << 7;
 inline constexpr std::uint16_t kAllDriveFaults =
     drive_fault::kOvercurrent | drive_fault::kOvertemperature | drive_fault::kUndervoltage |
     drive_fault::kOvervoltage | drive_fault::kEncoder | drive_fault::kCommandTimeout | drive_fault::kInternal;
-inline constexpr std::uint16_t kAllStatusBits = status::kReady | status::kEnabled | status::kFault;
+inline constexpr std::uint16_t kAllStatusBits =
+    status::kReady | status::kEnabled | status::kFault | status::kSafeTorqueOff | status::kMotorPower;
 
 // The EMCY code a drive sends when `new_fault` (one drive_fault bit) latches.
 constexpr std::uint16_t emcy_code_for(std::uint16_t new_fault) noexcept {

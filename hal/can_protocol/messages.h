@@ -28,7 +28,7 @@ enum class EncodeResult : std::uint8_t {
   kOutOfRange = 1,  // non-finite or out-of-range physical value: nothing was written
 };
 
-enum class FrameKind : std::uint8_t { kNmt, kSync, kCommand, kFeedback, kEmcy, kHeartbeat };
+enum class FrameKind : std::uint8_t { kNmt, kSync, kCommand, kFeedback, kEmcy, kHeartbeat, kJointSensor };
 
 // What an identifier means under a given configuration; `joint` only for per-drive kinds.
 struct FrameType {
@@ -52,6 +52,15 @@ struct FeedbackMessage {
   std::uint16_t status = 0;  // status::*
   std::uint16_t faults = 0;  // drive_fault::*
   std::uint8_t sequence = 0; // sequence of the command this sample answers
+};
+
+// Drive -> controller, right after the feedback of the commands its schedule selects
+// (joint_sensor_due()): the joint-side absolute sensor, sampled when that command arrived.
+struct JointSensorMessage {
+  Joint joint = Joint::kHip;
+  std::uint16_t raw = 0;     // 0 .. 2^14 - 1 per joint revolution (kJointSensorWireBits)
+  bool ok = false;           // the sensor reports a valid reading
+  std::uint8_t sequence = 0; // sequence of the command at whose reception it was sampled
 };
 
 // CiA 301 NMT command specifiers.
@@ -95,6 +104,7 @@ struct DecodedFrame {
   FeedbackMessage feedback{};
   EmcyMessage emcy{};
   HeartbeatMessage heartbeat{};
+  JointSensorMessage joint_sensor{};
 };
 
 // Frames seen, by DecodeResult. Rejected frames are counted here and never used.

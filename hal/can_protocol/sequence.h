@@ -1,6 +1,7 @@
 #pragma once
 // 8-bit sequence counters and 24-bit encoder counts: the two wrapping fields of the protocol.
 // Pure, constexpr; real-time safe.
+#include <cstddef>
 #include <cstdint>
 
 namespace llrr::hal {
@@ -23,6 +24,14 @@ constexpr SampleVerdict judge_sample(std::uint8_t latest_sent, bool have_previou
                                      std::uint8_t answered) noexcept {
   if (have_previous && answered == previous_answered) return SampleVerdict::kDuplicate;
   return sequence_age(latest_sent, answered) == 0 ? SampleVerdict::kFresh : SampleVerdict::kStale;
+}
+
+// The joint-sensor schedule: after answering the command with sequence `s`, drive `joint`
+// (0 hip, 1 knee, 2 ankle) also sends its joint-sensor frame when s % period == joint. The
+// schedule repeats with the 8-bit sequence, every 256 commands; a period that does not
+// divide 256 gives one short interval at the wrap (255 -> 0).
+constexpr bool joint_sensor_due(std::uint8_t sequence, int period_cycles, std::size_t joint) noexcept {
+  return period_cycles > 0 && static_cast<std::size_t>(sequence % period_cycles) == joint;
 }
 
 inline constexpr int kEncoderWireBits = 24;

@@ -28,21 +28,46 @@ TEST(BusLoad, WorstCaseFrameLengthsMatchHandComputation) {
   EXPECT_EQ(worst_case_frame_bits(8), 135);           // the classic figure for 8 bytes
 }
 
+// Joint-sensor frames in one 256-command sequence period, counted per joint without the
+// codec's schedule: joint j is due at s = j, j + P, j + 2P, ... <= 255.
+double joint_sensor_frames_per_cycle_by_hand(int period) {
+  int frames = 0;
+  for (int j = 0; j < 3; ++j) frames += (255 - j) / period + 1;
+  return frames / 256.0;
+}
+
+TEST(BusLoad, JointSensorScheduleCountsMatchHandComputation) {
+  EXPECT_DOUBLE_EQ(joint_sensor_frames_per_cycle_by_hand(5), 154 / 256.0);  // 52 + 51 + 51
+  for (int period : {3, 4, 5, 7, 10, 64, 100, 255, 256}) {
+    CanConfig c;
+    c.joint_sensor_period_cycles = period;
+    EXPECT_DOUBLE_EQ(joint_sensor_frames_per_cycle(c), joint_sensor_frames_per_cycle_by_hand(period)) << period;
+  }
+  CanConfig c;
+  c.joint_sensor_period_cycles = 3;  // every command answered by exactly one joint
+  EXPECT_DOUBLE_EQ(joint_sensor_frames_per_cycle(c), 1.0);
+}
+
 TEST(BusLoad, PerCycleSumForAHandWorkedConfig) {
-  CanConfig c;  // heartbeat 100 ms, EMCY inhibit 10 ms, no SYNC
+  CanConfig c;  // heartbeat 100 ms, EMCY inhibit 100 ms, joint sensor every 5 commands, no SYNC
   const BusLoad l = worst_case_bus_load(c, 1000.0, 1e6);
-  // command 135 + 3 feedback 405 + 3 heartbeats of 65 bits per 100 cycles
-  // + 3 EMCYs of 135 bits per 10 cycles.
-  const double expected = 135 + 405 + 3 * 65 / 100.0 + 3 * 135 / 10.0;
+  // command 135 + 3 feedback 405 + 154 joint-sensor frames of 85 bits per 256 cycles
+  // + 3 heartbeats of 65 bits per 100 cycles + 3 EMCYs of 135 bits per 100 cycles.
+  const double expected = 135 + 405 + 85 * 154 / 256.0 + 3 * 65 / 100.0 + 3 * 135 / 100.0;
   EXPECT_NEAR(l.bits_per_cycle, expected, 1e-9);
   EXPECT_NEAR(l.load_percent, expected * 1000 / 1e6 * 100, 1e-9);
+  EXPECT_NEAR(l.bits_per_cycle, 597.1328125, 1e-9);
   c.sync_enabled = true;
   EXPECT_NEAR(worst_case_bus_load(c, 1000.0, 1e6).bits_per_cycle, expected + 55, 1e-9);
   c.sync_enabled = false;
   const BusLoad slow = worst_case_bus_load(c, 500.0, 500e3);
-  const double expected_slow = 540 + 3 * 65 / 50.0 + 3 * 135 / 5.0;
+  const double expected_slow = 540 + 85 * 154 / 256.0 + 3 * 65 / 50.0 + 3 * 135 / 50.0;
   EXPECT_NEAR(slow.bits_per_cycle, expected_slow, 1e-9);
   EXPECT_NEAR(slow.load_percent, expected_slow * 500 / 500e3 * 100, 1e-9);
+  c.joint_sensor_period_cycles = 10;
+  c.emcy_inhibit_ms = 10;
+  EXPECT_NEAR(worst_case_bus_load(c, 1000.0, 1e6).bits_per_cycle,
+              540 + 85 * 78 / 256.0 + 3 * 65 / 100.0 + 3 * 135 / 10.0, 1e-9);
 }
 
 TEST(BusLoad, ShippedBoardsStayWithinTheBudgetAt1kHzOn1Mbit) {
@@ -51,6 +76,34 @@ TEST(BusLoad, ShippedBoardsStayWithinTheBudgetAt1kHzOn1Mbit) {
     const BusLoad l = worst_case_bus_load(c, 1000.0, 1e6);
     EXPECT_LE(l.load_percent, kBusLoadBudgetPercent) << board;
   }
+}
+
+// llrr-canload on each shipped board: 59.7 %, the figure worked out by hand from the frame
+// lengths and the boards' rates, and the joint-sensor line it is made of.
+TEST(CanLoadTool, ShippedBoardsReportTheHandComputedWorstCase) {
+  const double bits = 135 + 3 * 135 + 85 * joint_sensor_frames_per_cycle_by_hand(5) + 3 * 65 / 100.0 + 3 * 135 / 100.0;
+  for (const char* board : {"llrr-controller", "vcan-bench"}) {
+    const llrr::test::CommandResult r =
+        llrr::test::run_command(kBin + "/llrr-canload --check --json --board " + kRoot + "/boards/" + board + "/can.yaml");
+    ASSERT_EQ(r.exit_code, 0) << board << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_NEAR(j.at("bits_per_cycle").get<double>(), bits, 1e-9) << board;
+    EXPECT_NEAR(j.at("load_percent").get<double>(), bits / 10.0, 1e-9) << board;
+    EXPECT_LE(j.at("load_percent").get<double>(), 60.0) << board;
+    bool seen = false;
+    for (const auto& f : j.at("frames")) {
+      if (f.at("name") != "joint_sensor") continue;
+      seen = true;
+      EXPECT_EQ(f.at("payload_bytes"), 3);
+      EXPECT_EQ(f.at("frame_bits"), 85);
+      EXPECT_NEAR(f.at("frames_per_cycle").get<double>(), 154 / 256.0, 1e-12);
+    }
+    EXPECT_TRUE(seen) << r.out;
+  }
+  const llrr::test::CommandResult text =
+      llrr::test::run_command(kBin + "/llrr-canload --board " + kRoot + "/boards/llrr-controller/can.yaml");
+  EXPECT_NE(text.out.find("load_percent 59.71 (budget 60 %)"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("joint_sensor"), std::string::npos) << text.out;
 }
 
 std::string run(const std::string& cmd, int& rc) {
@@ -70,8 +123,9 @@ TEST(CanLoadTool, JsonAgreesWithTheLibraryAndHonoursRateAndBitrate) {
   j = nlohmann::json::parse(
       run(kBin + "/llrr-canload --board " + board + " --rate-hz 500 --bitrate 500000 --json", rc));
   EXPECT_EQ(rc, 0);
-  EXPECT_NEAR(j.at("bits_per_cycle").get<double>(), 540 + 3 * 65 / 50.0 + 3 * 135 / 5.0, 1e-9);
-  EXPECT_NEAR(j.at("load_percent").get<double>(), (540 + 3 * 65 / 50.0 + 3 * 135 / 5.0) * 500 / 500e3 * 100, 1e-9);
+  const double slow = 540 + 85 * 154 / 256.0 + 3 * 65 / 50.0 + 3 * 135 / 50.0;
+  EXPECT_NEAR(j.at("bits_per_cycle").get<double>(), slow, 1e-9);
+  EXPECT_NEAR(j.at("load_percent").get<double>(), slow * 500 / 500e3 * 100, 1e-9);
 }
 
 TEST(CanLoadTool, TextNamesTheFigures) {

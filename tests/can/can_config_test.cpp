@@ -42,7 +42,10 @@ TEST(CanConfig, ShippedBoardsLoadWithTheCiA301Defaults) {
       EXPECT_EQ(c.drives[j].feedback_id, 0x181 + j);
       EXPECT_EQ(c.drives[j].emcy_id, 0x081 + j);
       EXPECT_EQ(c.drives[j].heartbeat_id, 0x701 + j);
+      EXPECT_EQ(c.drives[j].joint_sensor_id, 0x281 + j);  // TPDO2
     }
+    EXPECT_EQ(c.joint_sensor_period_cycles, 5);
+    EXPECT_EQ(c.emcy_inhibit_ms, 100);
     EXPECT_EQ(check_can_ids(c), nullptr);
   }
 }
@@ -58,6 +61,36 @@ TEST(CanConfig, IdsFollowNodeIdsUnlessOverridden) {
   EXPECT_EQ(c.heartbeat_period_ms, 50);
   EXPECT_TRUE(c.sync_enabled);
   EXPECT_EQ(c.sync_id, 0x081u);
+  EXPECT_EQ(c.drives[2].joint_sensor_id, 0x28Cu);
+}
+
+TEST(CanConfig, JointSensorPeriodAndIdsAreReadAndChecked) {
+  const CanConfig defaults = from_text("{}\n");
+  EXPECT_EQ(defaults.joint_sensor_period_cycles, 5);
+  EXPECT_EQ(defaults.emcy_inhibit_ms, 100);
+  const CanConfig c = from_text("joint_sensor: {period_cycles: 10}\ndrives:\n  knee: {joint_sensor_id: 0x2A0}\n");
+  EXPECT_EQ(c.joint_sensor_period_cycles, 10);
+  EXPECT_EQ(c.drives[0].joint_sensor_id, 0x281u);
+  EXPECT_EQ(c.drives[1].joint_sensor_id, 0x2A0u);
+  EXPECT_EQ(c.drives[1].feedback_id, 0x182u);
+  EXPECT_EQ(from_text("joint_sensor: {period_cycles: 3}\n").joint_sensor_period_cycles, 3);
+  EXPECT_EQ(from_text("joint_sensor: {period_cycles: 256}\n").joint_sensor_period_cycles, 256);
+  for (const char* bad : {"2", "257", "0", "-5"}) {
+    const std::string e = error_of(std::string("joint_sensor: {period_cycles: ") + bad + "}\n");
+    EXPECT_NE(e.find("test.yaml"), std::string::npos) << e;
+    EXPECT_NE(e.find("joint_sensor.period_cycles"), std::string::npos) << e;
+    EXPECT_NE(e.find(bad), std::string::npos) << e;
+    EXPECT_NE(e.find("[3, 256]"), std::string::npos) << e;
+  }
+  EXPECT_NE(error_of("joint_sensor: {period: 5}\n").find("unknown key"), std::string::npos);
+  // The joint-sensor ids take part in the duplicate check, against every other id.
+  for (const char* clash : {"drives:\n  knee: {joint_sensor_id: 0x281}\n", "drives:\n  hip: {joint_sensor_id: 0x182}\n",
+                            "drives:\n  ankle: {joint_sensor_id: 0x200}\n", "drives:\n  hip: {joint_sensor_id: 0x000}\n",
+                            "drives:\n  hip: {feedback_id: 0x283}\n",
+                            "drives:\n  hip: {joint_sensor_id: 0x080}\nsync: {enabled: true}\n"}) {
+    EXPECT_NE(error_of(clash).find("CAN ids must be unique"), std::string::npos) << clash;
+  }
+  EXPECT_NE(error_of("drives:\n  hip: {joint_sensor_id: 0x800}\n").find("drives.hip.joint_sensor_id"), std::string::npos);
 }
 
 TEST(CanConfig, ErrorsNameFileKeyValueAndRange) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <filesystem>
 #include <iterator>
@@ -45,6 +46,7 @@ std::uint8_t expected_len(FrameKind k) {
     case FrameKind::kFeedback: return kFeedbackLen;
     case FrameKind::kEmcy: return kEmcyLen;
     case FrameKind::kHeartbeat: return kHeartbeatLen;
+    case FrameKind::kJointSensor: return kJointSensorLen;
   }
   return 0xFF;
 }
@@ -93,11 +95,11 @@ TEST_F(DbcAgreement, NodesMessagesIdsAndLengthsMatchTheCodec) {
     const bool from_controller = t.kind == FrameKind::kNmt || t.kind == FrameKind::kSync ||
                                  t.kind == FrameKind::kCommand;
     const std::string name = frame_name(t);
-    EXPECT_EQ(m.transmitter, from_controller ? std::string("CONTROLLER") : "DRIVE_" + name.substr(name.find('_') + 1))
+    EXPECT_EQ(m.transmitter, from_controller ? std::string("CONTROLLER") : "DRIVE_" + name.substr(name.rfind('_') + 1))
         << m.name;
     seen.insert(m.name);
   }
-  // Conversely every id the codec knows is in the DBC (NMT, SYNC, COMMAND, 3 x 3 per drive).
+  // Conversely every id the codec knows is in the DBC (NMT, SYNC, COMMAND, 4 per drive x 3).
   int known = 0;
   for (std::uint32_t id = 0; id <= kCanStandardIdMax; ++id) {
     FrameType t;
@@ -105,8 +107,8 @@ TEST_F(DbcAgreement, NodesMessagesIdsAndLengthsMatchTheCodec) {
     ++known;
     EXPECT_TRUE(seen.count(frame_name(t))) << frame_name(t) << " missing from the DBC";
   }
-  EXPECT_EQ(known, 12);
-  EXPECT_EQ(dbc.messages.size(), 12u);
+  EXPECT_EQ(known, 15);
+  EXPECT_EQ(dbc.messages.size(), 15u);
 }
 
 TEST_F(DbcAgreement, SignalRangesMatchTheCodecScaling) {
@@ -117,6 +119,17 @@ TEST_F(DbcAgreement, SignalRangesMatchTheCodecScaling) {
   const test::DbcSignal& current = *msg("FEEDBACK_ANKLE").signal("current");
   EXPECT_DOUBLE_EQ(current.scale, 1.0 / kCurrentScale_mA);
   EXPECT_DOUBLE_EQ(current.max, 32767 / kCurrentScale_mA);
+  // The status bits of hal::status sit at bit 40 + their index.
+  const test::DbcMessage& fb = msg("FEEDBACK_HIP");
+  EXPECT_EQ(fb.signal("status_sto")->start_bit, 40 + std::countr_zero(status::kSafeTorqueOff));
+  EXPECT_EQ(fb.signal("status_motor_power")->start_bit, 40 + std::countr_zero(status::kMotorPower));
+  for (const char* j : {"HIP", "KNEE", "ANKLE"}) {
+    const test::DbcSignal& raw = *msg(std::string("JOINT_SENSOR_") + j).signal("joint_angle_raw");
+    EXPECT_EQ(raw.length, kJointSensorWireBits);
+    EXPECT_FALSE(raw.is_signed);
+    EXPECT_DOUBLE_EQ(raw.max, kJointSensorRawMax);
+    EXPECT_EQ(raw.unit, "counts");
+  }
 }
 
 TEST_F(DbcAgreement, CodecEncodingReadsBackThroughTheDbc) {
@@ -146,7 +159,8 @@ TEST_F(DbcAgreement, CodecEncodingReadsBackThroughTheDbc) {
     fb.encoder_counts = counts(rng);
     fb.current_A = amps(rng);
     fb.faults = static_cast<std::uint16_t>(byte(rng) & 0x7F);
-    fb.status = static_cast<std::uint16_t>((byte(rng) & 0x3) | (fb.faults ? status::kFault : 0));
+    // ready, enabled, STO and motor power at random (bits 0, 1, 3, 4); fault follows the faults.
+    fb.status = static_cast<std::uint16_t>((byte(rng) & 0x1B) | (fb.faults ? status::kFault : 0));
     fb.sequence = seq;
     ASSERT_EQ(protocol.encode_feedback(fb, f), EncodeResult::kOk);
     DecodedFrame d;
@@ -162,6 +176,25 @@ TEST_F(DbcAgreement, CodecEncodingReadsBackThroughTheDbc) {
     EXPECT_EQ(fm.signal("status_fault")->raw(f.data), fb.faults ? 1 : 0);
     EXPECT_EQ(fm.signal("fault_encoder")->raw(f.data), (fb.faults & drive_fault::kEncoder) ? 1 : 0);
     EXPECT_EQ(fm.signal("sequence")->raw(f.data), seq);
+    EXPECT_EQ(fm.signal("status_sto")->raw(f.data), (fb.status & status::kSafeTorqueOff) ? 1 : 0);
+    EXPECT_EQ(fm.signal("status_motor_power")->raw(f.data), (fb.status & status::kMotorPower) ? 1 : 0);
+    EXPECT_EQ(fm.signal("status_ready")->raw(f.data), (fb.status & status::kReady) ? 1 : 0);
+    expect_same(f, d);
+
+    JointSensorMessage js;
+    js.joint = static_cast<Joint>((i + 1) % 3);
+    js.raw = static_cast<std::uint16_t>(std::uniform_int_distribution<int>(0, kJointSensorRawMax)(rng));
+    js.ok = byte(rng) & 1;
+    js.sequence = seq;
+    ASSERT_EQ(protocol.encode_joint_sensor(js, f), EncodeResult::kOk);
+    ASSERT_EQ(protocol.decode(f, d), DecodeResult::kOk);
+    const test::DbcMessage& jm = msg(frame_name(d.type));
+    EXPECT_EQ(jm.id, f.id);
+    EXPECT_EQ(jm.dlc, f.len);
+    EXPECT_EQ(jm.name, std::string("JOINT_SENSOR_") + (js.joint == Joint::kHip ? "HIP" : js.joint == Joint::kKnee ? "KNEE" : "ANKLE"));
+    EXPECT_EQ(jm.signal("joint_angle_raw")->raw(f.data), js.raw);
+    EXPECT_EQ(jm.signal("joint_sensor_ok")->raw(f.data), js.ok ? 1 : 0);
+    EXPECT_EQ(jm.signal("sequence")->raw(f.data), seq);
     expect_same(f, d);
   }
 }

@@ -23,8 +23,10 @@ std::vector<CanFrame> valid_frames() {
           make(0x200, {0, 0, 0, 0, 0, 0, 0x07, 1}),
           make(0x181, {1, 2, 3, 4, 5, 0x03, 0x00, 9}),
           make(0x182, {1, 2, 3, 4, 5, 0x07, 0x40, 9}),
+          make(0x183, {1, 2, 3, 4, 5, 0x18, 0x00, 9}),  // STO open, motor power present
           make(0x083, {0x10, 0x23, 0x03, 0x02, 0x01, 0, 0, 0}),
-          make(0x701, {0x05})};
+          make(0x701, {0x05}),
+          make(0x282, {0x34, 0x52, 9})};
 }
 
 class Malformed : public ::testing::Test {
@@ -39,7 +41,7 @@ class Malformed : public ::testing::Test {
 
 TEST_F(Malformed, TheValidFramesAreValid) {
   for (const CanFrame& f : valid_frames()) EXPECT_EQ(decode(f), DecodeResult::kOk) << std::hex << f.id;
-  EXPECT_EQ(stats.accepted(), 6u);
+  EXPECT_EQ(stats.accepted(), 8u);
   EXPECT_EQ(stats.rejected(), 0u);
 }
 
@@ -59,7 +61,8 @@ TEST_F(Malformed, EveryWrongLengthIsRejected) {
 }
 
 TEST_F(Malformed, EveryUnknownIdIsRejected) {
-  const std::set<std::uint32_t> ours{0x000, 0x200, 0x181, 0x182, 0x183, 0x081, 0x082, 0x083, 0x701, 0x702, 0x703};
+  const std::set<std::uint32_t> ours{0x000, 0x200, 0x181, 0x182, 0x183, 0x081, 0x082, 0x083,
+                                     0x701, 0x702, 0x703, 0x281, 0x282, 0x283};
   std::uint64_t unknown = 0;
   for (std::uint32_t id = 0; id <= 0x7FF; ++id) {
     const DecodeResult r = decode(make(id, {0, 0, 0, 0, 0, 0, 0, 0}));
@@ -86,7 +89,7 @@ TEST_F(Malformed, ExtendedRemoteAndErrorFramesAreUnsupported) {
     f.error = true;
     EXPECT_EQ(decode(f), DecodeResult::kUnsupported);
   }
-  EXPECT_EQ(stats.of(DecodeResult::kUnsupported), 18u);
+  EXPECT_EQ(stats.of(DecodeResult::kUnsupported), 3u * valid_frames().size());
 }
 
 TEST_F(Malformed, InvalidDutyAndCurrentAreOutOfRange) {
@@ -110,8 +113,18 @@ TEST_F(Malformed, ReservedBitsAreRejected) {
   int n = 0;
   for (int bit = 3; bit < 8; ++bit) {
     EXPECT_EQ(decode(make(0x200, {0, 0, 0, 0, 0, 0, 1 << bit, 0})), DecodeResult::kReservedBits);
+    ++n;
+  }
+  // Status bits 3 (STO) and 4 (motor power) are signals; 5..7 stay reserved.
+  for (int bit = 5; bit < 8; ++bit) {
     EXPECT_EQ(decode(make(0x181, {0, 0, 0, 0, 0, 1 << bit, 0, 0})), DecodeResult::kReservedBits);
+    EXPECT_EQ(decode(make(0x181, {0, 0, 0, 0, 0, 0x18 | (1 << bit), 0, 0})), DecodeResult::kReservedBits);
     n += 2;
+  }
+  // Joint sensor: bit 15 is reserved, whatever the angle and the ok bit.
+  for (int hi : {0x80, 0xBF, 0xC0, 0xFF}) {
+    EXPECT_EQ(decode(make(0x283, {0x00, hi, 3})), DecodeResult::kReservedBits) << hi;
+    ++n;
   }
   EXPECT_EQ(decode(make(0x181, {0, 0, 0, 0, 0, 0x04, 0x80, 0})), DecodeResult::kReservedBits);
   EXPECT_EQ(decode(make(0x081, {0x10, 0x23, 0x03, 0x00, 0x81, 0, 0, 0})), DecodeResult::kReservedBits);
@@ -123,6 +136,33 @@ TEST_F(Malformed, ReservedBitsAreRejected) {
     ++n;
   }
   EXPECT_EQ(stats.of(DecodeResult::kReservedBits), static_cast<std::uint64_t>(n));
+}
+
+TEST_F(Malformed, StoAndMotorPowerBitsAreAcceptedInAnyCombination) {
+  for (int st : {0x00, 0x08, 0x10, 0x18, 0x1B, 0x09}) {
+    DecodedFrame d;
+    ASSERT_EQ(p.decode(make(0x182, {0, 0, 0, 0, 0, st, 0, 7}), d, stats), DecodeResult::kOk) << st;
+    EXPECT_EQ(d.feedback.status, st);
+    EXPECT_EQ((d.feedback.status & status::kSafeTorqueOff) != 0, (st & 0x08) != 0);
+    EXPECT_EQ((d.feedback.status & status::kMotorPower) != 0, (st & 0x10) != 0);
+  }
+  // With a fault the fault rule still holds.
+  EXPECT_EQ(decode(make(0x182, {0, 0, 0, 0, 0, 0x1C, 0x00, 7})), DecodeResult::kInconsistent);
+  EXPECT_EQ(decode(make(0x182, {0, 0, 0, 0, 0, 0x1C, 0x01, 7})), DecodeResult::kOk);
+}
+
+TEST_F(Malformed, EveryJointSensorReadingIsAValidAngle) {
+  for (int word = 0; word < 0x8000; ++word) {
+    DecodedFrame d;
+    const CanFrame f = make(0x281, {word & 0xFF, word >> 8, 200});
+    ASSERT_EQ(p.decode(f, d, stats), DecodeResult::kOk) << word;
+    ASSERT_EQ(d.type.kind, FrameKind::kJointSensor);
+    ASSERT_EQ(d.joint_sensor.raw, word & 0x3FFF);
+    ASSERT_EQ(d.joint_sensor.ok, (word & 0x4000) != 0);
+    ASSERT_EQ(d.joint_sensor.sequence, 200);
+  }
+  EXPECT_EQ(stats.accepted(), 0x8000u);
+  EXPECT_EQ(stats.rejected(), 0u);
 }
 
 TEST_F(Malformed, ContradictoryFieldsAreInconsistent) {
@@ -154,6 +194,9 @@ TEST_F(Malformed, TypedDecodersRejectOtherKinds) {
   EXPECT_EQ(p.decode_feedback(make(0x200, {0, 0, 0, 0, 0, 0, 0, 0}), fb), DecodeResult::kWrongKind);
   EXPECT_EQ(p.decode_command(make(0x181, {0, 0, 0, 0, 0, 0, 0, 0}), cmd), DecodeResult::kWrongKind);
   EXPECT_EQ(p.decode_feedback(make(0x185, {0, 0, 0, 0, 0, 0, 0, 0}), fb), DecodeResult::kUnknownId);
+  JointSensorMessage js;
+  EXPECT_EQ(p.decode_joint_sensor(make(0x181, {0, 0, 0, 0, 0, 0, 0, 0}), js), DecodeResult::kWrongKind);
+  EXPECT_EQ(p.decode_feedback(make(0x281, {0, 0, 0}), fb), DecodeResult::kWrongKind);
 }
 
 TEST_F(Malformed, RejectedFramesLeaveTheOutputUntouched) {
@@ -168,6 +211,13 @@ TEST_F(Malformed, RejectedFramesLeaveTheOutputUntouched) {
   EXPECT_EQ(p.decode_command(make(0x200, {1, 0, 0, 0, 0, 0, 0x08, 5}), cmd), DecodeResult::kReservedBits);
   EXPECT_EQ(cmd.sequence, 99);
   EXPECT_EQ(cmd.command.joints[0].duty, 0.0f);
+  JointSensorMessage js;
+  js.raw = 1234;
+  js.sequence = 55;
+  EXPECT_EQ(p.decode_joint_sensor(make(0x281, {0xFF, 0xFF, 1}), js), DecodeResult::kReservedBits);
+  EXPECT_EQ(p.decode_joint_sensor(make(0x281, {0xFF, 0x3F}), js), DecodeResult::kBadLength);
+  EXPECT_EQ(js.raw, 1234);
+  EXPECT_EQ(js.sequence, 55);
 }
 
 }  // namespace

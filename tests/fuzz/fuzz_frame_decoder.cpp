@@ -20,6 +20,7 @@ CanConfig overridden_config() {
   c.command_id = 0x010;
   c.drives[0] = default_drive_bus(0x7F);
   c.drives[1].feedback_id = 0x7FF;
+  c.drives[2].joint_sensor_id = 0x300;
   return c;
 }
 
@@ -37,6 +38,7 @@ void check_canonical(const DriveProtocol& p, const CanFrame& f, const DecodedFra
     case FrameKind::kFeedback: r = p.encode_feedback(d.feedback, again); break;
     case FrameKind::kEmcy: r = p.encode_emcy(d.emcy, again); break;
     case FrameKind::kHeartbeat: r = p.encode_heartbeat(d.heartbeat, again); break;
+    case FrameKind::kJointSensor: r = p.encode_joint_sensor(d.joint_sensor, again); break;
   }
   if (r != EncodeResult::kOk || !same(f, again)) __builtin_trap();
 }
@@ -74,6 +76,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   EmcyMessage em;
   HeartbeatMessage hb;
   NmtMessage nmt;
+  JointSensorMessage js;
   const bool ok = r == DecodeResult::kOk;
   const FrameKind k = d.type.kind;
   if ((p.decode_feedback(f, fb) == DecodeResult::kOk) != (ok && k == FrameKind::kFeedback)) __builtin_trap();
@@ -81,6 +84,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if ((p.decode_emcy(f, em) == DecodeResult::kOk) != (ok && k == FrameKind::kEmcy)) __builtin_trap();
   if ((p.decode_heartbeat(f, hb) == DecodeResult::kOk) != (ok && k == FrameKind::kHeartbeat)) __builtin_trap();
   if ((p.decode_nmt(f, nmt) == DecodeResult::kOk) != (ok && k == FrameKind::kNmt)) __builtin_trap();
+  if ((p.decode_joint_sensor(f, js) == DecodeResult::kOk) != (ok && k == FrameKind::kJointSensor)) __builtin_trap();
   if ((p.decode_sync(f) == DecodeResult::kOk) != (ok && k == FrameKind::kSync)) __builtin_trap();
   if (f.error) (void)llrr::tools::error_frame_signals(f.id, f.data, f.len);
   return 0;
