@@ -55,6 +55,8 @@ SignalList signals_of(const hal::DecodedFrame& f) noexcept {
       s.add("status_ready", bit(m.status, hal::status::kReady));
       s.add("status_enabled", bit(m.status, hal::status::kEnabled));
       s.add("status_fault", bit(m.status, hal::status::kFault));
+      s.add("status_sto", bit(m.status, hal::status::kSafeTorqueOff));
+      s.add("status_motor_power", bit(m.status, hal::status::kMotorPower));
       add_faults(s, m.faults);
       s.add("sequence", m.sequence);
       break;
@@ -66,6 +68,11 @@ SignalList signals_of(const hal::DecodedFrame& f) noexcept {
       add_faults(s, f.emcy.faults);
       break;
     case hal::FrameKind::kHeartbeat: s.add("nmt_state", static_cast<double>(f.heartbeat.state)); break;
+    case hal::FrameKind::kJointSensor:
+      s.add("joint_angle_raw", f.joint_sensor.raw, "counts");
+      s.add("joint_sensor_ok", f.joint_sensor.ok ? 1 : 0);
+      s.add("sequence", f.joint_sensor.sequence);
+      break;
   }
   return s;
 }

@@ -71,10 +71,10 @@ int run(int argc, char** argv) {
     std::cout << j.dump() << '\n';
   } else {
     std::printf("worst case per %.6g Hz cycle at %.6g bit/s (bit stuffing included):\n", rate_hz, bitrate);
-    std::printf("  %-10s %5s %10s %16s %14s\n", "frame", "bytes", "bits/frame", "frames/cycle", "bits/cycle");
+    std::printf("  %-12s %5s %10s %16s %14s\n", "frame", "bytes", "bits/frame", "frames/cycle", "bits/cycle");
     for (std::size_t i = 0; i < load.item_count; ++i) {
       const auto& it = load.items[i];
-      std::printf("  %-10s %5d %10d %16.4f %14.2f\n", it.name, it.payload_bytes, it.frame_bits,
+      std::printf("  %-12s %5d %10d %16.4f %14.2f\n", it.name, it.payload_bytes, it.frame_bits,
                   it.frames_per_cycle, it.bits_per_cycle);
     }
     std::printf("bits_per_cycle %.2f\nload_percent %.2f (budget %.0f %%)\n", load.bits_per_cycle, load.load_percent,

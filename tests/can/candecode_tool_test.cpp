@@ -80,7 +80,9 @@ TEST(CanDecode, JsonFramesOfTheSampleLog) {
   EXPECT_EQ(hip["status_fault"], 0);
   EXPECT_EQ(hip["fault_overcurrent"], 0);
   EXPECT_EQ(hip["sequence"], 42);
-  EXPECT_EQ(hip.size(), 13u);
+  EXPECT_EQ(hip["status_sto"], 0);
+  EXPECT_EQ(hip["status_motor_power"], 0);
+  EXPECT_EQ(hip.size(), 15u);
 
   // 182#FEFFFF 2EFB 07 11 2A: -2 counts, -1.234 A, fault with overcurrent + encoder.
   const auto& knee = frames[4]["signals"];
@@ -132,6 +134,62 @@ TEST(CanDecode, JsonFramesOfTheSampleLog) {
   EXPECT_NE(r.err.find("NMT 2"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("undecodable 7"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("malformed lines 0"), std::string::npos) << r.err;
+}
+
+// tests/can/data/joint_sensor.log, values worked out by hand from PROTOCOL.md.
+TEST(CanDecode, JointSensorFramesAndTheStoAndMotorPowerBits) {
+  const std::string log = kRoot + "/tests/can/data/joint_sensor.log";
+  const llrr::test::CommandResult r = run("--json " + log);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto frames = json_lines(r.out);
+  ASSERT_EQ(frames.size(), 8u);
+
+  // 181#E80300 DC05 13 00 0A: ready + enabled + motor power, STO closed.
+  const auto& hip = frames[1]["signals"];
+  EXPECT_EQ(frames[1]["frame"], "FEEDBACK_HIP");
+  EXPECT_EQ(hip["status_ready"], 1);
+  EXPECT_EQ(hip["status_enabled"], 1);
+  EXPECT_EQ(hip["status_fault"], 0);
+  EXPECT_EQ(hip["status_sto"], 0);
+  EXPECT_EQ(hip["status_motor_power"], 1);
+
+  // 281#FF7F 0A: 0x7FFF = angle 16383 (all 14 bits), sensor ok (bit 14), sequence 10.
+  EXPECT_EQ(frames[2]["frame"], "JOINT_SENSOR_HIP");
+  EXPECT_EQ(frames[2]["id"], 0x281);
+  const auto& js = frames[2]["signals"];
+  EXPECT_EQ(js["joint_angle_raw"], 16383);
+  EXPECT_EQ(js["joint_sensor_ok"], 1);
+  EXPECT_EQ(js["sequence"], 10);
+  EXPECT_EQ(js.size(), 3u);
+
+  // 182#FEFFFF 0000 08 00 0A: the e-stop (STO open) on a drive without motor power.
+  const auto& knee = frames[3]["signals"];
+  EXPECT_EQ(frames[3]["frame"], "FEEDBACK_KNEE");
+  EXPECT_EQ(knee["status_sto"], 1);
+  EXPECT_EQ(knee["status_motor_power"], 0);
+  EXPECT_EQ(knee["status_ready"], 0);
+
+  // 283#0020 0B: 0x2000 = angle 8192 (half a revolution), sensor not ok, sequence 11.
+  EXPECT_EQ(frames[4]["frame"], "JOINT_SENSOR_ANKLE");
+  EXPECT_EQ(frames[4]["signals"]["joint_angle_raw"], 8192);
+  EXPECT_EQ(frames[4]["signals"]["joint_sensor_ok"], 0);
+  EXPECT_EQ(frames[4]["signals"]["sequence"], 11);
+
+  // Bit 15 of the joint sensor, a 2-byte joint-sensor frame, status bit 45: never trusted.
+  EXPECT_EQ(frames[5]["undecodable"], "reserved bits set");
+  EXPECT_EQ(frames[5]["data"], "34920B");
+  EXPECT_EQ(frames[6]["undecodable"], "bad length");
+  EXPECT_EQ(frames[7]["undecodable"], "reserved bits set");
+  EXPECT_NE(r.err.find("JOINT_SENSOR_HIP 1"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("undecodable 3"), std::string::npos) << r.err;
+
+  const llrr::test::CommandResult text = run(log);
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("vcan0 281 JOINT_SENSOR_HIP joint_angle_raw=16383 counts joint_sensor_ok=1 sequence=10\n"),
+            std::string::npos)
+      << text.out;
+  EXPECT_NE(text.out.find("status_fault=0 status_sto=1 status_motor_power=0 fault_overcurrent=0"), std::string::npos)
+      << text.out;
 }
 
 TEST(CanDecode, TextOutputAndStdin) {
