@@ -15,9 +15,12 @@ void FeedbackTracker::reset() noexcept {
 void FeedbackTracker::command_sent(std::uint8_t sequence) noexcept {
   latest_sent_ = sequence;
   sent_any_ = true;
-  for (Joint& j : joints_) {
+  for (std::size_t i = 0; i < kJointCount; ++i) {
+    Joint& j = joints_[i];
     j.answered = false;
     j.answer_rx_ns = 0;
+    j.joint_sensor_due = joint_sensor_due(sequence, joint_sensor_period_, i);
+    j.joint_sensor_arrived = false;
   }
 }
 
@@ -48,6 +51,29 @@ void FeedbackTracker::on_feedback(const FeedbackMessage& m, TimeNs rx_time_ns) n
   ++stats_.fresh;
 }
 
+void FeedbackTracker::on_joint_sensor(const JointSensorMessage& m) noexcept {
+  const auto idx = static_cast<std::size_t>(m.joint);
+  if (idx >= kJointCount) return;
+  Joint& j = joints_[idx];
+  if (!sent_any_) {
+    ++stats_.joint_sensor_stale;
+    return;
+  }
+  // Judged like feedback: sampled at an older command is stale, never fresh.
+  switch (judge_sample(latest_sent_, j.have_joint_sensor, j.joint_sensor_answered, m.sequence)) {
+    case SampleVerdict::kDuplicate: ++stats_.joint_sensor_duplicate; return;
+    case SampleVerdict::kStale: ++stats_.joint_sensor_stale; return;
+    case SampleVerdict::kFresh: break;
+  }
+  j.sample.joint_sensor_raw = m.raw;
+  j.sample.joint_sensor_ok = m.ok;
+  j.have_joint_sensor = true;
+  j.joint_sensor_answered = m.sequence;
+  j.joint_sensor_arrived = true;
+  j.joint_sensor_pending = true;
+  ++stats_.joint_sensor_fresh;
+}
+
 void FeedbackTracker::on_emcy(const EmcyMessage& m) noexcept {
   const auto idx = static_cast<std::size_t>(m.joint);
   if (idx >= kJointCount) return;
@@ -71,15 +97,25 @@ void FeedbackTracker::on_heartbeat(const HeartbeatMessage& m) noexcept {
 
 bool FeedbackTracker::all_answered() const noexcept {
   for (const Joint& j : joints_) {
-    if (!j.answered) return false;
+    if (!j.answered || (j.joint_sensor_due && !j.joint_sensor_arrived)) return false;
   }
   return true;
 }
 
 int FeedbackTracker::close_read(TimeNs now_ns, Feedback& out) noexcept {
   int fresh = 0;
+  bool sto = false;
   for (std::size_t i = 0; i < kJointCount; ++i) {
     Joint& j = joints_[i];
+    // The e-stop is judged on what the drive last reported, even once it is lost.
+    sto = sto || (j.have_sample && (j.sample.status & status::kSafeTorqueOff) != 0);
+    if (j.joint_sensor_pending) {
+      j.joint_sensor_pending = false;
+      j.sample.joint_sensor_time_ns = now_ns;
+      j.sample.joint_sensor_fresh = true;
+    } else {
+      j.sample.joint_sensor_fresh = false;
+    }
     JointFeedback f = j.sample;
     if (j.fresh_pending) {
       j.fresh_pending = false;
@@ -103,6 +139,7 @@ int FeedbackTracker::close_read(TimeNs now_ns, Feedback& out) noexcept {
     if (not_following) f.status = static_cast<std::uint16_t>(f.status & status::kFault);
     out.joints[i] = f;
   }
+  out.estop_pressed = sto;
   return fresh;
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // What the SocketCAN backend knows about each drive, from the frames it received: the
-// latest accepted sample, sequence checks, the per-drive feedback timeout, EMCY-latched
-// faults and the NMT state from heartbeats. Pure logic, no socket: unit-testable anywhere.
+// latest accepted sample and joint-sensor reading, sequence checks, the per-drive feedback
+// timeout, EMCY-latched faults, the e-stop (STO) bit and the NMT state from heartbeats. Pure logic, no socket: unit-testable anywhere.
 // Real-time safe: fixed-size state, no allocation, no exceptions.
 #include <array>
 #include <cstdint>
@@ -15,6 +15,9 @@ struct TrackerStats {
   std::uint64_t fresh = 0;       // samples accepted
   std::uint64_t stale = 0;       // answers to an older command (late): ignored
   std::uint64_t duplicate = 0;   // the same answer again: ignored
+  std::uint64_t joint_sensor_fresh = 0;      // joint-sensor samples accepted
+  std::uint64_t joint_sensor_stale = 0;      // sampled at an older command: ignored
+  std::uint64_t joint_sensor_duplicate = 0;  // the same sample again: ignored
   std::uint64_t emcy = 0;
   std::uint64_t heartbeats = 0;
   std::uint64_t timeouts = 0;    // a drive went N cycles without fresh feedback (edge count)
@@ -24,7 +27,10 @@ struct TrackerStats {
 class FeedbackTracker {
  public:
   // `timeout_cycles`: reads in a row without a fresh sample after which a drive is "lost".
-  explicit FeedbackTracker(int timeout_cycles = 3) noexcept : timeout_cycles_(timeout_cycles) {}
+  // `joint_sensor_period_cycles`: the can.yaml schedule (joint_sensor_due()) by which a
+  // joint-sensor frame is expected after some answers; 0 expects none.
+  explicit FeedbackTracker(int timeout_cycles = 3, int joint_sensor_period_cycles = 0) noexcept
+      : timeout_cycles_(timeout_cycles), joint_sensor_period_(joint_sensor_period_cycles) {}
 
   // Forgets everything (a new session).
   void reset() noexcept;
@@ -38,15 +44,19 @@ class FeedbackTracker {
   // Frame handlers (already decoded and valid). `rx_time_ns` is the kernel receive time.
   void on_feedback(const FeedbackMessage& m, TimeNs rx_time_ns) noexcept;
   void on_emcy(const EmcyMessage& m) noexcept;
+  void on_joint_sensor(const JointSensorMessage& m) noexcept;
   void on_heartbeat(const HeartbeatMessage& m) noexcept;
 
-  // Every drive has answered the latest command.
+  // Every drive has answered the latest command, and each joint-sensor frame its sequence
+  // makes due has arrived.
   bool all_answered() const noexcept;
   bool answered(std::size_t joint) const noexcept { return joints_[joint].answered; }
 
   // Closes one read(): fills `out.joints` (fresh where answered since the previous close,
-  // sample_time_ns = `now_ns` for those; the last sample otherwise), counts misses and
-  // marks a drive lost (status 0: neither ready nor enabled) after timeout_cycles misses.
+  // sample_time_ns = `now_ns` for those; the last sample otherwise; the joint sensor the
+  // same way with its own freshness and time), counts misses and marks a drive lost
+  // (status 0: neither ready nor enabled) after timeout_cycles misses. `out.estop_pressed`
+  // is set when the latest accepted feedback of any drive reports kSafeTorqueOff.
   // Returns how many joints were fresh.
   int close_read(TimeNs now_ns, Feedback& out) noexcept;
 
@@ -65,6 +75,11 @@ class FeedbackTracker {
     std::uint8_t last_answered = 0;
     bool answered = false;       // answered the latest command
     bool fresh_pending = false;  // answered since the last close_read
+    bool have_joint_sensor = false;
+    std::uint8_t joint_sensor_answered = 0;
+    bool joint_sensor_due = false;      // the latest command's sequence selects this joint
+    bool joint_sensor_arrived = false;  // ... and its joint-sensor sample has arrived
+    bool joint_sensor_pending = false;  // accepted since the last close_read
     TimeNs answer_rx_ns = 0;
     int misses = 0;
     std::uint16_t emcy_faults = 0;
@@ -73,6 +88,7 @@ class FeedbackTracker {
   };
 
   int timeout_cycles_;
+  int joint_sensor_period_;
   bool require_operational_ = false;
   std::uint8_t latest_sent_ = 0;
   bool sent_any_ = false;

@@ -37,7 +37,9 @@ const char* nmt_state_name(NmtState s) noexcept {
 }  // namespace
 
 SocketcanHardware::SocketcanHardware(const SocketcanConfig& config)
-    : config_(config), protocol_(config.can), tracker_(config.can.feedback_timeout_cycles) {}
+    : config_(config),
+      protocol_(config.can),
+      tracker_(config.can.feedback_timeout_cycles, config.can.joint_sensor_period_cycles) {}
 
 SocketcanHardware::~SocketcanHardware() { stop(); }
 
@@ -60,11 +62,12 @@ bool SocketcanHardware::fail(const std::string& why) {
 bool SocketcanHardware::start() {
   stop();
   if (const char* why = check_can_ids(config_.can)) return fail(std::string("bad bus configuration: ") + why);
-  std::array<std::uint32_t, 3 * kJointCount> ids{};
+  std::array<std::uint32_t, 4 * kJointCount> ids{};
   for (std::size_t j = 0; j < kJointCount; ++j) {
-    ids[3 * j] = config_.can.drives[j].feedback_id;
-    ids[3 * j + 1] = config_.can.drives[j].emcy_id;
-    ids[3 * j + 2] = config_.can.drives[j].heartbeat_id;
+    ids[4 * j] = config_.can.drives[j].feedback_id;
+    ids[4 * j + 1] = config_.can.drives[j].emcy_id;
+    ids[4 * j + 2] = config_.can.drives[j].heartbeat_id;
+    ids[4 * j + 3] = config_.can.drives[j].joint_sensor_id;
   }
   if (!socket_.open(config_.iface, ids, config_.rcvbuf_bytes)) return fail(socket_.error());
   tracker_.reset();
@@ -204,7 +207,8 @@ void SocketcanHardware::handle(const RawCanFrame& raw) noexcept {
     case FrameKind::kFeedback: tracker_.on_feedback(d.feedback, raw.rx_time_ns); break;
     case FrameKind::kEmcy: tracker_.on_emcy(d.emcy); break;
     case FrameKind::kHeartbeat: tracker_.on_heartbeat(d.heartbeat); break;
-    default: ++stats_.unexpected; break;  // the filters let only the three kinds above through
+    case FrameKind::kJointSensor: tracker_.on_joint_sensor(d.joint_sensor); break;
+    default: ++stats_.unexpected; break;  // the filters let only the four kinds above through
   }
 }
 
@@ -266,9 +270,6 @@ IoStatus SocketcanHardware::read(TimeNs now, Feedback& out) noexcept {
   }
   out.link_errors = pending_link_errors_;
   pending_link_errors_ = 0;
-  // No e-stop input on this backend: the e-stop of the real robot cuts drive power, which
-  // the drives report (not ready) on their own.
-  out.estop_pressed = false;
   if (rx_failed_) {
     rx_failed_ = false;
     return IoStatus::kError;

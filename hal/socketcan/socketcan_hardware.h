@@ -19,12 +19,17 @@
 //   - a heartbeat outside OPERATIONAL while running: the same status treatment;
 //   - EMCY fault bits are OR-ed into JointFeedback::faults (with kFault) until the
 //     drive's own error-reset EMCY;
+//   - Feedback::estop_pressed: the latest accepted feedback of any drive reports
+//     status::kSafeTorqueOff (its STO input is open: the e-stop);
 //   - error frames, kernel RX overflows, malformed frames and failed sends are counted
 //     in Feedback::link_errors (the supervisor's bus-error bucket);
 //   - stale (older sequence) and duplicate answers are ignored and counted in stats().
 // sample_time_ns of a fresh sample is the `now` of the read() that took it (the loop's
 // clock, which the supervisor compares with); kernel receive timestamps (CLOCK_REALTIME)
-// only feed the round-trip statistics.
+// only feed the round-trip statistics. The joint sensor arrives in its own frame on the
+// can.yaml schedule: joint_sensor_fresh and joint_sensor_time_ns follow the same rules
+// (fresh only when sampled at the latest command), and read() waits for a due one as it
+// waits for the feedback.
 #include <cstdint>
 #include <string>
 
@@ -57,7 +62,7 @@ class SocketcanHardware final : public RobotHardware {
   ~SocketcanHardware() override;
 
   // Non-real-time, blocks up to 3 x start_timeout: opens the socket (filters for the drives'
-  // feedback, EMCY and heartbeat ids; error frames; receive timestamps), waits for a
+  // feedback, joint-sensor, EMCY and heartbeat ids; error frames; receive timestamps), waits for a
   // heartbeat of every drive, sends NMT start, waits for all three to report OPERATIONAL,
   // then exchanges one disabled zero-duty command and requires every drive to answer ready
   // and fault-free. false with error() naming the drive (joint, node, id) that failed.
@@ -67,8 +72,8 @@ class SocketcanHardware final : public RobotHardware {
   // until all drives report disabled (at most 3), then NMT stop to every node, then closes
   // the socket.
   void stop() override;
-  // Real-time. Waits at most feedback_wait (wall clock) for the answers to the last command,
-  // draining at most 64 frames. kOk when at least one joint is fresh, kNoData when none,
+  // Real-time. Waits at most feedback_wait (wall clock) for the answers to the last command
+  // (and the joint-sensor frames they make due), draining at most 64 frames. kOk when at least one joint is fresh, kNoData when none,
   // kError when the socket failed (not started, or a receive error).
   IoStatus read(TimeNs now, Feedback& out) noexcept override;
   // Real-time. Sends the command (sequence + 1); a full TX queue is retried until
