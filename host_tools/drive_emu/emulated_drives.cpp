@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "hal/can_protocol/emcy_codes.h"
+#include "hal/can_protocol/sequence.h"
 
 namespace llrr::tools {
 namespace {
@@ -129,6 +130,11 @@ void EmulatedDrives::apply_injections(double t_s) {
     plant_->inject_encoder_offset(j, counts);
     injections_.push_back({p.encoder_glitches[i].spec, p.encoder_glitches[i].joint, stats_.cycles, t_s});
   }
+  if (p.estop_s && !estop_done_ && t_s + kEps >= *p.estop_s) {
+    estop_done_ = true;
+    plant_->set_estop(true);
+    injections_.push_back({"estop", -1, stats_.cycles, t_s});
+  }
   if (p.stop_answering_s && !stopped_answering_ && t_s + kEps >= *p.stop_answering_s) {
     stopped_answering_ = true;
     injections_.push_back({"stop-answering", -1, stats_.cycles, t_s});
@@ -156,6 +162,14 @@ void EmulatedDrives::refresh_faults(std::vector<hal::CanFrame>& out) {
       out.push_back(f);
       ++stats_.emcys;
     }
+  }
+}
+
+void EmulatedDrives::send(const hal::CanFrame& f, hal::TimeNs now_ns, std::vector<hal::CanFrame>& out) {
+  if (config_.faults.delay_feedback_ms > 0.0) {
+    delayed_.push_back({now_ns + static_cast<hal::TimeNs>(std::llround(config_.faults.delay_feedback_ms * 1e6)), f});
+  } else {
+    out.push_back(f);
   }
 }
 
@@ -211,19 +225,29 @@ void EmulatedDrives::on_command(const hal::CommandMessage& m, hal::TimeNs now_ns
     fm.faults = s.faults;
     fm.sequence = m.sequence;
     hal::CanFrame f;
-    if (protocol_.encode_feedback(fm, f) != hal::EncodeResult::kOk) continue;
-    if (dropping && drop_this()) {
-      ++stats_.feedback_dropped;
-      rec.dropped_mask = static_cast<std::uint8_t>(rec.dropped_mask | (1u << j));
+    if (protocol_.encode_feedback(fm, f) == hal::EncodeResult::kOk) {
+      if (dropping && drop_this()) {
+        ++stats_.feedback_dropped;
+        rec.dropped_mask = static_cast<std::uint8_t>(rec.dropped_mask | (1u << j));
+      } else {
+        rec.sent_mask = static_cast<std::uint8_t>(rec.sent_mask | (1u << j));
+        send(f, now_ns, out);
+        ++stats_.feedback_sent;
+      }
+    }
+    // Right after the answer, on the schedule; --drop-feedback loses feedback frames only.
+    if (!hal::joint_sensor_due(m.sequence, config_.can.joint_sensor_period_cycles, j)) continue;
+    hal::JointSensorMessage js;
+    js.joint = fm.joint;
+    js.raw = s.joint_sensor_raw;
+    js.ok = s.joint_sensor_ok;
+    js.sequence = m.sequence;
+    if (protocol_.encode_joint_sensor(js, f) != hal::EncodeResult::kOk) {
+      ++stats_.joint_sensor_unencodable;
       continue;
     }
-    rec.sent_mask = static_cast<std::uint8_t>(rec.sent_mask | (1u << j));
-    if (config_.faults.delay_feedback_ms > 0.0) {
-      delayed_.push_back({now_ns + static_cast<hal::TimeNs>(std::llround(config_.faults.delay_feedback_ms * 1e6)), f});
-    } else {
-      out.push_back(f);
-    }
-    ++stats_.feedback_sent;
+    send(f, now_ns, out);
+    ++stats_.joint_sensor_sent;
   }
   commands_.push_back(rec);
 }

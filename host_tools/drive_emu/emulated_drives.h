@@ -7,10 +7,15 @@
 // change), EMCY on every change of its latched faults (inhibit time in emulated time), and a
 // command timeout: an enabled drive that hears no valid command for command_timeout_ms (wall
 // clock) opens its bridge and latches kCommandTimeout.
-// The plant (hal::PlantHardware: the same simulated H-bridges, encoders and current sensors
-// as the in-process backend) advances by exactly one control period per command answered:
-// lockstep with the bus, so timing noise never changes the physics. Each answer carries the
-// command's sequence and samples the plant at the end of that period.
+// The plant (hal::PlantHardware: the same simulated H-bridges, encoders, current sensors and
+// joint sensors as the in-process backend) advances by exactly one control period per command
+// answered: lockstep with the bus, so timing noise never changes the physics. Each answer
+// carries the command's sequence and samples the plant at the end of that period; its status
+// bits (the STO and motor-power bits included) are the plant's. The drive whose turn the
+// command's sequence makes it (joint_sensor_due()) follows its answer with its joint-sensor
+// frame, the plant's latest joint_sensor_raw/ok.
+// The e-stop of the fault plan presses the plant's e-stop hook, as the in-process --inject
+// estop@T does.
 // Times passed in are wall-clock ns (CLOCK_MONOTONIC); nothing here reads a clock.
 #include <array>
 #include <cstdint>
@@ -59,6 +64,8 @@ struct EmulatorStats {
   std::uint64_t feedback_sent = 0;
   std::uint64_t feedback_dropped = 0;  // by --drop-feedback
   std::uint64_t feedback_silenced = 0; // by --silence / --stop-answering
+  std::uint64_t joint_sensor_sent = 0;
+  std::uint64_t joint_sensor_unencodable = 0;  // a reading beyond the wire's 14 bits: not sent
   std::uint64_t heartbeats = 0;
   std::uint64_t emcys = 0;
   std::uint64_t nmt = 0;
@@ -114,6 +121,7 @@ class EmulatedDrives {
   void refresh_faults(std::vector<hal::CanFrame>& out);
   bool transmitting(std::size_t j) const noexcept;
   bool drop_this() noexcept;
+  void send(const hal::CanFrame& f, hal::TimeNs now_ns, std::vector<hal::CanFrame>& out);
 
   EmulatorConfig config_;
   hal::DriveProtocol protocol_;
@@ -125,6 +133,7 @@ class EmulatedDrives {
   hal::Command last_cmd_{};
   hal::TimeNs last_command_ns_ = 0;
   bool stopped_answering_ = false;
+  bool estop_done_ = false;
   std::vector<bool> silence_done_, fault_done_, glitch_done_;
   hal::plant::NoiseSource rng_;  // SplitMix64: the same seed gives the same drops
   std::deque<Delayed> delayed_;

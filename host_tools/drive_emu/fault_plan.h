@@ -25,6 +25,7 @@ struct FaultPlan {
   std::vector<TimedJointFault> drive_faults;      // --drive-fault JOINT@T
   std::vector<TimedJointFault> encoder_glitches;  // --encoder-glitch JOINT@T[:COUNTS]
   std::optional<double> stop_answering_s;         // --stop-answering T (or --stop-answering@T)
+  std::optional<double> estop_s;                  // --estop T (or --estop@T): the e-stop is pressed
 };
 
 // Each throws std::invalid_argument naming the spec and the accepted form.

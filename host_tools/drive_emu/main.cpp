@@ -25,16 +25,18 @@ void on_signal(int) { g_stop.store(true); }
 
 int run(int argc, char** argv) {
   using namespace llrr::tools;
-  // "--stop-answering@T" is how the issue spells it; CLI11 wants "--stop-answering T".
+  // "--stop-answering@T" and "--estop@T" are accepted as spelled; CLI11 wants "--OPTION T".
   std::vector<std::string> args(argv, argv + argc);
   std::vector<std::string> fixed;
   for (const std::string& a : args) {
-    if (a.rfind("--stop-answering@", 0) == 0) {
-      fixed.push_back("--stop-answering");
-      fixed.push_back(a.substr(std::strlen("--stop-answering@")));
-    } else {
-      fixed.push_back(a);
+    bool split = false;
+    for (const char* option : {"--stop-answering@", "--estop@"}) {
+      if (split || a.rfind(option, 0) != 0) continue;
+      fixed.emplace_back(option, std::strlen(option) - 1);
+      fixed.push_back(a.substr(std::strlen(option)));
+      split = true;
     }
+    if (!split) fixed.push_back(a);
   }
   std::vector<char*> argv2;
   for (std::string& a : fixed) argv2.push_back(a.data());
@@ -47,7 +49,7 @@ int run(int argc, char** argv) {
   std::string iface = "vcan0", board;
   std::string drop;
   double delay_ms = 0.0, idle_s = 0.0, command_timeout_ms = 0.0;
-  double stop_answering_s = 0.0;
+  double stop_answering_s = 0.0, estop_s = 0.0;
   std::uint64_t seed = 1;
   std::vector<std::string> silence, drive_faults, glitches;
   bool quiet = false;
@@ -66,6 +68,8 @@ int run(int argc, char** argv) {
   CLI::Option* stop_answering =
       app.add_option("--stop-answering", stop_answering_s, "T: from T on no drive sends anything (also --stop-answering@T)")
           ->check(llrr::cli::finite_in(0.0, 1e9));
+  CLI::Option* estop = app.add_option("--estop", estop_s, "T: the e-stop is pressed at T (also --estop@T)")
+                           ->check(llrr::cli::finite_in(0.0, 1e9));
   CLI::Option* seed_opt = app.add_option("--seed", seed, "seed of the feedback drops (with --drop-feedback)")
                               ->capture_default_str();
   CLI::Option* command_timeout = app.add_option("--command-timeout-ms", command_timeout_ms,
@@ -100,6 +104,7 @@ int run(int argc, char** argv) {
       for (const auto& s : glitches) p.encoder_glitches.push_back(parse_joint_at(s, true, true));
     });
     if (*stop_answering) p.stop_answering_s = stop_answering_s;
+    if (*estop) p.estop_s = estop_s;
     if (*command_timeout) config.command_timeout_ns = static_cast<llrr::hal::TimeNs>(command_timeout_ms * 1e6);
   } catch (const CLI::ParseError& e) {
     return llrr::cli::exit_for(app, e, kExitBadArguments);
@@ -127,10 +132,13 @@ int run(int argc, char** argv) {
     const EmulatorStats& s = drives.stats();
     std::fprintf(stderr,
                  "llrr-drive-emu: %llu commands, %llu cycles (%.3f s emulated), feedback sent %llu dropped %llu "
-                 "silenced %llu, heartbeats %llu, EMCY %llu, malformed in %llu, send failures %llu\n",
+                 "silenced %llu, joint sensor sent %llu unencodable %llu, heartbeats %llu, EMCY %llu, malformed in %llu, "
+                 "send failures %llu\n",
                  static_cast<unsigned long long>(s.commands), static_cast<unsigned long long>(s.cycles),
                  drives.emulated_time_s(), static_cast<unsigned long long>(s.feedback_sent),
                  static_cast<unsigned long long>(s.feedback_dropped), static_cast<unsigned long long>(s.feedback_silenced),
+                 static_cast<unsigned long long>(s.joint_sensor_sent),
+                 static_cast<unsigned long long>(s.joint_sensor_unencodable),
                  static_cast<unsigned long long>(s.heartbeats), static_cast<unsigned long long>(s.emcys),
                  static_cast<unsigned long long>(s.malformed_in), static_cast<unsigned long long>(r.send_failures));
     for (const InjectionRecord& i : drives.injections()) {
