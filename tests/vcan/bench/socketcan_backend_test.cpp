@@ -118,15 +118,18 @@ class RawTx {
   bool ok_ = false;
 };
 
-// Once started, the emulator goes quiet and this test plays the drives by hand.
+// Starts `hw` against the emulator and takes one read; then the emulator goes quiet and the
+// test plays the drives by hand.
+void start_then_play_the_drives(hal::SocketcanHardware& hw) {
+  bench::EmulatorThread emu(bench::bench_emulator_config());
+  ASSERT_TRUE(hw.start()) << hw.error();
+  hal::Feedback fb;
+  ASSERT_EQ(hw.read(0, fb), hal::IoStatus::kOk);
+}
+
 TEST(SocketcanBackend, ReadJudgesEveryFrame) {
   hal::SocketcanHardware hw(backend_config());
-  {
-    bench::EmulatorThread emu(bench::bench_emulator_config());
-    ASSERT_TRUE(hw.start()) << hw.error();
-    hal::Feedback fb;
-    ASSERT_EQ(hw.read(0, fb), hal::IoStatus::kOk);
-  }
+  ASSERT_NO_FATAL_FAILURE(start_then_play_the_drives(hw));
   const hal::DriveProtocol p(hw.config().can);
   RawTx tx;
   ASSERT_TRUE(tx.ok());
@@ -170,6 +173,81 @@ TEST(SocketcanBackend, ReadJudgesEveryFrame) {
     EXPECT_EQ((fb.joints[2].status & hal::status::kReady) == 0, k == 1) << "read " << k + 2;
   }
   EXPECT_EQ(fb.link_errors, 0u);
+  hw.stop();
+}
+
+// The new signals through the real socket (filters included): the due joint-sensor frame is
+// awaited and lands in the HAL, one sampled at an older command does not, and the STO bit
+// of any drive's feedback is the HAL's e-stop.
+TEST(SocketcanBackend, JointSensorFramesAndTheStoBitReachTheHal) {
+  hal::SocketcanHardware hw(backend_config());
+  ASSERT_NO_FATAL_FAILURE(start_then_play_the_drives(hw));
+  const hal::DriveProtocol p(hw.config().can);
+  const int period = hw.config().can.joint_sensor_period_cycles;
+  RawTx tx;
+  ASSERT_TRUE(tx.ok());
+  auto answer = [&](std::uint8_t seq, std::uint16_t ankle_status) {
+    for (hal::Joint j : {hal::Joint::kHip, hal::Joint::kKnee, hal::Joint::kAnkle}) {
+      hal::FeedbackMessage m;
+      m.joint = j;
+      m.sequence = seq;
+      m.status = j == hal::Joint::kAnkle ? ankle_status : hal::status::kReady | hal::status::kMotorPower;
+      hal::CanFrame f;
+      ASSERT_EQ(p.encode_feedback(m, f), hal::EncodeResult::kOk);
+      tx.send(f);
+    }
+  };
+  auto sensor = [&](std::size_t joint, std::uint8_t seq, std::uint16_t raw) {
+    hal::JointSensorMessage m;
+    m.joint = static_cast<hal::Joint>(joint);
+    m.sequence = seq;
+    m.raw = raw;
+    m.ok = true;
+    hal::CanFrame f;
+    EXPECT_EQ(p.encode_joint_sensor(m, f), hal::EncodeResult::kOk);
+    tx.send(f);
+  };
+  // Commands until one makes the knee's joint sensor due.
+  hal::Feedback fb;
+  std::uint8_t seq = 0;
+  for (int k = 0; k < period; ++k) {
+    ASSERT_EQ(hw.write(0, 1'000'000, hal::Command{}), hal::IoStatus::kOk);
+    seq = hw.last_sequence();
+    if (seq % period == 1) break;
+    answer(seq, hal::status::kReady | hal::status::kMotorPower);
+    if (seq % period == 0) sensor(0, seq, 100);
+    if (seq % period == 2) sensor(2, seq, 300);
+    ASSERT_EQ(hw.read(1'000'000, fb), hal::IoStatus::kOk);
+  }
+  ASSERT_EQ(seq % period, 1);
+  const auto late_before = hw.stats().late_reads;
+  answer(seq, hal::status::kReady | hal::status::kMotorPower);
+  sensor(1, seq, 12345);
+  ASSERT_EQ(hw.read(2'000'000, fb), hal::IoStatus::kOk);
+  EXPECT_EQ(hw.stats().late_reads, late_before) << "every awaited frame came";
+  EXPECT_TRUE(fb.joints[1].joint_sensor_fresh);
+  EXPECT_EQ(fb.joints[1].joint_sensor_raw, 12345);
+  EXPECT_TRUE(fb.joints[1].joint_sensor_ok);
+  EXPECT_EQ(fb.joints[1].joint_sensor_time_ns, 2'000'000);
+  EXPECT_FALSE(fb.joints[0].joint_sensor_fresh);
+  EXPECT_FALSE(fb.estop_pressed);
+
+  // Next command (the ankle's turn): its joint sensor comes from the previous command (stale),
+  // and the ankle reports STO: the e-stop.
+  ASSERT_EQ(hw.write(0, 1'000'000, hal::Command{}), hal::IoStatus::kOk);
+  seq = hw.last_sequence();
+  const auto stale_before = hw.tracker_stats().joint_sensor_stale;
+  answer(seq, hal::status::kSafeTorqueOff);
+  sensor(2, static_cast<std::uint8_t>(seq - 1), 999);
+  ASSERT_EQ(hw.read(3'000'000, fb), hal::IoStatus::kOk);  // waits feedback_wait for the due one
+  EXPECT_EQ(hw.tracker_stats().joint_sensor_stale - stale_before, 1u);
+  EXPECT_EQ(hw.stats().late_reads, late_before + 1);
+  EXPECT_FALSE(fb.joints[2].joint_sensor_fresh);
+  EXPECT_NE(fb.joints[2].joint_sensor_raw, 999);
+  EXPECT_TRUE(fb.joints[2].fresh) << "the feedback itself was on time";
+  EXPECT_TRUE(fb.estop_pressed);
+  EXPECT_NE(fb.joints[2].status & hal::status::kSafeTorqueOff, 0);
+  EXPECT_EQ(hw.decode_stats().rejected(), 0u);
   hw.stop();
 }
 

@@ -2,6 +2,7 @@
 // (EmulatedDrives), frame by frame, without a socket: these run on any host.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <vector>
 
 #include "firmware/app/backend_factory.h"
@@ -121,6 +122,103 @@ TEST(FeedbackTracker, HeartbeatOutsideOperationalMeansNotFollowing) {
   EXPECT_EQ(fb.joints[2].status & hal::status::kReady, 0);
 }
 
+hal::JointSensorMessage sensor(Joint j, std::uint8_t seq, std::uint16_t raw, bool ok = true) {
+  hal::JointSensorMessage m;
+  m.joint = j;
+  m.sequence = seq;
+  m.raw = raw;
+  m.ok = ok;
+  return m;
+}
+
+TEST(FeedbackTracker, JointSensorIsFreshOnlyWhenSampledAtTheLatestCommand) {
+  FeedbackTracker t(3, 5);
+  hal::Feedback fb;
+  t.command_sent(10);  // 10 % 5 = 0: the hip's joint sensor is due
+  answer_all(t, 10);
+  EXPECT_FALSE(t.all_answered()) << "the due joint-sensor frame is still missing";
+  t.on_joint_sensor(sensor(Joint::kHip, 10, 1234));
+  EXPECT_TRUE(t.all_answered());
+  EXPECT_EQ(t.close_read(1000, fb), 3);
+  EXPECT_TRUE(fb.joints[0].joint_sensor_fresh);
+  EXPECT_EQ(fb.joints[0].joint_sensor_raw, 1234);
+  EXPECT_TRUE(fb.joints[0].joint_sensor_ok);
+  EXPECT_EQ(fb.joints[0].joint_sensor_time_ns, 1000);
+  EXPECT_FALSE(fb.joints[1].joint_sensor_fresh);
+  EXPECT_FALSE(fb.joints[2].joint_sensor_fresh);
+
+  t.command_sent(11);  // the knee's turn
+  answer_all(t, 11);
+  t.on_joint_sensor(sensor(Joint::kHip, 10, 999));   // the same sample again
+  t.on_joint_sensor(sensor(Joint::kKnee, 10, 777));  // sampled at the previous command
+  EXPECT_FALSE(t.all_answered());
+  t.close_read(2000, fb);
+  EXPECT_FALSE(fb.joints[0].joint_sensor_fresh);
+  EXPECT_EQ(fb.joints[0].joint_sensor_raw, 1234) << "the last accepted reading stays";
+  EXPECT_EQ(fb.joints[0].joint_sensor_time_ns, 1000) << "with its own time";
+  EXPECT_FALSE(fb.joints[1].joint_sensor_fresh);
+  EXPECT_EQ(fb.joints[1].joint_sensor_raw, 0);
+  EXPECT_TRUE(fb.joints[1].fresh) << "a missing joint sensor does not make the feedback stale";
+  // The knee's answer to 11 arriving after 12 went out is stale too.
+  t.command_sent(12);
+  t.on_joint_sensor(sensor(Joint::kKnee, 11, 555, false));
+  answer_all(t, 12);
+  t.on_joint_sensor(sensor(Joint::kAnkle, 12, 4321, false));
+  EXPECT_TRUE(t.all_answered());
+  t.close_read(3000, fb);
+  EXPECT_FALSE(fb.joints[1].joint_sensor_fresh);
+  EXPECT_TRUE(fb.joints[2].joint_sensor_fresh);
+  EXPECT_FALSE(fb.joints[2].joint_sensor_ok);
+  EXPECT_EQ(fb.joints[2].joint_sensor_raw, 4321);
+  EXPECT_EQ(fb.joints[2].joint_sensor_time_ns, 3000);
+  EXPECT_EQ(t.stats().joint_sensor_fresh, 2u);
+  EXPECT_EQ(t.stats().joint_sensor_duplicate, 1u);
+  EXPECT_EQ(t.stats().joint_sensor_stale, 2u);
+  EXPECT_EQ(t.stats().timeouts, 0u);
+}
+
+TEST(FeedbackTracker, WithoutAScheduleNoJointSensorIsAwaited) {
+  FeedbackTracker t(3);
+  t.command_sent(0);
+  answer_all(t, 0);
+  EXPECT_TRUE(t.all_answered());
+}
+
+TEST(FeedbackTracker, EstopIsTheStoBitOfAnyDrive) {
+  FeedbackTracker t(3);
+  hal::Feedback fb;
+  t.command_sent(1);
+  answer_all(t, 1);
+  t.close_read(0, fb);
+  EXPECT_FALSE(fb.estop_pressed);
+  for (Joint pressed : {Joint::kHip, Joint::kKnee, Joint::kAnkle}) {
+    for (const std::uint8_t k : {std::uint8_t{2}, std::uint8_t{3}}) {
+      t.command_sent(k);
+      for (Joint j : {Joint::kHip, Joint::kKnee, Joint::kAnkle}) {
+        FeedbackMessage m = answer(j, k);
+        // k = 2: STO open on one drive (motor power gone, not ready); k = 3: closed again.
+        if (j == pressed && k == 2) m.status = hal::status::kSafeTorqueOff;
+        t.on_feedback(m, 0);
+      }
+      t.close_read(k, fb);
+      EXPECT_EQ(fb.estop_pressed, k == 2) << hal::kJointNames[static_cast<std::size_t>(pressed)] << " k " << int(k);
+      EXPECT_EQ((fb.joints[static_cast<std::size_t>(pressed)].status & hal::status::kSafeTorqueOff) != 0, k == 2);
+    }
+  }
+  // A drive that goes silent after reporting STO keeps the e-stop pressed.
+  t.command_sent(4);
+  FeedbackMessage m = answer(Joint::kKnee, 4);
+  m.status = hal::status::kSafeTorqueOff;
+  t.on_feedback(m, 0);
+  t.close_read(4, fb);
+  for (std::uint8_t k = 5; k < 9; ++k) {
+    t.command_sent(k);
+    t.close_read(k, fb);
+    EXPECT_TRUE(fb.estop_pressed) << int(k);
+  }
+  EXPECT_TRUE(t.lost(1));
+}
+
 // --- the drive emulator's core ---
 
 tools::EmulatorConfig bench_config() {
@@ -143,6 +241,12 @@ struct Bus {
     ASSERT_EQ(protocol.encode_command(c, seq, f), hal::EncodeResult::kOk);
     drives.on_frame(f, now, out);
   }
+  // Boot-up, then NMT start: the drives answer commands from now on.
+  void start_operational() {
+    drives.boot(0, out);
+    nmt(hal::NmtCommand::kStart, 0);
+    take();
+  }
   std::vector<hal::DecodedFrame> take() {
     std::vector<hal::DecodedFrame> r;
     for (const auto& f : out) {
@@ -153,6 +257,23 @@ struct Bus {
     out.clear();
     return r;
   }
+};
+
+// The in-process plant backend driven as the emulator drives its plant: cycle k is a write
+// at k periods and a read one period later.
+struct ReferencePlant {
+  explicit ReferencePlant(const tools::EmulatorConfig& cfg)
+      : hw(cfg.plant), period(static_cast<hal::TimeNs>(1e9 / cfg.rate_hz)) {
+    hw.start();
+    hw.read(0, fb);
+  }
+  void cycle(int k, const hal::Command& cmd) {
+    hw.write(k * period, (k + 1) * period, cmd);
+    hw.read((k + 1) * period, fb);
+  }
+  hal::PlantHardware hw;
+  hal::TimeNs period;
+  hal::Feedback fb;
 };
 
 int count(const std::vector<hal::DecodedFrame>& v, hal::FrameKind k) {
@@ -178,7 +299,10 @@ TEST(EmulatedDrives, BootsToPreOperationalAndAnswersOnlyWhenOperational) {
   bus.command(hal::Command{}, 42, 3000);
   f = bus.take();
   ASSERT_EQ(count(f, hal::FrameKind::kFeedback), 3);
-  for (const auto& d : f) EXPECT_EQ(d.feedback.sequence, 42);
+  ASSERT_EQ(count(f, hal::FrameKind::kJointSensor), 1) << "42 % 5 = 2: the ankle's joint sensor";
+  for (const auto& d : f) {
+    EXPECT_EQ(d.type.kind == hal::FrameKind::kFeedback ? d.feedback.sequence : d.joint_sensor.sequence, 42);
+  }
   EXPECT_EQ(bus.drives.stats().cycles, 1u);
 }
 
@@ -187,14 +311,9 @@ TEST(EmulatedDrives, BootsToPreOperationalAndAnswersOnlyWhenOperational) {
 TEST(EmulatedDrives, LockstepMatchesThePlantBackendCycleForCycle) {
   const tools::EmulatorConfig cfg = bench_config();
   Bus bus(cfg);
-  bus.drives.boot(0, bus.out);
-  bus.nmt(hal::NmtCommand::kStart, 0);
-  bus.take();
-  hal::PlantHardware ref(cfg.plant);
-  ref.start();
-  const auto period = static_cast<hal::TimeNs>(1e9 / cfg.rate_hz);
-  hal::Feedback rfb;
-  ref.read(0, rfb);
+  bus.start_operational();
+  ReferencePlant ref(cfg);
+  const hal::Feedback& rfb = ref.fb;
   hal::Command cmd;
   for (auto& j : cmd.joints) {
     j.enable = true;
@@ -206,8 +325,7 @@ TEST(EmulatedDrives, LockstepMatchesThePlantBackendCycleForCycle) {
   hal::CommandMessage received;
   ASSERT_EQ(bus.protocol.decode_command(wire, received), hal::DecodeResult::kOk);
   for (int k = 0; k < 200; ++k) {
-    ref.write(k * period, (k + 1) * period, received.command);
-    ref.read((k + 1) * period, rfb);
+    ref.cycle(k, received.command);
     // Wall times deliberately irregular: they must not matter.
     bus.command(cmd, static_cast<std::uint8_t>(k), 1000 + 7919 * k * (k % 3));
     const auto f = bus.take();
@@ -227,9 +345,7 @@ TEST(EmulatedDrives, CommandTimeoutOpensEnabledBridgesWithEmcy) {
   tools::EmulatorConfig cfg = bench_config();
   cfg.command_timeout_ns = 5'000'000;
   Bus bus(cfg);
-  bus.drives.boot(0, bus.out);
-  bus.nmt(hal::NmtCommand::kStart, 0);
-  bus.take();
+  bus.start_operational();
   hal::Command cmd;
   cmd.joints[1].enable = true;  // only the knee
   bus.command(cmd, 1, 1'000'000);
@@ -261,9 +377,7 @@ TEST(EmulatedDrives, FaultPlanActsAtItsEmulatedTime) {
   cfg.faults.silence.push_back(tools::parse_joint_at("ankle@0.005", false, false));
   cfg.faults.drive_faults.push_back(tools::parse_joint_at("hip@0.003", true, false));
   Bus bus(cfg);
-  bus.drives.boot(0, bus.out);
-  bus.nmt(hal::NmtCommand::kStart, 0);
-  bus.take();
+  bus.start_operational();
   for (int k = 0; k < 8; ++k) {
     bus.command(hal::Command{}, static_cast<std::uint8_t>(k), 0);
     const auto f = bus.take();
@@ -291,6 +405,93 @@ TEST(EmulatedDrives, FaultPlanActsAtItsEmulatedTime) {
   EXPECT_EQ(inj[1].joint, 2);
   EXPECT_EQ(inj[1].cycle, 6u);
   EXPECT_DOUBLE_EQ(inj[1].t_s, 0.005);
+}
+
+// After answering the command with sequence s, joint s % 5 (if any) sends its joint-sensor
+// frame carrying s, right after its own feedback, with the plant's joint-sensor reading.
+TEST(EmulatedDrives, JointSensorFramesFollowTheSequenceSchedule) {
+  const tools::EmulatorConfig cfg = bench_config();
+  ASSERT_EQ(cfg.can.joint_sensor_period_cycles, 5);
+  Bus bus(cfg);
+  bus.start_operational();
+  ReferencePlant ref(cfg);
+  const hal::Feedback& rfb = ref.fb;
+  std::array<int, 3> per_joint{};
+  int frames = 0;
+  // 300 commands: more than one wrap of the sequence, which starts near it.
+  for (int k = 0; k < 300; ++k) {
+    const auto seq = static_cast<std::uint8_t>(240 + k);
+    ref.cycle(k, hal::Command{});
+    bus.command(hal::Command{}, seq, 0);
+    const auto f = bus.take();
+    const int due = seq % 5 < 3 ? seq % 5 : -1;
+    ASSERT_EQ(count(f, hal::FrameKind::kJointSensor), due >= 0 ? 1 : 0) << "sequence " << int(seq);
+    ASSERT_EQ(count(f, hal::FrameKind::kFeedback), 3);
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      if (f[i].type.kind != hal::FrameKind::kJointSensor) continue;
+      const hal::JointSensorMessage& js = f[i].joint_sensor;
+      const auto j = static_cast<std::size_t>(js.joint);
+      EXPECT_EQ(static_cast<int>(j), due);
+      EXPECT_EQ(js.sequence, seq);
+      ASSERT_GT(i, 0u);
+      EXPECT_EQ(f[i - 1].type.kind, hal::FrameKind::kFeedback) << "right after a feedback";
+      EXPECT_EQ(f[i - 1].feedback.joint, js.joint) << "its own";
+      EXPECT_EQ(js.raw, rfb.joints[j].joint_sensor_raw) << "cycle " << k;
+      EXPECT_EQ(js.ok, rfb.joints[j].joint_sensor_ok) << "cycle " << k;
+      ++per_joint[j];
+      ++frames;
+    }
+  }
+  // Sequences 240..255, 0..255, 0..27: hand-counted per joint.
+  EXPECT_EQ(per_joint, (std::array<int, 3>{4 + 52 + 6, 3 + 51 + 6, 3 + 51 + 6}));
+  EXPECT_EQ(bus.drives.stats().joint_sensor_sent, static_cast<std::uint64_t>(frames));
+}
+
+TEST(EmulatedDrives, SilencedDrivesSendNoJointSensorAndDropsSpareIt) {
+  tools::EmulatorConfig cfg = bench_config();
+  cfg.faults.silence.push_back(tools::parse_joint_at("knee", false, false));
+  tools::parse_drop("100", cfg.faults);
+  Bus bus(cfg);
+  bus.start_operational();
+  for (int k = 0; k < 10; ++k) {
+    bus.command(hal::Command{}, static_cast<std::uint8_t>(k), 0);
+    const auto f = bus.take();
+    EXPECT_EQ(count(f, hal::FrameKind::kFeedback), 0) << "every feedback dropped";
+    EXPECT_EQ(count(f, hal::FrameKind::kJointSensor), k % 5 == 0 || k % 5 == 2 ? 1 : 0) << k;
+  }
+}
+
+// --estop T presses the plant's e-stop hook at emulated time T: the answers of that cycle are
+// the first to show it (drives no longer ready, as the in-process plant backend reports).
+TEST(EmulatedDrives, EstopOfTheFaultPlanPressesThePlantEstop) {
+  tools::EmulatorConfig cfg = bench_config();
+  cfg.command_timeout_ns = 0;
+  cfg.faults.estop_s = 0.004;
+  Bus bus(cfg);
+  bus.start_operational();
+  ReferencePlant ref(cfg);
+  ref.hw.set_estop(true);
+  ref.cycle(0, hal::Command{});
+  const hal::Feedback& rfb = ref.fb;
+  for (int k = 0; k < 8; ++k) {
+    bus.command(hal::Command{}, static_cast<std::uint8_t>(k), 0);
+    for (const auto& d : bus.take()) {
+      if (d.type.kind != hal::FrameKind::kFeedback) continue;
+      const auto j = static_cast<std::size_t>(d.feedback.joint);
+      if (k < 4) {
+        EXPECT_NE(d.feedback.status & hal::status::kReady, 0) << "cycle " << k + 1;
+        EXPECT_EQ(d.feedback.status & hal::status::kSafeTorqueOff, 0) << "cycle " << k + 1;
+      } else {
+        EXPECT_EQ(d.feedback.status, rfb.joints[j].status) << "the plant's e-stopped status, cycle " << k + 1;
+        EXPECT_EQ(d.feedback.status & hal::status::kReady, 0) << "cycle " << k + 1;
+      }
+    }
+  }
+  const auto& inj = bus.drives.injections();
+  ASSERT_EQ(inj.size(), 1u);
+  EXPECT_EQ(inj[0].what, "estop");
+  EXPECT_EQ(inj[0].cycle, 5u);
+  EXPECT_DOUBLE_EQ(inj[0].t_s, 0.004);
 }
 
 TEST(FaultPlan, RejectsMalformedSpecs) {
