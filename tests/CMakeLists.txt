@@ -11,6 +11,11 @@ function(llrr_add_test)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
+  # Tests that run the built tools as processes: under qemu-user (cross builds) a test runs
+  # emulated but the tools it starts would not, so the cross test presets leave these out.
+  if("llrr_test_run_command" IN_LIST T_LIBS)
+    list(APPEND T_LABELS spawns)
+  endif()
   gtest_discover_tests(${T_NAME} PROPERTIES TIMEOUT ${T_TIMEOUT} DISCOVERY_TIMEOUT 60)
   if(T_LABELS)
     # Labels are applied by a ctest include file that runs after the discovered tests are

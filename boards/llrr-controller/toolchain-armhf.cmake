@@ -1,0 +1,11 @@
+# Cross build for a BeagleBone-class armhf controller board with Debian's cross compiler
+# and multiarch libraries (g++-arm-linux-gnueabihf, lib*-dev:armhf, and yaml-cpp unpacked into
+# /opt/llrr-cross/armhf the way .ci/install-deps does it for arm64; not installed by default).
+# Tests run under qemu-user: ctest prefixes every test command with the emulator.
+set(CMAKE_SYSTEM_NAME Linux)
+set(CMAKE_SYSTEM_PROCESSOR armv7l)
+set(CMAKE_C_COMPILER arm-linux-gnueabihf-gcc)
+set(CMAKE_CXX_COMPILER arm-linux-gnueabihf-g++)
+set(CMAKE_LIBRARY_ARCHITECTURE arm-linux-gnueabihf)
+list(APPEND CMAKE_PREFIX_PATH /opt/llrr-cross/armhf/usr)
+set(CMAKE_CROSSCOMPILING_EMULATOR qemu-arm -L /usr/arm-linux-gnueabihf)
