@@ -56,6 +56,14 @@ std::string describe_condition(FaultCode code, std::int8_t joint, double value, 
                     l ? deg(l->hard_max_rad) : 0.0);
       break;
     case FaultCode::kBusError: what = "errors on the bus"; break;
+    case FaultCode::kJointSensorMismatch:
+      what = "the " + j + "'s joint sensor and motor encoder disagree by " + format("%.2f deg", deg(value)) +
+             " (gear slip, motor encoder or joint sensor failure)";
+      break;
+    case FaultCode::kJointSensorLost:
+      what = value > 0.0 ? "the " + j + "'s joint sensor is lost: " + format("last ok sample %.3f s old", value)
+                         : "the " + j + "'s joint sensor reports not-ok";
+      break;
     case FaultCode::kNonFiniteOutput: what = "a non-finite estimate or reference on the " + j; break;
     default:
       what = std::string(fault_name(code)) + (joint >= 0 ? " on the " + j : "") + format(" (value %g)", value);

@@ -15,9 +15,12 @@ const char* fault_name(FaultCode code) noexcept {
     case FaultCode::kEncoderJump: return "encoder-jump";
     case FaultCode::kEncoderFrozen: return "encoder-frozen";
     case FaultCode::kStaleFeedback: return "stale-feedback";
+    case FaultCode::kJointSensorMismatch: return "joint-sensor-mismatch";
+    case FaultCode::kJointSensorLost: return "joint-sensor-lost";
     case FaultCode::kDriveFault: return "drive-fault";
     case FaultCode::kDriveEnableTimeout: return "drive-enable-timeout";
     case FaultCode::kBusError: return "bus-error";
+    case FaultCode::kWindingTemperature: return "winding-temperature";
     case FaultCode::kOverruns: return "overruns";
     case FaultCode::kNonFiniteOutput: return "non-finite-output";
     case FaultCode::kEstop: return "estop";
@@ -32,6 +35,10 @@ FaultReaction fault_reaction(FaultCode code) noexcept {
     case FaultCode::kSoftLimit:
     case FaultCode::kVelocityLimit:
     case FaultCode::kTrackingError:
+    // The winding is still below its limit when the estimate trips (the margin is the
+    // board's): stopping along the soft-stop reference costs a fraction of a second of
+    // current, far less than the thermal time constant, and does not drop the limb.
+    case FaultCode::kWindingTemperature:
       return FaultReaction::kControlledStop;
     default:
       return FaultReaction::kImmediateDisable;

@@ -20,10 +20,15 @@ enum class FaultCode : std::uint16_t {
   kEncoderJump = 21,      // implausible step between two samples
   kEncoderFrozen = 22,    // counts unchanged while the joint should be moving
   kStaleFeedback = 23,    // no fresh sample for too long
+  // Motor-derived angle and joint sensor disagree beyond the board's tolerance: gear slip,
+  // a motor-encoder failure (frozen, miscounting) or a joint-sensor failure (stuck, jumped).
+  kJointSensorMismatch = 24,
+  kJointSensorLost = 25,  // the joint sensor reports not-ok, or no fresh sample for too long
   // Drives and bus
   kDriveFault = 30,       // drive reported a fault bit
   kDriveEnableTimeout = 31,
   kBusError = 32,         // transport reported errors (bus-off, error-passive...)
+  kWindingTemperature = 33,  // estimated winding temperature (from measured current) at its limit
   // Execution
   kOverruns = 40,         // N consecutive cycle overruns
   kNonFiniteOutput = 41,  // controller produced NaN/Inf: zero voltage instead
@@ -42,8 +47,9 @@ inline constexpr FaultCode kAllFaultCodes[] = {
     FaultCode::kSoftLimit,      FaultCode::kHardLimit,          FaultCode::kVelocityLimit,
     FaultCode::kTrackingError,  FaultCode::kHardLimitPredicted, FaultCode::kOverspeed,
     FaultCode::kOvercurrent,    FaultCode::kEncoderJump,        FaultCode::kEncoderFrozen,
-    FaultCode::kStaleFeedback,  FaultCode::kDriveFault,         FaultCode::kDriveEnableTimeout,
-    FaultCode::kBusError,       FaultCode::kOverruns,           FaultCode::kNonFiniteOutput,
+    FaultCode::kStaleFeedback,  FaultCode::kJointSensorMismatch, FaultCode::kJointSensorLost,
+    FaultCode::kDriveFault,     FaultCode::kDriveEnableTimeout, FaultCode::kBusError,
+    FaultCode::kWindingTemperature, FaultCode::kOverruns,       FaultCode::kNonFiniteOutput,
     FaultCode::kEstop,
 };
 
@@ -66,9 +72,12 @@ constexpr std::uint32_t fault_bit(FaultCode code) noexcept {
     case FaultCode::kEncoderJump: return 1u << 9;
     case FaultCode::kEncoderFrozen: return 1u << 10;
     case FaultCode::kStaleFeedback: return 1u << 11;
+    case FaultCode::kJointSensorMismatch: return 1u << 12;
+    case FaultCode::kJointSensorLost: return 1u << 13;
     case FaultCode::kDriveFault: return 1u << 16;
     case FaultCode::kDriveEnableTimeout: return 1u << 17;
     case FaultCode::kBusError: return 1u << 18;
+    case FaultCode::kWindingTemperature: return 1u << 19;
     case FaultCode::kOverruns: return 1u << 24;
     case FaultCode::kNonFiniteOutput: return 1u << 25;
     case FaultCode::kEstop: return 1u << 28;

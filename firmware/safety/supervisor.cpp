@@ -24,25 +24,31 @@ constexpr std::uint32_t bits_of(std::initializer_list<FC> codes) noexcept {
 constexpr std::uint32_t kAlways = bits_of({FC::kEstop, FC::kNonFiniteOutput, FC::kOverruns});
 constexpr std::uint32_t kPowered =
     bits_of({FC::kStaleFeedback, FC::kOvercurrent, FC::kEncoderJump, FC::kHardLimit,
-             FC::kHardLimitPredicted, FC::kOverspeed, FC::kBusError});
+             FC::kHardLimitPredicted, FC::kOverspeed, FC::kBusError, FC::kJointSensorMismatch,
+             FC::kJointSensorLost, FC::kWindingTemperature});
 constexpr std::uint32_t kArmed = bits_of({FC::kDriveFault, FC::kVelocityLimit, FC::kSoftLimit,
                                           FC::kEncoderFrozen, FC::kTrackingError});
 // Raisable while DISABLED too: a drive that reports a fault, or a current reading beyond
 // the limit, before it is enabled is a fault on record, not just a refused enable (the
 // enable's rising edge would clear the drive's sticky fault bits unrecorded).
-constexpr std::uint32_t kAtRest = bits_of({FC::kDriveFault, FC::kOvercurrent});
+// So is a joint sensor that disagrees with its motor encoder or is lost once referenced:
+// the angle the enable would start from is in doubt.
+constexpr std::uint32_t kAtRest = bits_of({FC::kDriveFault, FC::kOvercurrent, FC::kJointSensorMismatch,
+                                           FC::kJointSensorLost});
 // Conditions that refuse reset() while present. Not the drive fault bits: the drives keep
 // them until disabled and re-enabled, so they are checked again by the enable sequence.
 constexpr std::uint32_t kResetBlocking =
     bits_of({FC::kEstop, FC::kNonFiniteOutput, FC::kOverruns, FC::kStaleFeedback,
-             FC::kOvercurrent, FC::kHardLimit, FC::kOverspeed, FC::kVelocityLimit});
+             FC::kOvercurrent, FC::kHardLimit, FC::kOverspeed, FC::kVelocityLimit,
+             FC::kJointSensorMismatch, FC::kJointSensorLost, FC::kWindingTemperature});
 
 // When several faults appear in one cycle, the root cause is recorded first: an encoder
 // jump also makes the estimated position breach a limit, not the other way round.
 constexpr FC kRaiseOrder[] = {
     FC::kEstop,        FC::kNonFiniteOutput, FC::kOverruns,  FC::kDriveFault,
     FC::kBusError,     FC::kStaleFeedback,   FC::kEncoderJump, FC::kEncoderFrozen,
-    FC::kOvercurrent,  FC::kHardLimit,       FC::kHardLimitPredicted, FC::kOverspeed,
+    FC::kJointSensorLost, FC::kJointSensorMismatch,
+    FC::kOvercurrent,  FC::kWindingTemperature, FC::kHardLimit,       FC::kHardLimitPredicted, FC::kOverspeed,
     FC::kVelocityLimit, FC::kSoftLimit,      FC::kTrackingError,
 };
 
@@ -85,6 +91,11 @@ bool Supervisor::configure(const SafetyLimits& limits, const JointGeometry& geom
         !positive(geometry.counts_per_joint_rad[j])) {
       return false;
     }
+    const JointSensorJoint& js = geometry.joint_sensors.joints[j];
+    if (geometry.joint_sensors.present &&
+        (js.bits < 1 || js.bits > 16 || !positive(js.tolerance_rad) || !std::isfinite(js.window_centre_rad))) {
+      return false;
+    }
   }
   if (limits.max_consecutive_overruns < 1 || limits.frozen_encoder_cycles < 1 ||
       !(std::isfinite(limits.frozen_min_motion_rad) && limits.frozen_min_motion_rad >= 0.0) ||
@@ -96,7 +107,10 @@ bool Supervisor::configure(const SafetyLimits& limits, const JointGeometry& geom
       limits.bus_error_budget < 1 ||
       !(std::isfinite(limits.advisory_fraction) && limits.advisory_fraction > 0.0 &&
         limits.advisory_fraction <= 1.0) ||
-      !(std::isfinite(limits.soft_limit_approach_rad) && limits.soft_limit_approach_rad >= 0.0)) {
+      !(std::isfinite(limits.soft_limit_approach_rad) && limits.soft_limit_approach_rad >= 0.0) ||
+      !positive(limits.winding.thermal_resistance_K_W) || !positive(limits.winding.time_constant_s) ||
+      !std::isfinite(limits.winding.ambient_C) || !(limits.winding.trip_C() > limits.winding.ambient_C) ||
+      !std::isfinite(limits.winding.copper_alpha_per_K) || !std::isfinite(limits.winding.resistance_ref_C)) {
     return false;
   }
   limits_ = limits;
@@ -104,7 +118,11 @@ bool Supervisor::configure(const SafetyLimits& limits, const JointGeometry& geom
   const FrozenEncoderDetector::Settings fs{limits.frozen_encoder_cycles,
                                            limits.frozen_min_ref_speed_rad_s,
                                            limits.frozen_min_motion_rad};
-  for (std::size_t j = 0; j < hal::kJointCount; ++j) frozen_[j].configure(fs, geometry.motors[j]);
+  for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+    frozen_[j].configure(fs, geometry.motors[j]);
+    joint_sensor_[j].configure(geometry.joint_sensors.joints[j], geometry.joint_sensors.lost_timeout_ns);
+    winding_[j].configure(limits.winding, geometry.motors[j].resistance_Ohm);
+  }
   drives_.set_timeout(limits.enable_timeout_ns);
   configured_ = true;
   return true;
@@ -361,6 +379,8 @@ void Supervisor::observe(const SupervisorInput& in) noexcept {
 
     // Written so that a NaN current trips the check.
     const double i_A = static_cast<double>(f.current_A);
+    winding_[j].update(i_A, dt_s);
+    if (winding_[j].over()) present(FC::kWindingTemperature, j, winding_[j].temperature_C());
     if (!(std::fabs(i_A) <= l.current_max_A)) {
       present(FC::kOvercurrent, j, i_A);
     } else if (std::fabs(i_A) > frac * l.current_max_A) {
@@ -394,6 +414,15 @@ void Supervisor::observe(const SupervisorInput& in) noexcept {
       present(FC::kEncoderFrozen, j,
               frozen_[j].cross_checked() ? frozen_[j].back_emf_motion_rad()
                                          : static_cast<double>(frozen_[j].unchanged_cycles()));
+    }
+    if (geometry_.joint_sensors.present) {
+      const JointSensorCheck::Verdict& js =
+          joint_sensor_[j].update(in.now_ns, f, q, qd, f.fresh ? f.sample_time_ns : in.now_ns);
+      if (js.lost) {
+        present(FC::kJointSensorLost, j, js.lost_age_s);
+      } else if (js.mismatch) {
+        present(FC::kJointSensorMismatch, j, js.mismatch_rad);
+      }
     }
     if (!have_sample_[j] || in.now_ns - last_sample_ns_[j] > limits_.stale_timeout_ns) {
       present(FC::kStaleFeedback, j, age_s(in.now_ns, j));

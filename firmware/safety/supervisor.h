@@ -13,6 +13,8 @@
 #include "firmware/safety/fault_codes.h"
 #include "firmware/safety/fault_log.h"
 #include "firmware/safety/frozen_encoder.h"
+#include "firmware/safety/winding_thermal.h"
+#include "firmware/referencing/joint_sensor_check.h"
 #include "hal/types.h"
 
 namespace llrr::firmware {
@@ -55,6 +57,9 @@ struct SafetyLimits {
   std::uint32_t bus_error_budget = 10;
   double advisory_fraction = 0.8;        // "near the limit" advisories above this fraction
   double soft_limit_approach_rad = 0.05;  // advisory band inside the soft limits
+  // Winding temperature estimate per motor (winding_thermal.h), from the measured current and
+  // the motor's resistance (JointGeometry::motors); the same settings for every motor.
+  WindingThermalSettings winding{};
 };
 
 // What the supervisor needs of the drive train to read raw encoder data.
@@ -65,6 +70,9 @@ struct JointGeometry {
   // The drive train for the frozen-encoder back-EMF cross-check (robot description's drives).
   // Left at zero, unchanged counts alone decide (see frozen_encoder.h).
   std::array<MotorModel, hal::kJointCount> motors{};
+  // The joint-side sensors, for the cross-check against the (referenced) motor encoders;
+  // present = false: the board has none, nothing is cross-checked.
+  JointSensorGeometry joint_sensors{};
 };
 
 // Everything the supervisor looks at in one cycle.
@@ -182,6 +190,8 @@ class Supervisor {
   std::uint32_t advisories() const noexcept { return advisories_; }
   const SupervisorCounters& counters() const noexcept { return counters_; }
   const SafetyLimits& limits() const noexcept { return limits_; }
+  // The winding temperature estimates (winding_thermal.h), per joint.
+  const WindingThermalEstimator& winding(std::size_t joint) const noexcept { return winding_[joint]; }
   bool configured() const noexcept { return configured_; }
 
  private:
@@ -218,6 +228,8 @@ class Supervisor {
   std::array<std::int32_t, hal::kJointCount> last_counts_{};
   std::array<hal::TimeNs, hal::kJointCount> last_sample_ns_{};
   std::array<FrozenEncoderDetector, hal::kJointCount> frozen_{};
+  std::array<JointSensorCheck, hal::kJointCount> joint_sensor_{};
+  std::array<WindingThermalEstimator, hal::kJointCount> winding_{};
   // Terminal voltage applied over the period that ends at the next update (model sign; NaN
   // while the bridges are not known to be on), for the back-EMF cross-check.
   Vec3 applied_V_ = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());

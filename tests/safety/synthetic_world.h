@@ -74,10 +74,21 @@ struct SyntheticWorld {
   std::array<hal::TimeNs, 3> last_sample_ns{};
   SupervisorVerdict verdict{};
 
-  explicit SyntheticWorld(const SafetyLimits& l = SafetyLimits{}, bool with_motor_model = true)
-      : limits(l) {
-    configured = sup.configure(limits, test_geometry(with_motor_model));
+  explicit SyntheticWorld(const SafetyLimits& l = SafetyLimits{}, bool with_motor_model = true,
+                          const JointSensorGeometry& joint_sensors = JointSensorGeometry{})
+      : limits(l), js(joint_sensors) {
+    JointGeometry g = test_geometry(with_motor_model);
+    g.joint_sensors = joint_sensors;
+    configured = sup.configure(limits, g);
   }
+
+  // Joint-side sensors (when js.present): joint j samples when cycle % 5 == j, raw from the
+  // true angle (+ js_offset_rad) by the sensor's formula; stuck holds the last raw reading.
+  JointSensorGeometry js{};
+  std::array<double, 3> js_offset_rad{};
+  std::array<bool, 3> js_stuck{};
+  std::array<bool, 3> js_not_ok{};
+  std::array<bool, 3> js_silent{};
   bool configured = false;
 
   std::int32_t true_counts(std::size_t j) const {
@@ -112,6 +123,13 @@ struct SyntheticWorld {
       if (drive_faults[j] != 0) st = static_cast<std::uint16_t>(st | hal::status::kFault);
       f.status = st;
       f.faults = drive_faults[j];
+      f.joint_sensor_fresh = false;
+      if (js.present && cycle % 5 == static_cast<long>(j) && !js_silent[j]) {
+        if (!js_stuck[j]) f.joint_sensor_raw = joint_sensor_raw(js.joints[j], q_rad[static_cast<Eigen::Index>(j)] + js_offset_rad[j]);
+        f.joint_sensor_ok = !js_not_ok[j];
+        f.joint_sensor_fresh = true;
+        f.joint_sensor_time_ns = now_ns;
+      }
     }
     fb.estop_pressed = estop;
     fb.link_errors = link_errors;

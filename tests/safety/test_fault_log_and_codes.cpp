@@ -25,6 +25,9 @@ TEST(FaultCodes, NumbersAreTheStableInterface) {
   EXPECT_EQ(static_cast<int>(FaultCode::kEncoderJump), 21);
   EXPECT_EQ(static_cast<int>(FaultCode::kEncoderFrozen), 22);
   EXPECT_EQ(static_cast<int>(FaultCode::kStaleFeedback), 23);
+  EXPECT_EQ(static_cast<int>(FaultCode::kJointSensorMismatch), 24);
+  EXPECT_EQ(static_cast<int>(FaultCode::kJointSensorLost), 25);
+  EXPECT_EQ(static_cast<int>(FaultCode::kWindingTemperature), 33);
   EXPECT_EQ(static_cast<int>(FaultCode::kDriveFault), 30);
   EXPECT_EQ(static_cast<int>(FaultCode::kDriveEnableTimeout), 31);
   EXPECT_EQ(static_cast<int>(FaultCode::kBusError), 32);
@@ -56,8 +59,9 @@ TEST(FaultCodes, NamesAndBitsAreUniqueAndEveryCodeHasThem) {
 
 TEST(FaultCodes, OnlyTrustedMotionFaultsGetAControlledStop) {
   for (FaultCode c : kAllFaultCodes) {
+    // ...and the winding temperature, which trips with a margin below the winding's limit.
     const bool controlled = c == FaultCode::kSoftLimit || c == FaultCode::kVelocityLimit ||
-                            c == FaultCode::kTrackingError;
+                            c == FaultCode::kTrackingError || c == FaultCode::kWindingTemperature;
     EXPECT_EQ(fault_reaction(c) == FaultReaction::kControlledStop, controlled) << fault_name(c);
   }
   EXPECT_EQ(fault_reaction(static_cast<FaultCode>(999)), FaultReaction::kImmediateDisable);

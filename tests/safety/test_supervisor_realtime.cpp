@@ -5,6 +5,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "firmware/referencing/joint_sensor_referencing.h"
 #include "firmware/safety/command_gate.h"
 #include "firmware/safety/supervisor.h"
 #include "tests/safety/synthetic_world.h"
@@ -55,6 +56,44 @@ TEST(SupervisorRealtime, NoAllocationThroughEveryStateAndAFullLog) {
   EXPECT_EQ(w->sup.counters().resets, 60u) << "the scenario must really cycle";
   EXPECT_EQ(w->sup.fault_count(), Supervisor::kFaultLogCapacity);
   EXPECT_GT(w->sup.dropped_fault_count(), 0u);
+  delete w;
+  EXPECT_EQ(during, 0u);
+}
+
+// The joint-sensor cross-check and the referencing run in the cycle's rules too.
+TEST(SupervisorRealtime, NoAllocationInReferencingAndTheJointSensorCrossCheck) {
+  JointSensorGeometry g;
+  g.present = true;
+  for (auto& j : g.joints) j.tolerance_rad = 0.02;
+  auto* w = new test::SyntheticWorld(SafetyLimits{}, true, g);
+  auto* ref = new JointSensorReferencer();
+  ref->configure(g, EstimatorConfig{});
+  auto counter = std::make_unique<llrr::test::CountAllocations>();
+  for (int k = 0; k < 10; ++k) {
+    w->step();
+    (void)ref->update(w->fb);
+  }
+  const bool referenced = ref->done();
+  for (int rep = 0; rep < 40; ++rep) {
+    if (!w->run()) break;
+    w->qd_rad_s << 0.0, 0.2, 0.0;
+    w->steps(20);
+    w->js_offset_rad[1] = 0.05;  // mismatch
+    w->steps(10);
+    w->js_offset_rad[1] = 0.0;
+    w->js_not_ok[2] = true;  // lost
+    w->steps(10);
+    w->js_not_ok[2] = false;
+    w->qd_rad_s.setZero();
+    w->q_rad.setZero();
+    w->steps(10);
+    if (!w->sup.reset()) break;
+  }
+  const std::uint64_t during = counter->count();
+  counter.reset();
+  EXPECT_TRUE(referenced);
+  EXPECT_EQ(w->sup.counters().resets, 40u) << "the scenario must really cycle";
+  delete ref;
   delete w;
   EXPECT_EQ(during, 0u);
 }
