@@ -30,6 +30,28 @@ encoders:
   counts_per_motor_rev: 4096    # quadrature counts (4 x 1024 lines) on the motor shaft
   zero_offset_counts: [0, 0, 0]
   direction: [1, 1, 1]
+  # Absolute: these zero offsets hold from power-up, as the plant backend without a world computes the
+  # counts from the true angle. Real drives count incrementally from wherever the joint is
+  # at power-up (false): then the joints are referenced to the joint sensors first.
+  absolute: true
+
+# Joint-side sensors: the worlds (boards/sim/worlds/*.yaml) mount 14-bit sensors reading 0 at
+# model angle 0 and counting with q. The plant backend without a world has none, so the section is
+# switched on together with backend.plant.world (and encoders.absolute: false):
+# joint_sensors:
+#   bits: [14, 14, 14]
+#   zero_offset_counts: [0, 0, 0]   # the worlds' mounting; the raw reading wraps at q = 0 (the
+#                                   # hip's range crosses it), which the conversion's window,
+#                                   # one turn centred on the hard range, reads unambiguously
+#   direction: [1, 1, 1]
+#   backlash_deg: 0.3
+#   tolerance_deg: 1.0            # floor 0.353 = 0.3 + 2 x (0.022 + 0.0046); noise and wind-up
+#   lost_timeout_ms: 20
+#   reference_timeout_ms: 100
+
+# No patient is attached: the plant backend without a world simulates the robot alone, so the
+# controller's model is the robot alone (no patient profile; firmware/README.md).
+commissioning: true
 
 current_sensor:
   resolution_A: 0.01
@@ -53,6 +75,16 @@ limits:
   stale_timeout_ms: 3
   enable_timeout_ms: 200
   stop_time_s: 0.3
+
+# The winding temperature each motor is estimated at, from its measured current alone: a
+# first-order model (firmware/safety/winding_thermal.h) with the motor's resistance from the
+# robot description. Trips (fault 33, controlled stop) at winding_limit_C - margin_K.
+motor_thermal:
+  thermal_resistance_K_W: 4.0   # winding to ambient (motor datasheet)
+  time_constant_s: 600          # winding to ambient (motor datasheet)
+  ambient_C: 40                 # the worst-case room: the estimate starts there every session
+  winding_limit_C: 155          # insulation class F
+  margin_K: 10
 
 controller:
   type: computed-torque

@@ -78,6 +78,72 @@ void visit_encoders(ConfigReader r, EncoderBoardConfig& c) {
     }
     c.direction[j] = static_cast<int>(dir[j]);
   }
+  r.boolean("absolute", c.absolute);
+  r.finish();
+}
+
+// Three integers each in [min, max] (a list in the file).
+std::array<int, 3> integer_triple(ConfigReader& r, const char* key, std::array<int, 3> value, double min, double max,
+                                  const char* unit) {
+  std::array<double, 3> v{};
+  for (std::size_t j = 0; j < 3; ++j) v[j] = value[j];
+  r.numbers(key, v, min, max, unit);
+  for (std::size_t j = 0; j < 3; ++j) {
+    if (v[j] != std::floor(v[j])) r.fail(key, std::to_string(v[j]), "expected integers");
+    value[j] = static_cast<int>(v[j]);
+  }
+  return value;
+}
+
+void visit_joint_sensors(ConfigReader r, const BoardConfig& board, JointSensorBoardConfig& c) {
+  // The wire carries 14 bits (PROTOCOL.md, JOINT_SENSOR_<JOINT>); the plant takes up to 16.
+  const bool can = board.backend.type == "socketcan";
+  const double max_bits = can ? 14.0 : 16.0;
+  c.bits = integer_triple(r, "bits", c.bits, 1.0, 16.0, "bits");
+  for (std::size_t j = 0; j < 3; ++j) {
+    if (c.bits[j] > max_bits) {
+      r.fail("bits", std::to_string(c.bits[j]),
+             "at most 14 on a CAN board (the JOINT_SENSOR frame carries 14 bits of angle)");
+    }
+  }
+  std::array<int, 3> zero{};
+  for (std::size_t j = 0; j < 3; ++j) zero[j] = c.zero_offset_counts[j];
+  zero = integer_triple(r, "zero_offset_counts", zero, 0.0, 65535.0, "counts");
+  for (std::size_t j = 0; j < 3; ++j) {
+    if (zero[j] >= (1 << c.bits[j])) {
+      r.fail("zero_offset_counts", std::to_string(zero[j]),
+             "must be below 2^bits = " + std::to_string(1 << c.bits[j]) + " (a reading of the sensor)");
+    }
+    c.zero_offset_counts[j] = zero[j];
+  }
+  c.direction = integer_triple(r, "direction", c.direction, -1.0, 1.0, "");
+  for (std::size_t j = 0; j < 3; ++j) {
+    if (c.direction[j] != 1 && c.direction[j] != -1) {
+      r.fail("direction", std::to_string(c.direction[j]), "each element must be 1 or -1");
+    }
+  }
+  double backlash_deg = c.backlash_rad / kDeg;
+  r.required_number("backlash_deg", backlash_deg, 0.0, 5.0, "deg");
+  c.backlash_rad = backlash_deg * kDeg;
+  double tol_deg = c.tolerance_rad / kDeg;
+  r.required_number("tolerance_deg", tol_deg, 0.001, 10.0, "deg");
+  c.tolerance_rad = tol_deg * kDeg;
+  for (std::size_t j = 0; j < 3; ++j) {
+    const double floor_rad = joint_sensor_tolerance_floor_rad(c, j, board.encoders.counts_per_motor_rev,
+                                                              board.robot.drives[j].gear_ratio);
+    if (c.tolerance_rad < floor_rad) {
+      r.fail("tolerance_deg", std::to_string(tol_deg),
+             std::string("below the ") + kJointKeys[j] + "'s floor of " + std::to_string(floor_rad / kDeg) +
+                 " deg (backlash + 2 x (joint-sensor count + motor-encoder count at the joint)): a healthy "
+                 "joint would trip it");
+    }
+  }
+  double lost_ms = c.lost_timeout_s * 1e3;
+  r.number("lost_timeout_ms", lost_ms, 1.0, 1000.0, "ms");
+  c.lost_timeout_s = lost_ms * 1e-3;
+  double ref_ms = c.reference_timeout_s * 1e3;
+  r.number("reference_timeout_ms", ref_ms, 1.0, 10000.0, "ms");
+  c.reference_timeout_s = ref_ms * 1e-3;
   r.finish();
 }
 
@@ -130,6 +196,19 @@ void visit_limits(ConfigReader r, SafetyLimits& l) {
   r.finish();
 }
 
+void visit_motor_thermal(ConfigReader r, WindingThermalSettings& w) {
+  r.number("thermal_resistance_K_W", w.thermal_resistance_K_W, 0.01, 100.0, "K/W");
+  r.number("time_constant_s", w.time_constant_s, 1.0, 100000.0, "s");
+  r.number("ambient_C", w.ambient_C, -20.0, 80.0, "degC");
+  r.number("winding_limit_C", w.winding_limit_C, 60.0, 250.0, "degC");
+  r.number("margin_K", w.margin_K, 0.0, 100.0, "K");
+  r.number("resistance_ref_C", w.resistance_ref_C, -20.0, 80.0, "degC");
+  if (!(w.trip_C() > w.ambient_C)) {
+    r.fail("margin_K", std::to_string(w.margin_K), "winding_limit_C - margin_K must be above ambient_C");
+  }
+  r.finish();
+}
+
 void visit_estimator(ConfigReader r, EstimatorConfig& c) {
   r.number("velocity_bandwidth_Hz", c.velocity_bandwidth_Hz, 1.0, 400.0, "Hz");
   r.number("velocity_damping", c.velocity_damping, 0.3, 3.0);
@@ -156,6 +235,11 @@ void visit_board_config(ConfigReader& r, const std::string& base_dir, BoardConfi
   visit_loop(r.child("loop"), c.loop, c.limits);
   visit_backend(r.required_child("backend"), c.backend);
   visit_encoders(r.child("encoders"), c.encoders);
+  r.boolean("commissioning", c.commissioning);
+  if (r.has("joint_sensors")) {
+    c.joint_sensors.emplace();
+    visit_joint_sensors(r.child("joint_sensors"), c, *c.joint_sensors);
+  }
   {
     ConfigReader cs = r.child("current_sensor");
     cs.number("resolution_A", c.current_resolution_A, 0.0, 10.0, "A");
@@ -163,6 +247,7 @@ void visit_board_config(ConfigReader& r, const std::string& base_dir, BoardConfi
   }
   visit_estimator(r.child("estimator"), c.estimator);
   visit_limits(r.required_child("limits"), c.limits);
+  visit_motor_thermal(r.child("motor_thermal"), c.limits.winding);
   {
     ConfigReader ctrl = r.child("controller");
     if (ctrl.has("supply_V")) ctrl.fail("supply_V", "", "set supply_V once, at the top level of the board file");
@@ -186,6 +271,13 @@ void visit_board_config(ConfigReader& r, const std::string& base_dir, BoardConfi
     c.estimator.gear_ratio[j] = c.robot.drives[j].gear_ratio;
     c.estimator.torque_constant_Nm_A[j] = c.robot.drives[j].torque_constant_Nm_A;
   }
+}
+
+double joint_sensor_tolerance_floor_rad(const JointSensorBoardConfig& s, std::size_t joint,
+                                        std::int64_t counts_per_motor_rev, double gear_ratio) noexcept {
+  const double sensor_rad = 2.0 * std::numbers::pi / static_cast<double>(std::int64_t{1} << s.bits[joint]);
+  const double motor_rad = 2.0 * std::numbers::pi / (static_cast<double>(counts_per_motor_rev) * gear_ratio);
+  return s.backlash_rad + 2.0 * (sensor_rad + motor_rad);
 }
 
 BoardConfig load_board_config(const std::string& path) {

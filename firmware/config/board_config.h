@@ -49,6 +49,21 @@ struct EncoderBoardConfig {
   std::int64_t counts_per_motor_rev = 4096;
   std::array<std::int32_t, 3> zero_offset_counts{};
   std::array<int, 3> direction{1, 1, 1};
+  // true: the drive's counter is absolute (zero_offset_counts holds from power-up: a
+  // multi-turn absolute encoder, or the plant backend without a world). false: incremental,
+  // the counter starts wherever the joint is; the joints must be referenced first.
+  bool absolute = false;
+};
+
+// joint_sensors: the joint-side absolute sensors (firmware/README.md, "Joint sensors").
+struct JointSensorBoardConfig {
+  std::array<int, 3> bits{14, 14, 14};
+  std::array<std::int32_t, 3> zero_offset_counts{};  // raw reading at model angle 0
+  std::array<int, 3> direction{1, 1, 1};
+  double backlash_rad = 0.0;    // of the gearbox, at the joint
+  double tolerance_rad = 0.0;   // cross-check: |joint sensor - motor-derived angle| allowed
+  double lost_timeout_s = 0.02; // no fresh ok sample for this long: the sensor is lost
+  double reference_timeout_s = 0.1;  // every joint must have reported within this at the start
 };
 
 // max_session_s: the longest session (exercise, or --duration) the board accepts; the default
@@ -67,6 +82,11 @@ struct BoardConfig {
   LoopConfig loop{};
   BackendConfig backend{};
   EncoderBoardConfig encoders{};
+  // Absent: the board has no joint sensors (then the encoders must be absolute, or homed).
+  std::optional<JointSensorBoardConfig> joint_sensors;
+  // No patient is attached (commissioning, a bench, the plant without a patient): the
+  // controller's model is the robot alone, --patient is refused, --home is allowed.
+  bool commissioning = false;
   double current_resolution_A = 0.01;
   EstimatorConfig estimator{};  // geometry filled from encoders + robot
   SafetyLimits limits{};
@@ -78,5 +98,11 @@ struct BoardConfig {
 BoardConfig load_board_config(const std::string& path);
 // The visitor behind it; `base_dir` resolves the relative robot file.
 void visit_board_config(sim::yaml::ConfigReader& r, const std::string& base_dir, BoardConfig& config);
+
+// The smallest cross-check tolerance that cannot trip on a healthy joint: backlash, one
+// count of the joint sensor and one motor-encoder count at the joint, each twice (the
+// referencing sample's quantisation and the compared sample's).
+double joint_sensor_tolerance_floor_rad(const JointSensorBoardConfig& s, std::size_t joint,
+                                        std::int64_t counts_per_motor_rev, double gear_ratio) noexcept;
 
 }  // namespace llrr::firmware

@@ -38,7 +38,7 @@ TelemetryRecord widest_record() {
   const double d = -1.2345678e-300;
   const float f = -1.1754944e-38F;
   for (std::size_t j = 0; j < hal::kJointCount; ++j) {
-    r.q_ref_rad[j] = r.qd_ref_rad_s[j] = r.q_rad[j] = r.qd_rad_s[j] = r.voltage_V[j] = d;
+    r.q_ref_rad[j] = r.qd_ref_rad_s[j] = r.q_rad[j] = r.qd_rad_s[j] = r.voltage_V[j] = r.q_joint_rad[j] = d;
     r.current_A[j] = r.duty[j] = f;
     r.drive_status[j] = r.drive_faults[j] = std::numeric_limits<std::uint16_t>::max();
   }

@@ -1,0 +1,121 @@
+#include "firmware/config/patient_profile.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+
+#include "firmware/exercise/posture.h"
+#include "sim/yaml/config_reader.h"
+
+namespace llrr::firmware {
+namespace {
+
+using sim::yaml::ConfigReader;
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr const char* kJointKeys[] = {"hip", "knee", "ankle"};
+
+// Range of motion a profile may prescribe, anatomical degrees: the largest normal values of
+// /work/shared/REFERENCES.md section 2 (Merck, VA, AAOS 1965, CDC 2011), rounded up to 5 deg:
+// hip flexion 133.8 (CDC F 20-44) -> 135, hip extension 30 (VA) -> -30; knee flexion 141.9
+// (CDC F) -> 145, knee past straight 10 (AAOS) -> -10; ankle dorsiflexion 20 (Merck, VA) ->
+// 20, plantarflexion 62.1 (CDC F) -> 65.
+struct RomCeiling {
+  double min_deg, max_deg;
+};
+constexpr RomCeiling kRomCeiling[] = {{-30.0, 135.0}, {-10.0, 145.0}, {-65.0, 20.0}};
+
+std::string fmt(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+void visit_joint(ConfigReader r, std::size_t j, PatientProfile& p) {
+  ConfigReader rom = r.required_child("rom_deg");
+  double lo = 0.0, hi = 0.0;
+  rom.required_number("min", lo, kRomCeiling[j].min_deg, kRomCeiling[j].max_deg, "deg");
+  rom.required_number("max", hi, kRomCeiling[j].min_deg, kRomCeiling[j].max_deg, "deg");
+  if (!(hi > lo)) rom.fail("max", fmt(hi), std::string("must be above min (").append(fmt(lo)).append(" deg)"));
+  rom.finish();
+  p.rom_rad[j] = {lo * kDeg, hi * kDeg};
+  double v = 0.0;
+  r.required_number("velocity_max_deg_s", v, PatientBounds::kVelocityCapMin_deg_s,
+                    PatientBounds::kVelocityCapMax_deg_s, "deg/s");
+  p.velocity_max_rad_s[j] = v * kDeg;
+  r.finish();
+}
+
+}  // namespace
+
+PatientProfile load_patient_profile(const std::string& path) {
+  ConfigReader r = ConfigReader::load_file(path);
+  PatientProfile p;
+  p.file = path;
+  r.text("name", p.name);
+  r.required_number("height_m", p.height_m, PatientBounds::kHeightMin_m, PatientBounds::kHeightMax_m, "m");
+  r.required_number("mass_kg", p.mass_kg, PatientBounds::kMassMin_kg, PatientBounds::kMassMax_kg, "kg");
+  std::string sex = "male";
+  r.choice("sex", sex, {"female", "male"});
+  if (!r.has("sex")) r.fail("sex", "<missing>", "required: female or male (the segment table differs)");
+  p.sex = sex == "female" ? sim::Sex::kFemale : sim::Sex::kMale;
+  if (!r.has("side")) r.fail("side", "<missing>", "required: left or right");
+  r.choice("side", p.side, {"left", "right"});
+  for (std::size_t j = 0; j < 3; ++j) visit_joint(r.required_child(kJointKeys[j]), j, p);
+  r.finish();
+  return p;
+}
+
+std::string default_patient_path(const std::string& board_path) {
+  const std::filesystem::path dir = std::filesystem::path(board_path).parent_path();
+  return (dir / ".." / "patients" / "reference.yaml").lexically_normal().string();
+}
+
+sim::RobotParams controller_model(const BoardConfig& board, const PatientProfile* patient) {
+  if (board.commissioning || patient == nullptr) return board.robot;
+  return sim::with_leg(board.robot, sim::leg_segments(patient->height_m, patient->mass_kg, patient->sex));
+}
+
+std::optional<std::string> apply_patient_limits(const PatientProfile& p, BoardConfig& board) {
+  const auto posture = Posture::from_name(board.posture);
+  if (!posture) return "unknown posture '" + board.posture + "'";
+  const Vec3 lo = posture->to_model_rad(Vec3(p.rom_rad[0].min_rad, p.rom_rad[1].min_rad, p.rom_rad[2].min_rad));
+  const Vec3 hi = posture->to_model_rad(Vec3(p.rom_rad[0].max_rad, p.rom_rad[1].max_rad, p.rom_rad[2].max_rad));
+  SafetyLimits limits = board.limits;
+  for (std::size_t j = 0; j < 3; ++j) {
+    const auto e = static_cast<Eigen::Index>(j);
+    // The posture's map may flip a joint (knee flexion is a negative model angle).
+    const double qmin = std::min(lo[e], hi[e]), qmax = std::max(lo[e], hi[e]);
+    JointSafetyLimits& l = limits.joints[j];
+    const bool min_is_lo = lo[e] <= hi[e];
+    const char* key_of_qmin = min_is_lo ? "min" : "max";
+    const char* key_of_qmax = min_is_lo ? "max" : "min";
+    const double a_of_qmin = min_is_lo ? p.rom_rad[j].min_rad : p.rom_rad[j].max_rad;
+    const double a_of_qmax = min_is_lo ? p.rom_rad[j].max_rad : p.rom_rad[j].min_rad;
+    auto refuse = [&](const char* key, double anatomical_rad, double model_rad, const char* why, double lo_rad,
+                      double hi_rad) {
+      char b[512];
+      std::snprintf(b, sizeof b, "%s.rom_deg.%s = %g deg (model angle %g deg, %s) %s [%g, %g] deg", kJointKeys[j], key,
+                    anatomical_rad / kDeg, model_rad / kDeg, board.posture.c_str(), why, lo_rad / kDeg, hi_rad / kDeg);
+      return std::string("patient profile ").append(p.file).append(": ").append(b).append(" of ").append(board.file);
+    };
+    if (qmin < l.hard_min_rad) {
+      return refuse(key_of_qmin, a_of_qmin, qmin, "lies outside the hard limits", l.hard_min_rad, l.hard_max_rad);
+    }
+    if (qmax > l.hard_max_rad) {
+      return refuse(key_of_qmax, a_of_qmax, qmax, "lies outside the hard limits", l.hard_min_rad, l.hard_max_rad);
+    }
+    const double smin = std::max(l.soft_min_rad, qmin), smax = std::min(l.soft_max_rad, qmax);
+    if (!(smin < smax)) {
+      return refuse(key_of_qmin, a_of_qmin, qmin, "leaves no room inside the soft limits", l.soft_min_rad,
+                    l.soft_max_rad);
+    }
+    l.soft_min_rad = smin;
+    l.soft_max_rad = smax;
+    l.velocity_max_rad_s = std::min(l.velocity_max_rad_s, p.velocity_max_rad_s[j]);
+  }
+  board.limits = limits;
+  return std::nullopt;
+}
+
+}  // namespace llrr::firmware
