@@ -50,6 +50,9 @@ int run(int argc, char** argv) {
                  "FAULT@T: encoder-jump:JOINT, encoder-freeze:JOINT, drive-fault:JOINT, overcurrent:JOINT, "
                  "estop, overruns:N (repeatable)");
   app.add_option("--patient-torque", torques, "JOINT:NM@T: a step of external torque from T on (repeatable)");
+  app.add_option("--patient", o.patient_path,
+                 "patient profile (boards/patients/*.yaml); default: the reference patient next to the board")
+      ->check(llrr::cli::non_empty());
   app.add_option("--controller", o.controller, "override the board's controller")
       ->check(CLI::IsMember({"pid", "computed-torque", "impedance"}));
   CLI::Option* guidance =

@@ -22,6 +22,7 @@
 #include "firmware/loop/monotonic_clock.h"
 #include "firmware/loop/realtime_setup.h"
 #include "firmware/loop/virtual_clock.h"
+#include "firmware/referencing/start_referencing.h"
 #include "firmware/safety/enable_refusal.h"
 #include "firmware/telemetry/telemetry_writer.h"
 
@@ -220,15 +221,33 @@ SessionResult run_session(const SessionOptions& o) {
     return out;
   };
 
+  // The patient: their leg goes into the controller's model, their range and speed caps
+  // tighten the board's limits (none on a commissioning board: no patient is attached).
+  if (board.commissioning) {
+    if (!o.patient_path.empty()) {
+      return refuse("--patient " + o.patient_path + ": the board " + board.file +
+                    " is commissioning (no patient attached): its model is the robot alone");
+    }
+  } else {
+    try {
+      r.patient = load_patient_profile(o.patient_path.empty() ? default_patient_path(o.board_path) : o.patient_path);
+    } catch (const std::exception& e) {
+      return refuse(std::string("patient profile refused: ") + e.what());
+    }
+    if (auto why = apply_patient_limits(*r.patient, board)) return refuse(*why);
+  }
+  const sim::RobotParams model = controller_model(board, r.patient ? &*r.patient : nullptr);
+
   std::unique_ptr<JointController> controller;
   try {
-    controller = make_controller(board.controller.type, board.controller, board.robot);
+    controller = make_controller(board.controller.type, board.controller, model);
   } catch (const std::exception& e) {
     return refuse(std::string("controller refused: ") + e.what());
   }
   Backend backend;
   try {
     backend = make_backend(board);
+    if (o.wrap_backend) backend.hardware = o.wrap_backend(std::move(backend.hardware), board);
   } catch (const std::exception& e) {
     return refuse(e.what());
   }
@@ -250,9 +269,16 @@ SessionResult run_session(const SessionOptions& o) {
   MonotonicClock mclock;
   hal::Clock& clock = r.realtime ? static_cast<hal::Clock&>(mclock) : static_cast<hal::Clock&>(vclock);
 
-  // The measured pose, drives disabled: the exercise is planned (and checked) from here.
-  hal::Feedback fb0{};
-  backend.hardware->read(clock.now(), fb0);
+  // Where the joints are, drives disabled: nothing is planned or enabled before.
+  const ReferencingOutcome referencing = reference_joints(board, *backend.hardware, clock);
+  r.referencing = ReferencingRecord{referencing.method, referencing.t_s, referencing.ok};
+  if (!referencing.ok) {
+    backend.hardware->stop();
+    return refuse("not referenced (" + referencing.method + "): " + referencing.why);
+  }
+  board.estimator.zero_offset_counts = referencing.zero_offset_counts;
+  // The measured pose: the exercise is planned (and checked) from here.
+  const hal::Feedback& fb0 = referencing.last;
   std::unique_ptr<ExercisePlayer> player;
   {
     JointEstimator probe(board.estimator);
@@ -280,7 +306,7 @@ SessionResult run_session(const SessionOptions& o) {
     if (o.duration_s > 0.0) v.until_s = f.until_s = o.duration_s;
     try {
       if (auto why = validate(*player, exercise_limits(board, *posture), v)) throw ExerciseRefused(*why);
-      if (auto why = check_drive_feasibility(*player, board.robot, drive_feasibility_limits(board), board.posture, f)) {
+      if (auto why = check_drive_feasibility(*player, model, drive_feasibility_limits(board), board.posture, f)) {
         throw ExerciseRefused(*why);
       }
     } catch (const std::exception& e) {
@@ -290,7 +316,9 @@ SessionResult run_session(const SessionOptions& o) {
   }
 
   Supervisor supervisor;
-  if (!supervisor.configure(board.limits, joint_geometry(board))) {
+  JointGeometry geometry = joint_geometry(board);
+  geometry.joint_sensors = joint_sensor_geometry(board);
+  if (!supervisor.configure(board.limits, geometry)) {
     return refuse("the supervisor refused the board's limits (inconsistent or non-finite)");
   }
 
@@ -300,6 +328,7 @@ SessionResult run_session(const SessionOptions& o) {
   plan.supply_V = board.supply_V;
   plan.direction = board.encoders.direction;
   plan.duration_s = o.duration_s;
+  plan.joint_sensors = geometry.joint_sensors;
   JointEstimator estimator(board.estimator);
   ControlCycle cycle(plan, estimator, *controller, supervisor, player.get());
 
@@ -391,6 +420,8 @@ SessionResult run_session(const SessionOptions& o) {
     r.max_error_deg[j] = tr.max_abs_error_rad[j] * kRadToDeg;
     r.peak_current_A[j] = tr.peak_abs_current_A[j];
     r.max_abs_angle_deg[j] = tr.max_abs_q_rad[j] * kRadToDeg;
+    r.start_step_deg[j] = cycle.start_step_rad()[j] * kRadToDeg;
+    r.peak_winding_estimate_C[j] = supervisor.winding(j).peak_C();
   }
   for (std::size_t k = 0; k < supervisor.fault_count(); ++k) {
     const FaultRecord& f = supervisor.faults()[k];

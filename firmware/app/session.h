@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -16,6 +17,7 @@
 
 #include "firmware/app/injection.h"
 #include "firmware/config/board_config.h"
+#include "firmware/config/patient_profile.h"
 #include "firmware/loop/control_loop.h"
 #include "firmware/safety/supervisor.h"
 #include "firmware/telemetry/telemetry_record.h"
@@ -44,6 +46,7 @@ struct SessionOptions {
   std::string board_path;          // e.g. LLRR_SOURCE_DIR "/boards/sim/board.yaml"
   std::string exercise;            // built-in name (cpm-knee, gait...) or a YAML file; empty: hold only
   std::string controller;          // pid | computed-torque | impedance; empty: the board's
+  std::string patient_path;        // --patient; empty: the reference patient (default_patient_path)
   double duration_s = 0.0;         // > 0: end the session (soft stop) at this time; 0: the exercise's
   std::optional<double> guidance_percent;  // impedance controller only (refused with another one)
   bool realtime = false;           // pace on the monotonic clock (also when the board says so)
@@ -61,6 +64,10 @@ struct SessionOptions {
   // For tests: the telemetry consumer takes nothing until the loop has ended. A full ring
   // then drops records even in virtual time (waiting for a paused consumer would never end).
   bool stall_telemetry_consumer = false;
+  // For tests: wraps the backend the board made (e.g. a world with joint sensors and
+  // incremental encoders around the plant); the wrapper owns the backend it is given.
+  std::function<std::unique_ptr<hal::RobotHardware>(std::unique_ptr<hal::RobotHardware>, const BoardConfig&)>
+      wrap_backend;
   // For tests: the free bytes under out_dir, instead of statvfs (a test cannot fill the disk).
   std::function<std::optional<std::uint64_t>(const std::string& dir)> free_disk_bytes;
 };
@@ -93,6 +100,13 @@ struct TimingSummary {
   int max_consecutive_overruns = 0;
 };
 
+// How the joints were referenced before the session (firmware/referencing/start_referencing.h).
+struct ReferencingRecord {
+  std::string method;  // joint-sensor | absolute | homing
+  double t_s = 0.0;    // from the first feedback read, before the loop's t = 0
+  bool ok = false;
+};
+
 struct SessionResult {
   SessionEnd end = SessionEnd::kError;
   std::string reason;  // empty when completed
@@ -108,6 +122,13 @@ struct SessionResult {
   std::array<double, 3> peak_current_A{};     // |measured|, whole session
   std::array<double, 3> max_abs_angle_deg{};  // |estimated model angle|, whole session
   std::uint64_t tracking_samples = 0;
+  // Largest change of the reference between two cycles in the session's first second, per
+  // joint: a start without a jump keeps it to what the limb moves in one period.
+  std::array<double, 3> start_step_deg{};
+  // The firmware's winding temperature estimate (from measured current), its peak per motor.
+  std::array<double, 3> peak_winding_estimate_C{};
+  std::optional<PatientProfile> patient;        // the profile used (none: commissioning board)
+  std::optional<ReferencingRecord> referencing;  // once the session got that far
   std::vector<SessionFault> faults;
   std::vector<InjectionOutcome> injections;
   TimingSummary timing;

@@ -1,6 +1,7 @@
 #include "firmware/app/session_report.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -62,6 +63,21 @@ void write_fault_windows_csv(const std::filesystem::path& path, const SessionRes
   f.commit();
 }
 
+// The profile as used: its file and values (anatomical degrees, as in the file).
+json patient_json(const std::optional<PatientProfile>& p) {
+  if (!p) return nullptr;
+  // Back to the file's degrees, to the nanodegree (the round trip through radians is not exact).
+  auto deg = [](double rad) { return std::round(rad * 180.0 / 3.14159265358979323846 * 1e9) / 1e9; };
+  json rom, speed;
+  for (std::size_t j = 0; j < 3; ++j) {
+    rom[hal::kJointNames[j]] = {{"min", deg(p->rom_rad[j].min_rad)}, {"max", deg(p->rom_rad[j].max_rad)}};
+    speed[hal::kJointNames[j]] = deg(p->velocity_max_rad_s[j]);
+  }
+  return {{"path", p->file}, {"name", p->name}, {"height_m", p->height_m}, {"mass_kg", p->mass_kg},
+          {"sex", p->sex == sim::Sex::kFemale ? "female" : "male"}, {"side", p->side}, {"rom_deg", rom},
+          {"velocity_max_deg_s", speed}};
+}
+
 }  // namespace
 
 std::string summary_json(const SessionResult& r) {
@@ -85,6 +101,13 @@ std::string summary_json(const SessionResult& r) {
   j["tracking_samples"] = r.tracking_samples;
   j["peak_current_A"] = joint_array(r.peak_current_A);
   j["max_abs_angle_deg"] = joint_array(r.max_abs_angle_deg);
+  j["start_step_deg"] = joint_array(r.start_step_deg);
+  j["peak_winding_estimate_C"] = joint_array(r.peak_winding_estimate_C);
+  j["patient"] = patient_json(r.patient);
+  j["referencing"] = r.referencing ? json{{"method", r.referencing->method},
+                                          {"t_s", r.referencing->t_s},
+                                          {"ok", r.referencing->ok}}
+                                   : json(nullptr);
   json faults = json::array();
   for (const SessionFault& f : r.faults) {
     faults.push_back({{"code", static_cast<int>(f.code)},

@@ -16,7 +16,16 @@ ExercisePlayer::ExercisePlayer(const Exercise& exercise, const Posture& posture,
       posture_(posture),
       stop_settings_(limits.stop) {}
 
+void ExercisePlayer::restart_from(const Vec3& q_rad) noexcept {
+  if (!q_rad.allFinite()) return;
+  const Vec3 first = posture_.to_model_rad(motion(0.0).pos);
+  start_.restart(q_rad);
+  if (start_s_ == 0.0 && (first - q_rad).cwiseAbs().maxCoeff() > 0.0) start_s_ = start_min_duration_s_;
+  if (start_s_ > 0.0) start_.append_move(first, start_s_);
+}
+
 void ExercisePlayer::plan_soft_start(const Vec3& q_start_rad, const ExerciseLimits& limits) {
+  start_min_duration_s_ = limits.start_min_duration_s;
   const Vec3 first = posture_.to_model_rad(motion(0.0).pos);
   const double farthest = (first - q_start_rad).cwiseAbs().maxCoeff();
   start_ = SegmentPlan(q_start_rad);

@@ -29,6 +29,10 @@ class ExercisePlayer : public ReferenceSource {
   void request_stop(double t_s) noexcept final;
   void request_stop_from(double t_s, const Vec3& q_rad, const Vec3& qd_rad_s) noexcept final;
   bool finished(double t_s) const noexcept final;
+  // The soft start again from q_rad, over the same duration (its validation holds for a
+  // start a few tenths of a degree from the planned one: the pose the limb sagged to while
+  // the drives were enabling).
+  void restart_from(const Vec3& q_rad) noexcept final;
 
   // The reference without any stop (what validation checks), as model-angle samples.
   Sample3 nominal(double t_s) const noexcept;
@@ -66,6 +70,7 @@ class ExercisePlayer : public ReferenceSource {
   Posture posture_;
   SoftStopSettings stop_settings_;
   SegmentPlan start_{Vec3::Zero()};  // model angles
+  double start_min_duration_s_ = 1.0;
   double start_s_ = 0.0;
   bool stopping_ = false;
   double stop_t0_s_ = 0.0;

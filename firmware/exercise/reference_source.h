@@ -17,6 +17,9 @@ class ReferenceSource {
   virtual void request_stop_from(double t_s, const Vec3& q_rad, const Vec3& qd_rad_s) noexcept = 0;
   // Real-time: true once the motion (or the soft stop) is over and the reference is constant.
   virtual bool finished(double t_s) const noexcept = 0;
+  // Real-time, before t = 0: begin from this (measured, held) pose instead of the one the
+  // source was planned from, keeping the plan's timing; the default ignores it.
+  virtual void restart_from(const Vec3& /*q_rad*/) noexcept {}
 };
 
 }  // namespace llrr::firmware

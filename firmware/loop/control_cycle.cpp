@@ -1,6 +1,7 @@
 #include "firmware/loop/control_cycle.h"
 
 #include <cmath>
+#include <limits>
 
 #include "firmware/safety/command_gate.h"
 
@@ -23,12 +24,17 @@ const char* lifecycle_phase_name(LifecyclePhase p) noexcept {
 
 ControlCycle::ControlCycle(const CyclePlan& plan, JointEstimator& estimator, JointController& controller,
                            Supervisor& supervisor, ReferenceSource* exercise) noexcept
-    : plan_(plan), estimator_(estimator), controller_(controller), supervisor_(supervisor), exercise_(exercise) {}
+    : plan_(plan), estimator_(estimator), controller_(controller), supervisor_(supervisor), exercise_(exercise) {
+  joint_sensor_rad_.fill(std::numeric_limits<double>::quiet_NaN());
+}
 
-Reference ControlCycle::hold_reference() const noexcept {
-  Reference r;
-  r.q_rad = hold_q_rad_;
-  return r;
+Reference ControlCycle::hold_reference(double t_s) const noexcept {
+  if (!caught_) {
+    Reference r;
+    r.q_rad = hold_q_rad_;
+    return r;
+  }
+  return to_reference(catch_.eval(t_s - catch_t0_s_));
 }
 
 void ControlCycle::step(double t_s, hal::TimeNs now_ns, double dt_s, int consecutive_overruns,
@@ -39,15 +45,33 @@ void ControlCycle::step(double t_s, hal::TimeNs now_ns, double dt_s, int consecu
   }
   state_ = estimator_.update(fb, dt_s);
 
-  // The reference: the exercise once it runs (its soft start begins at the pose it was
-  // compiled from, which is also what we hold before), otherwise a hold.
+  // The reference: the measured pose until the drives report enabled (a limb that sags
+  // through the enable delay takes the reference along, so nothing jumps when the output
+  // passes), then a hold where they came on, then the exercise, whose soft start is planned
+  // again from that hold when it begins.
   if (exercise_ != nullptr && run_t0_s_ >= 0.0) {
     ref_ = exercise_->sample(t_s - run_t0_s_);
-  } else if (exercise_ != nullptr) {
-    ref_ = exercise_->sample(0.0);
   } else {
     if (phase_ == LifecyclePhase::kStarting || phase_ == LifecyclePhase::kEnabling) hold_q_rad_ = state_.q_rad;
-    ref_ = hold_reference();
+    ref_ = hold_reference(t_s);
+  }
+  if (t_s < plan_.start_window_s) {
+    if (have_prev_ref_) {
+      for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+        const auto e = static_cast<Eigen::Index>(j);
+        start_step_rad_[j] = std::fmax(start_step_rad_[j], std::fabs(ref_.q_rad[e] - prev_ref_q_rad_[e]));
+      }
+    }
+    prev_ref_q_rad_ = ref_.q_rad;
+    have_prev_ref_ = true;
+  }
+  if (plan_.joint_sensors.present) {
+    for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+      const hal::JointFeedback& f = fb.joints[j];
+      if (f.joint_sensor_fresh && f.joint_sensor_ok) {
+        joint_sensor_rad_[j] = joint_sensor_angle_rad(plan_.joint_sensors.joints[j], f.joint_sensor_raw);
+      }
+    }
   }
 
   const SafetyState before = supervisor_.state();
@@ -111,6 +135,7 @@ void ControlCycle::step(double t_s, hal::TimeNs now_ns, double dt_s, int consecu
     rec.voltage_V[j] = static_cast<double>(cmd.joints[j].duty) * plan_.direction[j] * plan_.supply_V;
     rec.drive_status[j] = fb.joints[j].status;
     rec.drive_faults[j] = fb.joints[j].faults;
+    rec.q_joint_rad[j] = joint_sensor_rad_[j];
   }
 }
 
@@ -146,16 +171,26 @@ void ControlCycle::advance_lifecycle(double t_s, const SupervisorVerdict& v, con
       break;
     case LifecyclePhase::kEnabling:
       if (v.state == SafetyState::kEnabled) {
-        hold_q_rad_ = state_.q_rad;
+        // The limb may still be moving (sagging through the enable delay): the hold begins
+        // at the measured pose and speed and brings it to rest smoothly, no step in either.
+        Sample3 measured;
+        measured.pos = state_.q_rad;
+        measured.vel = state_.qd_rad_s;
+        catch_ = SoftStop::from_state(measured, SoftStopSettings{plan_.catch_deceleration_rad_s2, plan_.settle_s});
+        catch_t0_s_ = t_s;
+        caught_ = true;
+        hold_q_rad_ = catch_.end_pos();
         enter(LifecyclePhase::kHolding);
       }
       break;
     case LifecyclePhase::kHolding:
       if (duration_over || (exercise_ == nullptr && plan_.duration_s <= 0.0)) {
         if (supervisor_.request_disable()) enter(LifecyclePhase::kDisabling);
-      } else if (exercise_ != nullptr && t_s - phase_t0_s_ >= plan_.settle_s) {
+      } else if (exercise_ != nullptr && t_s - phase_t0_s_ >= plan_.settle_s &&
+                 t_s - catch_t0_s_ >= catch_.duration_s()) {
         if (supervisor_.request_run()) {
           run_t0_s_ = t_s + plan_.period_s;  // the exercise's t = 0 is the next cycle
+          exercise_->restart_from(hold_q_rad_);
           enter(LifecyclePhase::kRunning);
         }
       }

@@ -14,6 +14,8 @@
 #include "firmware/control/joint_controller.h"
 #include "firmware/estimation/joint_estimator.h"
 #include "firmware/exercise/reference_source.h"
+#include "firmware/referencing/joint_sensor_geometry.h"
+#include "firmware/trajectory/soft_stop.h"
 #include "firmware/safety/supervisor.h"
 #include "firmware/telemetry/telemetry_record.h"
 #include "hal/types.h"
@@ -31,6 +33,13 @@ struct CyclePlan {
   // How long the drives may take to show a healthy, fresh sample before enabling is refused
   // (a late first answer on a busy bus must not abort the session; a real problem still does).
   double start_timeout_s = 0.1;
+  // The joint sensors, for the telemetry's joint-sensor angles (present = false: none).
+  JointSensorGeometry joint_sensors{};
+  // The hold from the measured state to rest once the drives are on: its deceleration
+  // (it lasts at least settle_s).
+  double catch_deceleration_rad_s2 = 20.0;
+  // The first stretch of the session over which start_step_rad() looks for a jump.
+  double start_window_s = 1.0;
 };
 
 enum class LifecyclePhase : std::uint8_t {
@@ -71,10 +80,12 @@ class ControlCycle {
   double run_started_s() const noexcept { return run_t0_s_; }
   const JointState& state() const noexcept { return state_; }
   const Reference& reference() const noexcept { return ref_; }
+  // Largest |q_ref(k) - q_ref(k-1)| per joint over the cycles of the first start_window_s.
+  const std::array<double, hal::kJointCount>& start_step_rad() const noexcept { return start_step_rad_; }
 
  private:
   void advance_lifecycle(double t_s, const SupervisorVerdict& v, const hal::Feedback& fb) noexcept;
-  Reference hold_reference() const noexcept;
+  Reference hold_reference(double t_s) const noexcept;
 
   CyclePlan plan_;
   JointEstimator& estimator_;
@@ -91,9 +102,16 @@ class ControlCycle {
   double phase_t0_s_ = 0.0;
   double run_t0_s_ = -1.0;
   Vec3 hold_q_rad_ = Vec3::Zero();
+  SoftStop catch_{};  // the hold from the drives' enable on: measured state -> rest
+  double catch_t0_s_ = 0.0;
+  bool caught_ = false;
   JointState state_{};
   Reference ref_{};
   TrackingStats tracking_{};
+  std::array<double, hal::kJointCount> start_step_rad_{};
+  Vec3 prev_ref_q_rad_ = Vec3::Zero();
+  bool have_prev_ref_ = false;
+  std::array<double, hal::kJointCount> joint_sensor_rad_{};  // last converted reading (NaN: none)
 };
 
 }  // namespace llrr::firmware

@@ -59,11 +59,12 @@ std::string telemetry_csv_header() {
   group("drive_status", "");
   group("drive_faults", "");
   h += ",fault_bits";
+  group("q_joint", "rad");
   return h;
 }
 
-// Widest row: t_s 40 + 3 integers of <= 11 + 12 doubles of <= 25 + 9 floats of <= 25 + 7
-// integers of <= 11 + '\n' = 40 + 33 + 300 + 225 + 77 + 1 = 676 < kTelemetryCsvRowMaxChars.
+// Widest row: t_s 40 + 3 integers of <= 11 + 15 doubles of <= 25 + 9 floats of <= 25 + 7
+// integers of <= 11 + '\n' = 40 + 33 + 375 + 225 + 77 + 1 = 751 < kTelemetryCsvRowMaxChars.
 std::size_t format_telemetry_csv_row(char* out, const TelemetryRecord& r) noexcept {
   RowFormatter f(out);
   f.fixed(r.t_s, 6);
@@ -80,6 +81,7 @@ std::size_t format_telemetry_csv_row(char* out, const TelemetryRecord& r) noexce
   for (auto v : r.drive_status) f.integer(v);
   for (auto v : r.drive_faults) f.integer(v);
   f.integer(r.fault_bits);
+  for (double v : r.q_joint_rad) f.general(v, 7);
   return f.finish();
 }
 

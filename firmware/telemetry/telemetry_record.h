@@ -22,6 +22,9 @@ struct TelemetryRecord {
   std::array<float, hal::kJointCount> duty{};        // sent to the drive (drive sign)
   std::array<std::uint16_t, hal::kJointCount> drive_status{};
   std::array<std::uint16_t, hal::kJointCount> drive_faults{};
+  // The joint sensors' angles as the firmware converts them (model angles; the last ok
+  // sample, held between samples; NaN when the board has none or none arrived yet).
+  std::array<double, hal::kJointCount> q_joint_rad{};
   std::uint32_t fault_bits = 0;  // firmware faults latched so far (fault_bit() of each code)
 };
 

@@ -7,6 +7,13 @@ namespace llrr::firmware {
 
 SegmentPlan::SegmentPlan(const Vec3& start_pos) noexcept : start_pos_(start_pos), end_pos_(start_pos) {}
 
+void SegmentPlan::restart(const Vec3& start_pos) noexcept {
+  count_ = 0;
+  repetitions_ = 1;
+  start_pos_ = start_pos;
+  end_pos_ = start_pos;
+}
+
 bool SegmentPlan::push(const Segment& s, double duration_s) noexcept {
   if (count_ >= kCapacity || !(duration_s > 0.0)) return false;
   segments_[count_] = s;

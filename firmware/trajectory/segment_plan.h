@@ -17,6 +17,8 @@ class SegmentPlan {
   // Build time. Each returns false (and changes nothing) when the plan is full or duration <= 0.
   bool append_move(const Vec3& to, double duration_s) noexcept;  // every joint min-jerk to `to`
   bool append_hold(double duration_s) noexcept;
+  // Empties the plan, which then starts (and, until a segment is appended, stays) at start_pos.
+  void restart(const Vec3& start_pos) noexcept;
   // The segments form one cycle played `repetitions` times; the cycle must end where it began
   // (closes_cycle()) for the repetition to be continuous.
   void set_repetitions(int repetitions) noexcept;

@@ -18,3 +18,9 @@ file(GLOB _closed_loop_suites CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cm
 foreach(_suite IN LISTS _closed_loop_suites)
   include(${_suite})
 endforeach()
+llrr_add_test(NAME test_closed_loop_referencing SOURCES test_referencing.cpp LIBS llrr_firmware_app
+              LABELS closed_loop TIMEOUT 300)
+llrr_add_test(NAME test_closed_loop_patient SOURCES test_patient_sessions.cpp
+              LIBS llrr_firmware_app nlohmann_json::nlohmann_json LABELS closed_loop)
+llrr_add_test(NAME test_closed_loop_winding_thermal SOURCES test_winding_thermal.cpp LIBS llrr_firmware_app
+              LABELS closed_loop TIMEOUT 300)

@@ -6,6 +6,7 @@
 #include <new>
 
 #include "firmware/app/session.h"
+#include "tests/closed_loop/joint_sensor_world.h"
 #include "tests/support/allocation_counter.h"
 
 namespace llrr::firmware {
@@ -81,9 +82,8 @@ TEST(CounterSelfTest, CountsAlignedAndArrayNew) {
 }
 
 void expect_no_allocation(const std::string& board, const std::string& exercise, const std::string& controller,
-                          const std::vector<std::string>& injections = {}) {
+                          const std::vector<std::string>& injections = {}, SessionOptions o = {}) {
   ArmingHook hook(5);  // the first cycles may touch lazily initialised library state
-  SessionOptions o;
   o.board_path = board;
   o.exercise = exercise;
   o.controller = controller;
@@ -105,6 +105,38 @@ TEST(RealtimeRules, CycleNeverAllocatesWithPid) { expect_no_allocation(kBoard, "
 TEST(RealtimeRules, CycleNeverAllocatesWithImpedance) { expect_no_allocation(kBoard, "cpm-knee", "impedance"); }
 TEST(RealtimeRules, CycleNeverAllocatesThroughAFaultAndItsStop) {
   expect_no_allocation(kBoard, "cpm-knee", "computed-torque", {"drive-fault:knee@2", "overruns:2@1"});
+}
+
+// With joint sensors: the cross-check on every sample, through a mismatch and its fault.
+TEST(RealtimeRules, CycleNeverAllocatesWithTheJointSensorCrossCheck) {
+  test::JointSensorWorld* world = nullptr;
+  SessionOptions o;
+  o.edit_board = [](BoardConfig& b) { test::give_joint_sensors(b); };
+  o.wrap_backend = [&world](std::unique_ptr<hal::RobotHardware> inner, const BoardConfig& b) {
+    auto w = std::make_unique<test::JointSensorWorld>(std::move(inner), b, std::array<std::int32_t, 3>{7, -7, 1 << 30});
+    world = w.get();
+    return w;
+  };
+  expect_no_allocation(kBoard, "cpm-knee", "computed-torque", {}, o);
+  class Jump final : public SessionProbe {
+   public:
+    test::JointSensorWorld** world;
+    explicit Jump(test::JointSensorWorld** w) : world(w) {}
+    void cycle_done(std::uint64_t index, double, Supervisor&, hal::PlantHardware*) noexcept override {
+      if (index == 1500) (*world)->jump(1, 0.1);
+    }
+  } jump(&world);
+  o.probe = &jump;
+  ArmingHook hook(5);
+  o.board_path = kBoard;
+  o.exercise = "cpm-knee";
+  o.test_hook = &hook;
+  const std::uint64_t before = llrr::test::allocation_count();
+  const SessionResult r = run_session(o);
+  llrr::test::arm_allocation_counter(false);
+  EXPECT_EQ(llrr::test::allocation_count() - before, 0u) << "heap allocation inside the cycle (joint-sensor fault)";
+  ASSERT_FALSE(r.faults.empty());
+  EXPECT_EQ(r.faults.front().code, FaultCode::kJointSensorMismatch);
 }
 
 TEST(RealtimeRules, StalledTelemetryDropsAndCountsButNeverBlocksTheLoop) {

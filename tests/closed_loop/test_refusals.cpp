@@ -386,9 +386,9 @@ TEST(SessionRefusals, TheTelemetryEstimateBoundsWhatASessionWrites) {
   }
   EXPECT_GT(rows, 2000u);
   EXPECT_LE(longest, telemetry_row_bytes_bound());
-  // The bound by hand: 17 (t_s, %.6f below 1e9 s) + 3 + 1 + 10 + 12 x 14 (%.7g) + 9 x 12 (%.5g)
-  // + 6 x 5 + 10, 31 commas and the newline.
-  EXPECT_LE(telemetry_row_bytes_bound(), 379u);
+  // The bound by hand: 17 (t_s, %.6f below 1e9 s) + 3 + 1 + 10 + 15 x 14 (%.7g) + 9 x 12 (%.5g)
+  // + 6 x 5 + 10, 34 commas and the newline.
+  EXPECT_LE(telemetry_row_bytes_bound(), 424u);
   EXPECT_LE(std::filesystem::file_size(o.out_dir + "/telemetry.csv"), estimate);
   EXPECT_TRUE(free_disk_bytes(o.out_dir).has_value());
   EXPECT_FALSE(free_disk_bytes(o.out_dir + "/no/such/dir").has_value());

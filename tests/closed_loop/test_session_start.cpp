@@ -14,6 +14,7 @@
 #include <string>
 
 #include "firmware/app/session.h"
+#include "tests/closed_loop/session_files.h"
 #include "firmware/config/board_config.h"
 #include "hal/plant/plant_hardware.h"
 
@@ -60,17 +61,8 @@ class AtPowerUp final : public SessionProbe {
   std::function<void(hal::PlantHardware&)> set_;
 };
 
-std::string out_dir(const std::string& name) {
-  const auto d = std::filesystem::path(::testing::TempDir()) / ("llrr_session_start_" + name);
-  std::filesystem::remove_all(d);
-  return d.string();
-}
-
-nlohmann::json summary_of(const std::string& dir) {
-  std::ifstream in(std::filesystem::path(dir) / "summary.json");
-  EXPECT_TRUE(in.good()) << dir;
-  return nlohmann::json::parse(in);
-}
+std::string out_dir(const std::string& name) { return test::fresh_out_dir("llrr_session_start_", name); }
+using test::summary_of;
 
 // Cycles until the first one in which any drive reports its bridge enabled (or all of them).
 std::size_t first_enabled_cycle(const SessionResult& r) {

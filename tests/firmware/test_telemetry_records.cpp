@@ -2,6 +2,8 @@
 // around every fault kept whatever the ring drops, virtual time waiting instead of dropping,
 // and every loss counted with its time.
 #include <gtest/gtest.h>
+
+#include <limits>
 #include <unistd.h>
 
 #include <cmath>
@@ -33,7 +35,9 @@ std::string printf_row(const TelemetryRecord& r) {
   for (float v : r.duty) add(std::snprintf(b, sizeof b, ",%.5g", static_cast<double>(v)));
   for (auto v : r.drive_status) add(std::snprintf(b, sizeof b, ",%u", unsigned{v}));
   for (auto v : r.drive_faults) add(std::snprintf(b, sizeof b, ",%u", unsigned{v}));
-  add(std::snprintf(b, sizeof b, ",%u\n", r.fault_bits));
+  add(std::snprintf(b, sizeof b, ",%u", r.fault_bits));
+  for (double v : r.q_joint_rad) add(std::snprintf(b, sizeof b, ",%.7g", v));
+  s += '\n';
   return s;
 }
 
@@ -58,6 +62,8 @@ TEST(TelemetryCsvRow, IsWhatPrintfWrites) {
       r.duty[j] = static_cast<float>(value());
       r.drive_status[j] = static_cast<std::uint16_t>(rng());
       r.drive_faults[j] = static_cast<std::uint16_t>(rng());
+      // No joint sensor (NaN) in some records: the CSV prints nan, as printf does.
+      r.q_joint_rad[j] = k % 7 == 0 ? std::numeric_limits<double>::quiet_NaN() : value();
     }
     r.fault_bits = static_cast<std::uint32_t>(rng());
     char row[kTelemetryCsvRowMaxChars];

@@ -1,0 +1,40 @@
+#pragma once
+// How a session learns where the joints are before anything is enabled (firmware/README.md,
+// "Referencing"), by the board's means:
+//   joint-sensor  the board has joint_sensors: poll the drives at the loop's rate until every
+//                 joint has reported a fresh, ok joint-sensor sample (JointSensorReferencer),
+//                 at most joint_sensors.reference_timeout_ms; then the motor encoders' zero
+//                 offsets make the motor-derived angles equal the joint sensors'.
+//   absolute      encoders.absolute: the board's zero_offset_counts hold from power-up.
+//   homing        neither: an end-stop homing run is needed first (not available yet), so the
+//                 session is refused.
+// Non-real-time (it builds the refusal text); the polling itself allocates nothing.
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "firmware/config/board_config.h"
+#include "firmware/referencing/joint_sensor_geometry.h"
+#include "hal/clock.h"
+#include "hal/robot_hardware.h"
+
+namespace llrr::firmware {
+
+struct ReferencingOutcome {
+  std::string method;  // joint-sensor | absolute | homing
+  bool ok = false;
+  double t_s = 0.0;    // from the first read to the referencing
+  std::string why;     // the refusal when !ok
+  std::array<std::int32_t, hal::kJointCount> zero_offset_counts{};  // for EstimatorConfig
+  hal::Feedback last{};  // the last feedback read (the pose is planned from it)
+  hal::TimeNs first_read_ns = 0;
+};
+
+// The board's joint sensors as the referencer and the cross-check read them (present = false
+// when the board has none). The conversion window is centred on each joint's hard range.
+JointSensorGeometry joint_sensor_geometry(const BoardConfig& board);
+
+// Reads the drives (drives disabled) until referenced or refused. The backend must be started.
+ReferencingOutcome reference_joints(const BoardConfig& board, hal::RobotHardware& hardware, hal::Clock& clock);
+
+}  // namespace llrr::firmware
