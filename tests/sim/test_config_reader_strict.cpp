@@ -16,6 +16,7 @@
 #include <string>
 
 #include "firmware/config/board_config.h"
+#include "firmware/config/patient_profile.h"
 #include "firmware/exercise/exercise.h"
 #include "hal/can_protocol/can_config.h"
 #include "sim/params/robot_params_yaml.h"
@@ -348,6 +349,7 @@ TEST(ShippedFiles, AllBoardsRobotsCanAndBuiltinExercisesLoad) {
   int boards = 0;
   int others = 0;
   int worlds = 0;
+  int patients = 0;
   {
     for (const auto& e : fs::recursive_directory_iterator(kRoot / "boards")) {
       if (e.path().extension() != ".yaml") continue;
@@ -362,6 +364,9 @@ TEST(ShippedFiles, AllBoardsRobotsCanAndBuiltinExercisesLoad) {
       } else if (e.path().parent_path().filename() == "worlds") {
         EXPECT_NO_THROW((void)load_world(e.path().string()));
         ++worlds;
+      } else if (e.path().parent_path().filename() == "patients") {
+        EXPECT_NO_THROW((void)firmware::load_patient_profile(e.path().string()));
+        ++patients;
       } else {
         EXPECT_NO_THROW((void)firmware::load_board_config(e.path().string()));
         ++boards;
@@ -375,10 +380,12 @@ TEST(ShippedFiles, AllBoardsRobotsCanAndBuiltinExercisesLoad) {
     EXPECT_NO_THROW((void)firmware::load_exercise(e.path().string()));
     ++exercises;
   }
-  // Counted from the tree today: 4 board files, 3 robots + 2 can.yaml, 8 worlds, 4 exercises.
+  // Counted from the tree today: 4 board files, 3 robots + 2 can.yaml, 8 worlds, 4 patient
+  // profiles, 4 exercises.
   EXPECT_GE(boards, 4);
   EXPECT_GE(others, 5);
   EXPECT_GE(worlds, 8);
+  EXPECT_GE(patients, 4);
   EXPECT_GE(exercises, 4);
 }
 
