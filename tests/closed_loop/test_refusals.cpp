@@ -164,6 +164,41 @@ TEST(CliRefusals, ASubnormalTorqueIsANumber) {
   EXPECT_EQ(nlohmann::json::parse(in)["end"], "completed");
 }
 
+// --patient: a commissioning board (no patient attached) refuses a profile, naming why; the
+// robot board loads it (and refuses one outside its hard limits, before anything starts).
+TEST(CliRefusals, PatientProfileOnTheCommandLine) {
+  const std::string patients = std::string(LLRR_SOURCE_DIR) + "/boards/patients/";
+  const CliRun on_sim = run_cli("--board " + kBoard + " --exercise cpm-knee --no-plots --patient " + patients +
+                                "reference.yaml --out " + temp_dir("patient_sim"));
+  EXPECT_EQ(on_sim.exit_code, 1) << on_sim.output;
+  EXPECT_NE(on_sim.output.find("is commissioning (no patient attached)"), std::string::npos) << on_sim.output;
+  const CliRun empty = run_cli("--board " + kBoard + " --exercise cpm-knee --patient '' --out " + temp_dir("patient_empty"));
+  EXPECT_EQ(empty.exit_code, 1);
+  EXPECT_NE(empty.output.find("--patient: must not be empty"), std::string::npos) << empty.output;
+  // The sim board with a patient attached: a copy next to its robot description.
+  const std::filesystem::path dir = temp_dir("patient_board");
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy_file(std::string(LLRR_SOURCE_DIR) + "/boards/sim/robot.yaml", dir / "robot.yaml");
+  std::ifstream in(kBoard);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string flag = "commissioning: true";
+  ASSERT_NE(text.find(flag), std::string::npos);
+  text.replace(text.find(flag), flag.size(), "commissioning: false");
+  std::ofstream(dir / "board.yaml") << text;
+  const std::string board = (dir / "board.yaml").string();
+  const CliRun missing = run_cli("--board " + board + " --exercise cpm-knee --no-plots --patient /no/such.yaml --out " +
+                                 temp_dir("patient_missing"));
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.output.find("patient profile refused: /no/such.yaml"), std::string::npos) << missing.output;
+  const CliRun narrow = run_cli("--board " + board + " --exercise cpm-knee --no-plots --patient " + patients +
+                                "narrow-knee.yaml --out " + temp_dir("patient_narrow"));
+  EXPECT_EQ(narrow.exit_code, 1);
+  EXPECT_NE(narrow.output.find("exercise refused"), std::string::npos) << narrow.output;
+  const CliRun fits = run_cli("--board " + board + " --exercise cpm-knee --no-plots --patient " + patients +
+                              "small-female.yaml --out " + temp_dir("patient_fits"));
+  EXPECT_EQ(fits.exit_code, 0) << fits.output;
+}
+
 TEST(CliRefusals, GuidanceNeedsTheImpedanceController) {
   const std::string base = "--board " + kBoard + " --exercise cpm-knee --no-plots --duration 1 --guidance 30";
   // boards/sim/board.yaml: controller.type computed-torque.
