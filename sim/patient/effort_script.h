@@ -39,7 +39,8 @@ double scripted_torque_Nm(const EffortScript& e, double t_s) noexcept;
 
 inline double assist_torque_Nm(const EffortScript& e, double qd_rad_s) noexcept {
   const double tau = e.assist_gain_Nm_s_rad * qd_rad_s;
-  return std::fmax(-e.assist_torque_max_Nm, std::fmin(e.assist_torque_max_Nm, tau));
+  const double m = e.assist_torque_max_Nm;
+  return tau > m ? m : (tau < -m ? -m : tau);
 }
 
 }  // namespace llrr::sim

@@ -46,7 +46,8 @@ inline double spastic_torque_Nm(const SpasticityParams& p, bool caught, double q
   if (!caught) return 0.0;
   const double s = stretch_speed_rad_s(p, qd_rad_s);
   if (!(s > 0.0)) return 0.0;
-  const double tau = std::fmin(p.gain_Nm_s_rad * s, p.catch_torque_max_Nm);
+  const double g = p.gain_Nm_s_rad * s;
+  const double tau = g < p.catch_torque_max_Nm ? g : p.catch_torque_max_Nm;
   return qd_rad_s > 0.0 ? -tau : tau;  // always against the motion that stretches
 }
 

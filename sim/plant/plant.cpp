@@ -33,6 +33,7 @@ Plant::Plant(const RobotParams& params, const PlantOptions& options, const Plant
   for (std::size_t j = 0; j < kJointCount; ++j) {
     drive_[j] = make_drive_constants(params.drives[j]);
     resistance_ref_Ohm_[j] = drive_[j].resistance_Ohm;
+    passive_inv_width_[j] = 1.0 / env_.passive[j].edge_width_rad;
     // At least one step: a catch lasts for at least the step that saw it.
     release_steps_[j] = std::max<std::int64_t>(
         1, static_cast<std::int64_t>(std::ceil(env_.spasticity[j].release_s / options_.dt_s - 1e-9)));
@@ -80,7 +81,7 @@ void Plant::add_patient_torque(const PlantState& x, Vec3& tau) const noexcept {
   for (std::size_t j = 0; j < kJointCount; ++j) {
     const auto k = static_cast<Eigen::Index>(j);
     const double qd = x.qd_rad_s[k];
-    tau[k] += passive_torque_Nm(env_.passive[j], x.q_rad[k], qd) +
+    tau[k] += passive_torque_Nm(env_.passive[j], passive_inv_width_[j], x.q_rad[k], qd) +
               spastic_torque_Nm(env_.spasticity[j], spastic_[j].caught, qd) + scripted_Nm_[k] +
               assist_torque_Nm(env_.effort[j], qd);
   }

@@ -109,6 +109,7 @@ class Plant {
 
   PlantEnvironment env_;
   std::array<double, kJointCount> resistance_ref_Ohm_{};
+  std::array<double, kJointCount> passive_inv_width_{};
   std::array<std::int64_t, kJointCount> release_steps_{};
   Vec3 temperature_C_ = Vec3::Zero();
   Vec3 peak_temperature_C_ = Vec3::Zero();

@@ -32,6 +32,11 @@ double double_exponential(const PassiveJointParams& p, double q) {
                              std::exp((q - p.rom_max_rad) / p.edge_width_rad));
 }
 
+TEST(PassiveTorque, ConstantsAreTheExponentials) {
+  EXPECT_DOUBLE_EQ(kPassiveCutoffValue, std::exp(-kPassiveCutoffWidths));
+  EXPECT_DOUBLE_EQ(kPassiveCapValue, std::exp(kPassiveCapWidths));
+}
+
 TEST(PassiveTorque, PushesBackIntoTheRangeAtBothEnds) {
   const PassiveJointParams p = knee_like();
   EXPECT_LT(passive_torque_Nm(p, p.rom_max_rad + 2.0 * kDeg, 0.0), 0.0);

@@ -116,7 +116,7 @@ TEST(EndStops, EnergyNeverGrowsInDampedContact) {
     worst_rise = std::max(worst_rise, e - prev);
     prev = e;
   }
-  RecordProperty("worst_energy_rise_J", std::to_string(worst_rise));
+  std::printf("E0 = %.4f J, after 3 s %.4f J, largest rise in one step %.3g J\n", e0, prev, worst_rise);
   EXPECT_LE(worst_rise, 1e-9 * std::fabs(e0)) << "E0 = " << e0;
   // It really hit the stops and lost energy there.
   EXPECT_GT(plant.end_stop_peak_torque_Nm()[1], 10.0);
@@ -294,6 +294,46 @@ TEST(PatientLeg, DynamicsAreTheRigidModelOfTheAttachedLeg) {
     // ... and the leg really is in it: the robot alone has a different inertia.
     EXPECT_GT((robot_only.mass_matrix(x.q_rad) - r.M).cwiseAbs().maxCoeff(), 0.1);
   }
+}
+
+}  // namespace
+}  // namespace llrr::sim
+
+namespace llrr::sim {
+namespace {
+
+// The spastic world's numbers against cpm-knee: a knee flexion sweep 0 -> 60 deg on a
+// minimum-jerk profile at a 30 deg/s mean (firmware/exercise/builtin/cpm-knee.yaml) catches;
+// the same sweep at 15 deg/s does not. The plant is driven by a stiff PD on the voltages.
+int knee_catches_in_flexion_sweep(double mean_speed_deg_s, double* peak_speed_deg_s) {
+  const World w = load_world(std::string(LLRR_SOURCE_DIR) + "/boards/sim/worlds/spastic.yaml");
+  Plant plant(plant_robot_params(w), PlantOptions{}, environment_from(w));
+  const Vec3 q0 = Vec3(w.start.q_rad[0], w.start.q_rad[1], w.start.q_rad[2]);
+  plant.reset(PlantState{q0, Vec3::Zero(), Vec3::Zero()});
+  const double D = -60.0 * kDeg, T = 60.0 / mean_speed_deg_s;
+  *peak_speed_deg_s = 0.0;
+  while (plant.time_s() < T + 1.0) {
+    const double tau = std::min(1.0, plant.time_s() / T);
+    Vec3 q_ref = q0, qd_ref = Vec3::Zero();
+    q_ref[1] += D * (10 * std::pow(tau, 3) - 15 * std::pow(tau, 4) + 6 * std::pow(tau, 5));
+    qd_ref[1] = tau < 1.0 ? D / T * (30 * tau * tau - 60 * std::pow(tau, 3) + 30 * std::pow(tau, 4)) : 0.0;
+    const PlantState& x = plant.state();
+    const Vec3 u = (400.0 * (q_ref - x.q_rad) + 20.0 * (qd_ref - x.qd_rad_s)).cwiseMax(-24.0).cwiseMin(24.0);
+    plant.set_voltage(u);
+    plant.step();
+    *peak_speed_deg_s = std::max(*peak_speed_deg_s, -plant.state().qd_rad_s[1] / kDeg);
+  }
+  EXPECT_EQ(plant.spasticity_catch_count()[0], 0u);  // the hip is not spastic
+  return static_cast<int>(plant.spasticity_catch_count()[1]);
+}
+
+TEST(SpasticWorld, CpmKneeSpeedCatchesASlowSweepDoesNot) {
+  double peak = 0.0;
+  EXPECT_GE(knee_catches_in_flexion_sweep(30.0, &peak), 1);
+  EXPECT_GT(peak, 40.0);  // the sweep really passed the threshold (1.875 x 30 = 56 deg/s)
+  EXPECT_EQ(knee_catches_in_flexion_sweep(15.0, &peak), 0);
+  EXPECT_LT(peak, 40.0);
+  EXPECT_GT(peak, 20.0);
 }
 
 }  // namespace
