@@ -15,7 +15,7 @@ endforeach()
 
 # Ten seconds per target. The first six targets' clang builds took at most 147 s of CPU
 # (the whole test at 15 s per target used 147 s user+sys, about 3.5 minutes of wall time on an
-# idle 2-core machine); the world loader, a seventh of the same kind, adds one build and 10 s.
+# idle 2-core machine); the world and patient loaders, of the same kind, add a build and 10 s each.
 set(LLRR_FUZZ_SECONDS 10 CACHE STRING "Seconds each fuzzer runs in the fuzz_bounded test")
 # The loaders' headers need Eigen (the robot model); clang is given the same include folders.
 get_target_property(_fuzz_includes Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)

@@ -1,7 +1,7 @@
 # The code under fuzz, compiled into each fuzzer directly so it gets the fuzzer's coverage
 # instrumentation and sanitizers (used by CMakeLists.txt and by run_bounded.cmake).
 # LLRR_FUZZ_SOURCES_<target>: the sources of one target.
-set(LLRR_FUZZ_TARGETS frame_decoder candump_parser board_loader robot_loader exercise_loader can_loader world_loader)
+set(LLRR_FUZZ_TARGETS frame_decoder candump_parser board_loader robot_loader exercise_loader can_loader world_loader patient_loader)
 
 set(_can_decoding
   hal/can_protocol/drive_protocol.cpp
@@ -25,13 +25,18 @@ set(LLRR_FUZZ_SOURCES_board_loader ${_config_reader}
   firmware/estimation/estimator_config.cpp
   hal/can_protocol/can_config.cpp
   hal/socketcan/socketcan_config.cpp)
+# The profile loader's file also maps the profile onto a board (posture, the leg model).
+set(LLRR_FUZZ_SOURCES_patient_loader ${LLRR_FUZZ_SOURCES_board_loader}
+  firmware/config/patient_profile.cpp
+  firmware/exercise/posture.cpp
+  sim/anthropometry/leg_anthropometry.cpp)
 set(LLRR_FUZZ_SOURCES_exercise_loader ${_config_reader}
   firmware/exercise/exercise.cpp
   firmware/exercise/builtin_exercises.cpp
   firmware/trajectory/periodic_spline.cpp)
 # What the loader targets link besides their sources (system libraries, uninstrumented), and
 # the project libraries the plain replay build (fuzz_ci.cmake) links instead of the sources.
-foreach(_t board_loader robot_loader exercise_loader can_loader world_loader)
+foreach(_t board_loader robot_loader exercise_loader can_loader world_loader patient_loader)
   set(LLRR_FUZZ_LIBS_${_t} yaml-cpp)
 endforeach()
 set(LLRR_FUZZ_REPLAY_LIBS_frame_decoder llrr_candump)
@@ -41,5 +46,6 @@ set(LLRR_FUZZ_REPLAY_LIBS_world_loader llrr_sim)
 set(LLRR_FUZZ_REPLAY_LIBS_can_loader llrr_can_protocol)
 set(LLRR_FUZZ_REPLAY_LIBS_board_loader llrr_firmware llrr_hal_socketcan)
 set(LLRR_FUZZ_REPLAY_LIBS_exercise_loader llrr_firmware)
+set(LLRR_FUZZ_REPLAY_LIBS_patient_loader llrr_firmware llrr_hal_socketcan)
 
 set(LLRR_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
