@@ -222,6 +222,9 @@ void EmulatedDrives::on_command(const hal::CommandMessage& m, hal::TimeNs now_ns
     // The wire carries +-32.767 A; a drive saturates its report rather than go silent.
     fm.current_A = std::clamp(s.current_A, -32.767f, 32.767f);
     fm.status = s.status;
+    // The e-stop opens every drive's STO input: the drive reports it whatever the plant's
+    // hook models of the power it cuts.
+    if (estop_done_) fm.status = static_cast<std::uint16_t>(fm.status | hal::status::kSafeTorqueOff);
     fm.faults = s.faults;
     fm.sequence = m.sequence;
     hal::CanFrame f;

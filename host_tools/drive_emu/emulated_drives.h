@@ -15,7 +15,8 @@
 // command's sequence makes it (joint_sensor_due()) follows its answer with its joint-sensor
 // frame, the plant's latest joint_sensor_raw/ok.
 // The e-stop of the fault plan presses the plant's e-stop hook, as the in-process --inject
-// estop@T does.
+// estop@T does, and opens every drive's STO input: from then on each feedback has
+// kSafeTorqueOff.
 // Times passed in are wall-clock ns (CLOCK_MONOTONIC); nothing here reads a clock.
 #include <array>
 #include <cstdint>

@@ -461,8 +461,9 @@ TEST(EmulatedDrives, SilencedDrivesSendNoJointSensorAndDropsSpareIt) {
   }
 }
 
-// --estop T presses the plant's e-stop hook at emulated time T: the answers of that cycle are
-// the first to show it (drives no longer ready, as the in-process plant backend reports).
+// --estop T presses the plant's e-stop hook at emulated time T and opens the drives' STO
+// inputs: the answers of that cycle are the first to show it (STO open, and not ready as the
+// in-process plant backend reports).
 TEST(EmulatedDrives, EstopOfTheFaultPlanPressesThePlantEstop) {
   tools::EmulatorConfig cfg = bench_config();
   cfg.command_timeout_ns = 0;
@@ -482,7 +483,8 @@ TEST(EmulatedDrives, EstopOfTheFaultPlanPressesThePlantEstop) {
         EXPECT_NE(d.feedback.status & hal::status::kReady, 0) << "cycle " << k + 1;
         EXPECT_EQ(d.feedback.status & hal::status::kSafeTorqueOff, 0) << "cycle " << k + 1;
       } else {
-        EXPECT_EQ(d.feedback.status, rfb.joints[j].status) << "the plant's e-stopped status, cycle " << k + 1;
+        EXPECT_EQ(d.feedback.status, rfb.joints[j].status | hal::status::kSafeTorqueOff)
+            << "the plant's e-stopped status and the open STO input, cycle " << k + 1;
         EXPECT_EQ(d.feedback.status & hal::status::kReady, 0) << "cycle " << k + 1;
       }
     }
