@@ -224,5 +224,78 @@ TEST(BenchFaults, FeedbackLoss) {
               describe(r).c_str());
 }
 
+// The e-stop as the robot reports it: the drives' STO inputs open (the emulator's --estop,
+// the plant's e-stop hook) and every feedback carries status_sto. The firmware's fault 50
+// must end the session within one cycle of the first such frame: measured from the records
+// (the sniffer's first STO feedback, the emulator's command records, the session telemetry).
+TEST(BenchFaults, EstopViaTheDriveStatusBit) {
+  bench::Sniffer sniff;
+  ASSERT_TRUE(sniff.ok());
+  tools::EmulatorConfig cfg = bench::bench_emulator_config();
+  cfg.faults.estop_s = kInjectT;
+  bench::EmulatorThread emu(cfg);
+  firmware::SessionOptions o = session(1.2);
+  o.keep_telemetry = true;
+  const firmware::SessionResult r = firmware::run_session(o);
+  emu.stop();
+  sniff.stop();
+  ASSERT_EQ(r.end, SessionEnd::kFault) << describe(r);
+  EXPECT_EQ(r.final_state, firmware::SafetyState::kFault) << "latched";
+  ASSERT_FALSE(r.faults.empty());
+  bool estop_first = false;
+  for (const auto& f : r.faults) {
+    estop_first = estop_first || (f.code == FaultCode::kEstop && f.t_s == r.faults.front().t_s);
+  }
+  EXPECT_TRUE(estop_first) << "fault 50 among the first faults: " << describe(r);
+
+  // The frame: the first feedback on the bus with status_sto, and the command it answers.
+  const hal::DriveProtocol p(hal::load_can_config(LLRR_SOURCE_DIR "/boards/vcan-bench/can.yaml"));
+  int sto_sequence = -1;
+  for (const hal::RawCanFrame& raw : sniff.frames()) {
+    hal::DecodedFrame d;
+    if (p.decode(hal::to_can_frame(raw), d) != hal::DecodeResult::kOk || d.type.kind != hal::FrameKind::kFeedback) continue;
+    if (d.feedback.status & hal::status::kSafeTorqueOff) {
+      sto_sequence = d.feedback.sequence;
+      break;
+    }
+  }
+  ASSERT_GE(sto_sequence, 0) << "no feedback with status_sto on the bus";
+  const auto& inj = emu.drives().injections();
+  ASSERT_EQ(inj.size(), 1u);
+  const std::uint64_t n = inj.front().cycle;
+  const auto& cmds = emu.drives().commands();
+  ASSERT_TRUE(enabled_at(cmds, n)) << "the e-stop must hit a running session (cycle " << n << ")";
+  std::uint64_t frame_cycle = 0;
+  for (const auto& c : cmds) {
+    if (c.cycle >= n - 1 && c.sequence == sto_sequence) frame_cycle = c.cycle;
+    if (frame_cycle != 0) break;
+  }
+  EXPECT_EQ(frame_cycle, n) << "the answers of the e-stop's cycle are the first to carry status_sto";
+  const std::uint64_t off = first_disabled_cycle(cmds, n);
+  ASSERT_NE(off, 0u) << "drives never commanded off";
+  EXPECT_LE(off - frame_cycle, 1u) << "the next command is the disabled one: " << describe(r);
+
+  // The session's side: the record whose read took that frame is the one that latched fault 50.
+  const std::uint32_t estop_bit = firmware::fault_bit(FaultCode::kEstop);
+  std::size_t seen = 0, faulted = 0;
+  for (std::size_t i = 0; i < r.telemetry.size() && (seen == 0 || faulted == 0); ++i) {
+    const auto& rec = r.telemetry[i];
+    bool sto = false;
+    for (std::uint16_t st : rec.drive_status) sto = sto || (st & hal::status::kSafeTorqueOff) != 0;
+    if (sto && seen == 0) seen = i + 1;
+    if ((rec.fault_bits & estop_bit) != 0 && faulted == 0) faulted = i + 1;
+  }
+  ASSERT_NE(seen, 0u) << "no record shows status_sto";
+  ASSERT_NE(faulted, 0u) << "no record latched fault 50";
+  EXPECT_GE(faulted, seen);
+  EXPECT_LE(faulted - seen, 1u) << "fault 50 within one cycle of the frame";
+  std::printf("estop via status_sto: injected at emulator cycle %llu, first STO feedback answers cycle %llu "
+              "(sequence %d), drives commanded off at cycle %llu (+%llu); session records: STO read in record %zu "
+              "(t = %.3f s), fault 50 latched in record %zu (+%zu cycles); %s\n",
+              static_cast<unsigned long long>(n), static_cast<unsigned long long>(frame_cycle), sto_sequence,
+              static_cast<unsigned long long>(off), static_cast<unsigned long long>(off - frame_cycle), seen - 1,
+              r.telemetry[seen - 1].t_s, faulted - 1, faulted - seen, describe(r).c_str());
+}
+
 }  // namespace
 }  // namespace llrr
