@@ -2,18 +2,88 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace llrr::hal {
+namespace {
+
+constexpr TimeNs kJointSensorStaggerNs = 1'000'000;  // hip +0, knee +1 ms, ankle +2 ms
+
+// The world's robot with the patient's leg strapped to its links.
+sim::RobotParams world_robot(const sim::World& w) {
+  if (!w.patient.present) return w.robot;
+  return sim::with_leg(w.robot, sim::leg_segments(w.patient.height_m, w.patient.mass_kg, w.patient.sex),
+                       w.patient.leg_mass_scale);
+}
+
+PlantHardwareConfig resolved(const PlantHardwareConfig& config) {
+  PlantHardwareConfig c = config;
+  if (c.world) {
+    c.robot = world_robot(*c.world);
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      const sim::JointSensorParams& s = c.world->joint_sensors[j];
+      if (!s.present) continue;
+      if (s.bits < 1 || s.bits > 16) {
+        throw std::invalid_argument("world " + c.world->path + ": joint sensor of the " + kJointNames[j] + " has " +
+                                    std::to_string(s.bits) + " bits (1 to 16 fit the HAL's raw value)");
+      }
+      if (!(s.period_s > 0.0)) {
+        throw std::invalid_argument("world " + c.world->path + ": joint sensor of the " + kJointNames[j] +
+                                    " has a sampling period of " + std::to_string(s.period_s) + " s (must be > 0)");
+      }
+    }
+  }
+  for (std::size_t j = 0; j < kJointCount; ++j) c.encoders[j].gear_ratio = c.robot.drives[j].gear_ratio;
+  return c;
+}
+
+}  // namespace
+
+sim::Vec3 start_pose_rad(const PlantHardwareConfig& config) {
+  if (config.start_q_rad) return *config.start_q_rad;
+  if (!config.world) return config.initial_q_rad;
+  const sim::StartPose& s = config.world->start;
+  sim::Vec3 q = config.initial_q_rad;
+  if (s.random) {
+    plant::NoiseSource draw(s.seed);
+    for (Eigen::Index j = 0; j < 3; ++j) q[j] += s.range_rad * (2.0 * draw.uniform01() - 1.0);
+  } else if (s.given) {
+    for (Eigen::Index j = 0; j < 3; ++j) q[j] = s.q_rad[static_cast<std::size_t>(j)];
+  }
+  return q;
+}
 
 PlantHardware::PlantHardware(const PlantHardwareConfig& config)
-    : config_(config), plant_(std::make_unique<sim::Plant>(config.robot, config.options)), noise_(config.noise_seed) {
-  for (std::size_t j = 0; j < kJointCount; ++j) config_.encoders[j].gear_ratio = config_.robot.drives[j].gear_ratio;
+    : config_(resolved(config)), plant_(std::make_unique<sim::Plant>(config_.robot, config_.options)),
+      noise_(config_.noise_seed) {
   start();
 }
 
 bool PlantHardware::start() {
   sim::PlantState s;
-  s.q_rad = config_.initial_q_rad;
+  s.q_rad = start_pose_rad(config_);
+  encoders_ = config_.encoders;
+  if (config_.world) {
+    // The counter reads its power-up value here, wherever the joint is.
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      plant::EncoderModel at_zero = encoders_[j];
+      at_zero.zero_offset_counts = 0;
+      encoders_[j].zero_offset_counts = static_cast<std::int32_t>(
+          static_cast<std::uint32_t>(config_.world->encoder_start_counts[j]) -
+          static_cast<std::uint32_t>(plant::encoder_counts(at_zero, s.q_rad[static_cast<Eigen::Index>(j)])));
+    }
+  }
+  joint_sensors_ = {};
+  if (config_.world) {
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      joint_sensors_[j].period_ns = static_cast<TimeNs>(std::llround(config_.world->joint_sensors[j].period_s * 1e9));
+      joint_sensors_[j].next_sample_ns = static_cast<TimeNs>(j) * kJointSensorStaggerNs;
+    }
+    joint_sensor_noise_ = plant::NoiseSource(config_.world->noise_seed);
+  }
+  min_q_rad_ = s.q_rad;
+  max_q_rad_ = s.q_rad;
   plant_->reset(s, 0.0);
   plant_->set_voltage(sim::Vec3::Zero());
   tau_ext_Nm_.setZero();
@@ -55,6 +125,8 @@ void PlantHardware::integrate_to(double t_s) noexcept {
     }
     plant_->set_voltage(u);
     plant_->step();
+    min_q_rad_ = min_q_rad_.cwiseMin(plant_->state().q_rad);
+    max_q_rad_ = max_q_rad_.cwiseMax(plant_->state().q_rad);
     if (config_.drive_trip_current_A > 0.0) {
       for (std::size_t j = 0; j < kJointCount; ++j) {
         if (drives_[j].enabled &&
@@ -96,7 +168,7 @@ IoStatus PlantHardware::read(TimeNs now, Feedback& out) noexcept {
     }
     JointFeedback f;
     const std::int32_t counts = static_cast<std::int32_t>(
-        static_cast<std::uint32_t>(plant::encoder_counts(config_.encoders[j], x.q_rad[e])) +
+        static_cast<std::uint32_t>(plant::encoder_counts(encoders_[j], x.q_rad[e])) +
         static_cast<std::uint32_t>(d.encoder_offset));
     f.encoder_counts = d.frozen ? d.frozen_counts : counts;
     double i = x.i_A[e];
@@ -108,12 +180,37 @@ IoStatus PlantHardware::read(TimeNs now, Feedback& out) noexcept {
                                           (d.faults != 0 ? status::kFault : 0u));
     f.sample_time_ns = now;
     f.fresh = true;
+    sample_joint_sensor(j, now, f);
     d.last = f;
     out.joints[j] = f;
   }
   out.estop_pressed = estop_;
   out.link_errors = 0;
   return IoStatus::kOk;
+}
+
+void PlantHardware::sample_joint_sensor(std::size_t j, TimeNs now, JointFeedback& f) noexcept {
+  JointSensorState& s = joint_sensors_[j];
+  if (config_.world && config_.world->joint_sensors[j].present && now - epoch_ns_ >= s.next_sample_ns) {
+    const sim::JointSensorParams& p = config_.world->joint_sensors[j];
+    // Every due sample but the latest is overwritten unread, so only the latest is drawn.
+    while (s.next_sample_ns <= now - epoch_ns_) s.next_sample_ns += s.period_ns;
+    if (!s.stuck || !s.ok) {
+      const double t_s = plant_->time_s();
+      const double burst_rad = t_s < s.burst_until_s ? s.burst_std_rad : 0.0;
+      const double std_rad = std::sqrt(p.noise_rad * p.noise_rad + burst_rad * burst_rad);
+      const double noise_rad = std_rad > 0.0 ? std_rad * joint_sensor_noise_.gaussian() : 0.0;
+      const double angle_rad =
+          plant_->state().q_rad[static_cast<Eigen::Index>(j)] + p.offset_error_rad + s.jump_rad + noise_rad;
+      s.raw = plant::joint_sensor_raw(p.bits, p.zero_offset_counts, p.direction, angle_rad);
+      s.ok = true;
+    }
+    s.time_ns = now;
+    f.joint_sensor_fresh = true;
+  }
+  f.joint_sensor_raw = s.raw;
+  f.joint_sensor_ok = s.ok;
+  f.joint_sensor_time_ns = s.time_ns;
 }
 
 IoStatus PlantHardware::write(TimeNs now, TimeNs /*deadline*/, const Command& cmd) noexcept {
@@ -167,6 +264,20 @@ void PlantHardware::set_estop(bool pressed) noexcept {
   if (pressed) {
     for (auto& d : drives_) d.enabled = false;
   }
+}
+
+void PlantHardware::joint_sensor_stuck(std::size_t joint) noexcept {
+  if (joint < kJointCount) joint_sensors_[joint].stuck = true;
+}
+
+void PlantHardware::joint_sensor_jump(std::size_t joint, double offset_rad) noexcept {
+  if (joint < kJointCount && std::isfinite(offset_rad)) joint_sensors_[joint].jump_rad += offset_rad;
+}
+
+void PlantHardware::joint_sensor_noise_burst(std::size_t joint, double std_rad, double duration_s) noexcept {
+  if (joint >= kJointCount || !std::isfinite(std_rad) || !std::isfinite(duration_s)) return;
+  joint_sensors_[joint].burst_std_rad = std::fabs(std_rad);
+  joint_sensors_[joint].burst_until_s = plant_->time_s() + duration_s;
 }
 
 void PlantHardware::set_external_torque(std::size_t joint, double torque_Nm) noexcept {

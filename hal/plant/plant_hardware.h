@@ -16,14 +16,26 @@
 //  - its own overcurrent trip (hardware protection, independent of the firmware's limit).
 // Fault-injection and patient hooks are plain setters, safe to call between cycles from the
 // loop's thread (not thread-safe).
+//
+// With a world (PlantHardwareConfig::world, sim/world/world.h) the plant is that world, not
+// the board's model: its robot with the patient's leg, and
+//  - incremental motor encoders: a drive's counter reads world.encoder_start_counts[j] at
+//    power-up (start()), wherever the joint is, then follows the motion, so the count alone
+//    says nothing about the pose;
+//  - the start pose of the world (fixed, or drawn with its seed around the neutral pose);
+//  - a joint-side absolute sensor per joint, sampled every period_s, staggered by 1 ms per
+//    joint (as its frames are on the bus), with its own offset error, noise and fault hooks.
+// Without a world: absolute encoders at the initial pose and no joint sensors (ok = false).
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 
 #include "hal/plant/plant_sensors.h"
 #include "hal/robot_hardware.h"
 #include "sim/params/robot_params.h"
 #include "sim/plant/plant.h"
+#include "sim/world/world.h"
 
 namespace llrr::hal {
 
@@ -43,14 +55,27 @@ struct PlantHardwareConfig {
   // limb released by a fault sinks slowly instead of falling. Floating opens every switch:
   // no braking at all. Real drives must be configured for the same behaviour as the board.
   bool brake_when_disabled = true;
+  // The posture's neutral pose (or the board's initial_q_deg): the start pose without a world
+  // or when the world does not give one, and the centre of a world's random start range.
   sim::Vec3 initial_q_rad = sim::Vec3::Zero();
+  // Overrides every other start pose (llrr-firmware --start-q-deg).
+  std::optional<sim::Vec3> start_q_rad;
+  // The world to simulate; null: today's plant from `robot` (see the class comment).
+  std::shared_ptr<const sim::World> world;
 };
+
+// The start pose the backend puts the plant at: start_q_rad, else the world's (fixed, or
+// uniform within +-range_rad of initial_q_rad, drawn with the world's seed), else initial_q_rad.
+sim::Vec3 start_pose_rad(const PlantHardwareConfig& config);
 
 class PlantHardware final : public RobotHardware {
  public:
+  // Throws std::invalid_argument for a world's joint sensor of more than 16 or fewer than
+  // 1 bit, or a sampling period that is not positive.
   explicit PlantHardware(const PlantHardwareConfig& config);
 
-  // Non-real-time: puts the plant at rest at initial_q_rad, drives disabled, hooks cleared.
+  // Non-real-time: puts the plant at rest at start_pose_rad(), drives disabled, hooks
+  // cleared, encoder counters at their power-up values, truth records restarted.
   // The plant's time origin is the `now` of the first read() after start(). Never fails.
   bool start() override;
   // Non-real-time: disables every drive. Idempotent.
@@ -79,15 +104,39 @@ class PlantHardware final : public RobotHardware {
   void set_estop(bool pressed) noexcept;
   // External joint torque (the patient's own effort), N m, + in the +q direction.
   void set_external_torque(std::size_t joint, double torque_Nm) noexcept;
+  // Joint-side sensor faults (world only; no effect without one). Stuck: every later sample
+  // repeats the last raw value, still fresh and ok. Jump: the sensor's angle is offset by
+  // `offset_rad` more from now on (adds up). Burst: Gaussian noise of `std_rad` more, for
+  // `duration_s` of plant time from now (a new burst replaces a running one).
+  void joint_sensor_stuck(std::size_t joint) noexcept;
+  void joint_sensor_jump(std::size_t joint, double offset_rad) noexcept;
+  void joint_sensor_noise_burst(std::size_t joint, double std_rad, double duration_s) noexcept;
 
-  // Ground truth, for tests and tools only (the firmware never sees it).
+  // Ground truth, for tests, tools and the session's record after the loop (the controller,
+  // estimator and supervisor never see it). Not real-time.
   const sim::Plant& plant() const noexcept { return *plant_; }
+  const sim::World* world() const noexcept { return config_.world.get(); }
+  // Smallest / largest true angle of each joint since start(), over every plant step.
+  const sim::Vec3& min_q_rad() const noexcept { return min_q_rad_; }
+  const sim::Vec3& max_q_rad() const noexcept { return max_q_rad_; }
   const PlantHardwareConfig& config() const noexcept { return config_; }
   // Terminal voltage applied during the last plant step (open bridge: the back-EMF).
   double applied_voltage_V(std::size_t joint) const noexcept { return applied_V_[joint]; }
   bool bridge_on(std::size_t joint) const noexcept { return drives_[joint].enabled; }
 
  private:
+  struct JointSensorState {
+    TimeNs next_sample_ns = 0;  // from the time origin
+    TimeNs period_ns = 0;
+    std::uint16_t raw = 0;
+    bool ok = false;  // no sample yet
+    TimeNs time_ns = 0;
+    // hooks
+    bool stuck = false;
+    double jump_rad = 0.0;
+    double burst_std_rad = 0.0;
+    double burst_until_s = 0.0;  // plant time
+  };
   struct DriveState {
     bool request = false;        // enable requested in the last write
     bool enabled = false;        // bridge on
@@ -106,10 +155,18 @@ class PlantHardware final : public RobotHardware {
 
   void integrate_to(double t_s) noexcept;
   void update_drive_states(TimeNs now) noexcept;
+  // Samples joint j's sensor when its next sample is due at `now`; fills the joint-sensor
+  // fields of `f` (fresh only in the read that sampled).
+  void sample_joint_sensor(std::size_t j, TimeNs now, JointFeedback& f) noexcept;
 
   PlantHardwareConfig config_;
   std::unique_ptr<sim::Plant> plant_;  // built once in the constructor; never reallocated
   std::array<DriveState, kJointCount> drives_{};
+  std::array<plant::EncoderModel, kJointCount> encoders_{};  // as counting since start()
+  std::array<JointSensorState, kJointCount> joint_sensors_{};
+  plant::NoiseSource joint_sensor_noise_;
+  sim::Vec3 min_q_rad_ = sim::Vec3::Zero();
+  sim::Vec3 max_q_rad_ = sim::Vec3::Zero();
   std::array<double, kJointCount> applied_V_{};
   sim::Vec3 tau_ext_Nm_ = sim::Vec3::Zero();
   plant::NoiseSource noise_;

@@ -22,6 +22,13 @@ double encoder_angle_rad(const EncoderModel& e, std::int32_t counts) noexcept {
   return static_cast<double>(e.direction) * static_cast<double>(rel) / per_rad;
 }
 
+std::uint16_t joint_sensor_raw(int bits, std::int32_t zero_offset_counts, int direction, double angle_rad) noexcept {
+  const std::int64_t n = std::int64_t{1} << bits;
+  const std::int64_t steps = std::llround(angle_rad * static_cast<double>(n) / (2.0 * std::numbers::pi));
+  const std::int64_t v = (static_cast<std::int64_t>(zero_offset_counts) + direction * steps) % n;
+  return static_cast<std::uint16_t>(v < 0 ? v + n : v);
+}
+
 float quantize_current(double i_A, double resolution_A) noexcept {
   if (!(resolution_A > 0.0)) return static_cast<float>(i_A);
   return static_cast<float>(std::round(i_A / resolution_A) * resolution_A);

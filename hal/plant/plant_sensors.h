@@ -20,6 +20,11 @@ std::int32_t encoder_counts(const EncoderModel& e, double q_rad) noexcept;
 // The inverse, for a count that has not wrapped; used by tests and the backend's own checks.
 double encoder_angle_rad(const EncoderModel& e, std::int32_t counts) noexcept;
 
+// Joint-side absolute sensor of `bits` bits (1..16): raw = zero_offset_counts + direction *
+// round(angle * 2^bits / 2pi), wrapped to [0, 2^bits). `angle_rad` is what the sensor sees:
+// the joint angle plus its mounting error, any fault offset and noise.
+std::uint16_t joint_sensor_raw(int bits, std::int32_t zero_offset_counts, int direction, double angle_rad) noexcept;
+
 // Rounds to the sensor's resolution (resolution_A <= 0: no quantisation).
 float quantize_current(double i_A, double resolution_A) noexcept;
 
