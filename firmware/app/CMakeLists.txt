@@ -5,6 +5,7 @@ add_library(llrr_firmware_app STATIC
   backend_factory.cpp
   injection.cpp
   option_checks.cpp
+  plant_truth.cpp
   session.cpp
   session_records.cpp
   session_report.cpp)

@@ -10,6 +10,13 @@
 
 namespace llrr::firmware {
 
+void apply_plant_options(const std::optional<std::array<double, 3>>& start_q_deg, PlantBackendConfig& plant) {
+  if (start_q_deg) {
+    constexpr double kRad = std::numbers::pi / 180.0;
+    plant.start_q_rad = std::array<double, 3>{(*start_q_deg)[0] * kRad, (*start_q_deg)[1] * kRad, (*start_q_deg)[2] * kRad};
+  }
+}
+
 hal::PlantHardwareConfig plant_hardware_config(const BoardConfig& board) {
   const PlantBackendConfig& p = board.backend.plant;
   hal::PlantHardwareConfig c;
@@ -34,6 +41,7 @@ hal::PlantHardwareConfig plant_hardware_config(const BoardConfig& board) {
     const auto posture = Posture::from_name(board.posture);
     c.initial_q_rad = posture ? posture->to_model_rad(Vec3::Zero()) : Vec3::Zero();
   }
+  if (p.start_q_rad) c.start_q_rad = sim::Vec3((*p.start_q_rad)[0], (*p.start_q_rad)[1], (*p.start_q_rad)[2]);
   return c;
 }
 

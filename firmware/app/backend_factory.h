@@ -1,8 +1,11 @@
 #pragma once
 // Board file -> hal::RobotHardware. The one place that knows the backends; the loop and the
 // controller only ever see the hal::RobotHardware interface. Not real-time.
+#include <array>
 #include <memory>
+#include <optional>
 #include <stdexcept>
+#include <string>
 
 #include "firmware/config/board_config.h"
 #include "firmware/safety/supervisor.h"
@@ -21,6 +24,10 @@ struct Backend {
   // Set when the backend is the in-process plant: its fault-injection and patient hooks.
   hal::PlantHardware* plant = nullptr;
 };
+
+// llrr-firmware's --start-q-deg (model degrees) into the board's plant section, before
+// anything is built.
+void apply_plant_options(const std::optional<std::array<double, 3>>& start_q_deg, PlantBackendConfig& plant);
 
 // The plant backend's settings from the board: robot, supply, encoders, current sensor and
 // backend.plant (initial pose defaults to the posture's anatomical neutral).

@@ -9,13 +9,20 @@ namespace llrr::firmware {
 namespace {
 
 constexpr const char* kInjectForms =
-    "encoder-jump:JOINT@T, encoder-freeze:JOINT@T, drive-fault:JOINT@T, overcurrent:JOINT@T, estop@T, overruns:N@T "
-    "(JOINT hip|knee|ankle, T seconds from the start)";
+    "encoder-jump:JOINT@T, encoder-freeze:JOINT@T, drive-fault:JOINT@T, overcurrent:JOINT@T, estop@T, overruns:N@T, "
+    "joint-sensor-stuck:JOINT@T, joint-sensor-jump:JOINT:DEG@T, joint-sensor-noise:JOINT:DEG[:S]@T "
+    "(JOINT hip|knee|ankle, T seconds from the start, DEG degrees, S seconds)";
+constexpr double kJointSensorJumpMax_deg = 180.0;
+constexpr double kJointSensorNoiseMax_deg = 90.0;
+constexpr double kJointSensorNoiseDefault_s = 0.1;
+constexpr double kJointSensorNoiseMax_s = 3600.0;
 
 [[noreturn]] void bad(const std::string& option, const std::string& spec, const std::string& what,
                       const char* forms) {
   throw std::invalid_argument(option + " '" + spec + "': " + what + "; expected " + forms);
 }
+
+constexpr const char* kJointName[] = {"hip", "knee", "ankle"};
 
 int parse_joint(const std::string& s) {
   if (s == "hip") return 0;
@@ -32,6 +39,44 @@ double number(const std::string& option, const std::string& spec, const char* wh
   return n.value;
 }
 
+// joint-sensor-jump:JOINT:DEG and joint-sensor-noise:JOINT:DEG[:S] (`arg` is after the kind).
+Injection joint_sensor_value(Injection inj, const std::string& kind, const std::string& arg) {
+  const std::string opt = "--inject";
+  const std::string& spec = inj.spec;
+  const bool noise = kind == "joint-sensor-noise";
+  const auto c1 = arg.find(':');
+  const std::string joint = arg.substr(0, c1);
+  inj.joint = parse_joint(joint);
+  if (inj.joint < 0) bad(opt, spec, "joint '" + joint + "' is not hip, knee or ankle", kInjectForms);
+  if (c1 == std::string::npos) bad(opt, spec, kind + " needs DEG after the joint", kInjectForms);
+  const std::string rest = arg.substr(c1 + 1);
+  const auto c2 = rest.find(':');
+  if (c2 != std::string::npos && !noise) bad(opt, spec, kind + " takes JOINT:DEG only", kInjectForms);
+  const std::string deg = rest.substr(0, c2);
+  inj.value_deg = number(opt, spec, "angle", deg, kInjectForms);
+  if (noise) {
+    inj.kind = InjectionKind::kJointSensorNoise;
+    if (!(inj.value_deg > 0.0) || inj.value_deg > kJointSensorNoiseMax_deg) {
+      bad(opt, spec, "noise '" + deg + "' is not in (0, " + cli::number_g(kJointSensorNoiseMax_deg) + "] deg", kInjectForms);
+    }
+    inj.duration_s = kJointSensorNoiseDefault_s;
+    if (c2 != std::string::npos) {
+      const std::string s = rest.substr(c2 + 1);
+      inj.duration_s = number(opt, spec, "duration", s, kInjectForms);
+      if (!(inj.duration_s > 0.0) || inj.duration_s > kJointSensorNoiseMax_s) {
+        bad(opt, spec, "duration '" + s + "' is not in (0, " + cli::number_g(kJointSensorNoiseMax_s) + "] s", kInjectForms);
+      }
+    }
+  } else {
+    inj.kind = InjectionKind::kJointSensorJump;
+    if (inj.value_deg == 0.0 || std::fabs(inj.value_deg) > kJointSensorJumpMax_deg) {
+      bad(opt, spec, "jump '" + deg + "' is not a non-zero angle within +-" + cli::number_g(kJointSensorJumpMax_deg) + " deg",
+          kInjectForms);
+    }
+  }
+  return inj;
+}
+
 }  // namespace
 
 const char* injection_kind_name(InjectionKind k) noexcept {
@@ -42,6 +87,9 @@ const char* injection_kind_name(InjectionKind k) noexcept {
     case InjectionKind::kOvercurrent: return "overcurrent";
     case InjectionKind::kEstop: return "estop";
     case InjectionKind::kOverruns: return "overruns";
+    case InjectionKind::kJointSensorStuck: return "joint-sensor-stuck";
+    case InjectionKind::kJointSensorJump: return "joint-sensor-jump";
+    case InjectionKind::kJointSensorNoise: return "joint-sensor-noise";
   }
   return "unknown";
 }
@@ -73,6 +121,7 @@ Injection parse_injection(const std::string& spec) {
     inj.count = static_cast<int>(n);
     return inj;
   }
+  if (kind == "joint-sensor-jump" || kind == "joint-sensor-noise") return joint_sensor_value(inj, kind, arg);
   if (kind == "encoder-jump") {
     inj.kind = InjectionKind::kEncoderJump;
   } else if (kind == "encoder-freeze") {
@@ -81,12 +130,31 @@ Injection parse_injection(const std::string& spec) {
     inj.kind = InjectionKind::kDriveFault;
   } else if (kind == "overcurrent") {
     inj.kind = InjectionKind::kOvercurrent;
+  } else if (kind == "joint-sensor-stuck") {
+    inj.kind = InjectionKind::kJointSensorStuck;
   } else {
     bad(opt, spec, "unknown fault '" + kind + "'", kInjectForms);
   }
   inj.joint = parse_joint(arg);
   if (inj.joint < 0) bad(opt, spec, "joint '" + arg + "' is not hip, knee or ankle", kInjectForms);
   return inj;
+}
+
+std::array<double, 3> parse_start_q_deg(const std::string& text) {
+  constexpr const char* kForm = "H,K,A (model angles of hip, knee and ankle in degrees, each within +-360, e.g. -20,-30,90)";
+  const std::string opt = "--start-q-deg";
+  std::array<double, 3> q{};
+  std::size_t begin = 0;
+  for (std::size_t j = 0; j < 3; ++j) {
+    const auto comma = text.find(',', begin);
+    if ((j < 2) != (comma != std::string::npos)) bad(opt, text, "not three comma-separated angles", kForm);
+    const std::string part = text.substr(begin, j < 2 ? comma - begin : std::string::npos);
+    const std::string what = std::string(kJointName[j]) + " angle";
+    q[j] = number(opt, text, what.c_str(), part, kForm);
+    if (std::fabs(q[j]) > 360.0) bad(opt, text, what + " '" + part + "' is not within +-360 deg", kForm);
+    begin = comma + 1;
+  }
+  return q;
 }
 
 PatientTorque parse_patient_torque(const std::string& spec) {

@@ -1,6 +1,7 @@
 #pragma once
 // The --inject and --patient-torque specs of llrr-firmware, parsed once before a session.
 // Not real-time. Parse errors are std::invalid_argument with the spec and what is allowed.
+#include <array>
 #include <string>
 
 namespace llrr::firmware {
@@ -12,6 +13,10 @@ enum class InjectionKind {
   kOvercurrent,    // overcurrent:JOINT@T    the current sensor reads 1.5 x the joint's limit
   kEstop,          // estop@T                the e-stop is pressed (drive power cut)
   kOverruns,       // overruns:N@T           N cycles in a row each compute 1.5 periods
+  // The joint-side sensor (plant backend in a world):
+  kJointSensorStuck,  // joint-sensor-stuck:JOINT@T       it repeats its last reading
+  kJointSensorJump,   // joint-sensor-jump:JOINT:DEG@T    its angle jumps by DEG
+  kJointSensorNoise,  // joint-sensor-noise:JOINT:DEG[:S]@T  noise of DEG std for S s (0.1)
 };
 
 struct Injection {
@@ -19,6 +24,8 @@ struct Injection {
   InjectionKind kind = InjectionKind::kEstop;
   int joint = -1;    // 0 hip, 1 knee, 2 ankle; -1 when not joint-specific
   int count = 0;     // kOverruns: N
+  double value_deg = 0.0;   // kJointSensorJump: the jump; kJointSensorNoise: the noise's std
+  double duration_s = 0.0;  // kJointSensorNoise: how long the burst lasts
   double t_s = 0.0;  // seconds from the session start
 };
 
@@ -30,6 +37,8 @@ struct PatientTorque {
 };
 
 Injection parse_injection(const std::string& spec);
+// --start-q-deg H,K,A: three finite model angles in degrees, each within +-360.
+std::array<double, 3> parse_start_q_deg(const std::string& text);
 PatientTorque parse_patient_torque(const std::string& spec);
 const char* injection_kind_name(InjectionKind k) noexcept;
 

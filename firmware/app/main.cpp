@@ -31,6 +31,7 @@ int run(int argc, char** argv) {
   SessionOptions o;
   std::vector<std::string> injects;
   std::vector<std::string> torques;
+  std::string start_q;
   bool no_plots = false;
   double guidance_percent = 0.0;
   app.footer(exit_codes());
@@ -48,11 +49,15 @@ int run(int argc, char** argv) {
   app.add_flag("--realtime", o.realtime, "pace on the monotonic clock (real time) instead of virtual time");
   app.add_option("--inject", injects,
                  "FAULT@T: encoder-jump:JOINT, encoder-freeze:JOINT, drive-fault:JOINT, overcurrent:JOINT, "
-                 "estop, overruns:N (repeatable)");
+                 "estop, overruns:N, joint-sensor-stuck:JOINT, joint-sensor-jump:JOINT:DEG, "
+                 "joint-sensor-noise:JOINT:DEG[:S] (repeatable)");
   app.add_option("--patient-torque", torques, "JOINT:NM@T: a step of external torque from T on (repeatable)");
   app.add_option("--patient", o.patient_path,
                  "patient profile (boards/patients/*.yaml); default: the reference patient next to the board")
       ->check(llrr::cli::non_empty());
+  CLI::Option* start_q_opt =
+      app.add_option("--start-q-deg", start_q, "H,K,A: plant backend: start the limb here (model degrees), whatever the "
+                                               "board or the world say");
   app.add_option("--controller", o.controller, "override the board's controller")
       ->check(CLI::IsMember({"pid", "computed-torque", "impedance"}));
   CLI::Option* guidance =
@@ -64,6 +69,7 @@ int run(int argc, char** argv) {
     app.parse(argc, argv);
     for (const std::string& s : injects) o.injections.push_back(parse_injection(s));
     for (const std::string& s : torques) o.patient_torques.push_back(parse_patient_torque(s));
+    if (*start_q_opt) o.start_q_deg = parse_start_q_deg(start_q);
   } catch (const CLI::ParseError& e) {
     return llrr::cli::exit_for(app, e, 1);
   } catch (const std::invalid_argument& e) {

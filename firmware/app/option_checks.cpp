@@ -9,6 +9,11 @@ std::string seconds(double t_s) { return cli::number_g(t_s) + " s"; }
 
 bool acts_on_the_plant(InjectionKind k) { return k != InjectionKind::kOverruns; }
 
+bool acts_on_a_joint_sensor(InjectionKind k) {
+  return k == InjectionKind::kJointSensorStuck || k == InjectionKind::kJointSensorJump ||
+         k == InjectionKind::kJointSensorNoise;
+}
+
 }  // namespace
 
 std::optional<std::string> inapplicable_option(const SessionOptions& o, const BoardConfig& board) {
@@ -17,9 +22,16 @@ std::optional<std::string> inapplicable_option(const SessionOptions& o, const Bo
            board.controller.type + (o.controller.empty() ? " (the board's controller.type)" : " (--controller)") +
            "; add --controller impedance";
   }
-  if (board.backend.type == "plant") return std::nullopt;
+  if (board.backend.type == "plant") {
+    // Without a world the plant has no joint-side sensors to fail (worlds are not wired in yet).
+    for (const Injection& i : o.injections) {
+      if (acts_on_a_joint_sensor(i.kind)) return "--inject " + i.spec + " needs a world with joint sensors";
+    }
+    return std::nullopt;
+  }
   const std::string where = " needs the plant backend (board " + board.file + " has backend.type: " +
                             board.backend.type + "); on a bench, llrr-drive-emu injects drive-side faults";
+  if (o.start_q_deg) return "--start-q-deg" + where;
   for (const Injection& i : o.injections) {
     if (acts_on_the_plant(i.kind)) return "--inject " + i.spec + where + " (only overruns:N@T applies here)";
   }

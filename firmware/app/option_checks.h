@@ -12,8 +12,9 @@
 namespace llrr::firmware {
 
 // An option that cannot apply to this board's controller or backend: --guidance with a
-// controller other than impedance; on a backend other than the plant, --patient-torque and
-// every --inject fault except overruns:N (those act on the simulated plant).
+// controller other than impedance; on a backend other than the plant, --world,
+// --start-q-deg, --patient-torque and every --inject fault except overruns:N (those act on the
+// simulated plant); on the plant without a world, the joint-sensor faults (it has none).
 std::optional<std::string> inapplicable_option(const SessionOptions& o, const BoardConfig& board);
 
 // An --inject or --patient-torque time after the session's planned end (settle + exercise,

@@ -104,6 +104,11 @@ class SessionHook final : public CycleHook {
         break;
       case InjectionKind::kEstop: plant_->set_estop(true); break;
       case InjectionKind::kOverruns: stall_cycles_ += i.count; break;
+      case InjectionKind::kJointSensorStuck: plant_->joint_sensor_stuck(j); break;
+      case InjectionKind::kJointSensorJump: plant_->joint_sensor_jump(j, i.value_deg / kRadToDeg); break;
+      case InjectionKind::kJointSensorNoise:
+        plant_->joint_sensor_noise_burst(j, i.value_deg / kRadToDeg, i.duration_s);
+        break;
     }
   }
 
@@ -196,6 +201,7 @@ SessionResult run_session(const SessionOptions& o) {
   try {
     board = load_board_config(o.board_path);
     if (!o.controller.empty()) board.controller.type = o.controller;
+    apply_plant_options(o.start_q_deg, board.backend.plant);
     if (o.edit_board) o.edit_board(board);
     if (auto why = inapplicable_option(o, board)) return refused(r, *why);
     if (o.guidance_percent) board.controller.impedance.guidance_percent = *o.guidance_percent;
@@ -403,6 +409,7 @@ SessionResult run_session(const SessionOptions& o) {
   const bool within_cap = loop.run();
   const hal::TimeNs end_ns = clock.now();
   backend.hardware->stop();
+  if (backend.plant != nullptr) r.truth = plant_truth(*backend.plant);
   telemetry->set_paused(false);
   telemetry->stop();
 

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "firmware/app/injection.h"
+#include "firmware/app/plant_truth.h"
 #include "firmware/config/board_config.h"
 #include "firmware/config/patient_profile.h"
 #include "firmware/loop/control_loop.h"
@@ -52,6 +53,7 @@ struct SessionOptions {
   bool realtime = false;           // pace on the monotonic clock (also when the board says so)
   std::vector<Injection> injections;
   std::vector<PatientTorque> patient_torques;
+  std::optional<std::array<double, 3>> start_q_deg;  // plant backend: the start pose (model deg)
   std::string out_dir;             // empty: no files at all
   bool plots = true;               // PNGs into out_dir (needs gnuplot)
   bool keep_telemetry = true;      // SessionResult::telemetry holds every record
@@ -131,6 +133,7 @@ struct SessionResult {
   std::optional<ReferencingRecord> referencing;  // once the session got that far
   std::vector<SessionFault> faults;
   std::vector<InjectionOutcome> injections;
+  std::optional<PlantTruth> truth;  // plant backend: read after the loop has ended
   TimingSummary timing;
   std::uint64_t telemetry_dropped = 0;
   std::uint64_t telemetry_written = 0;

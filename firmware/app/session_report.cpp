@@ -122,6 +122,16 @@ std::string summary_json(const SessionResult& r) {
     inj.push_back({{"spec", i.spec}, {"t_inject_s", optional_number(i.t_inject_s)}, {"t_detect_s", optional_number(i.t_detect_s)}});
   }
   j["injections"] = inj;
+  if (r.backend == "plant") {
+    if (r.truth) {
+      const PlantTruth& t = *r.truth;
+      j["truth"] = {{"min_q_deg", joint_array(t.min_q_deg)},
+                    {"max_q_deg", joint_array(t.max_q_deg)},
+                    {"final_q_deg", joint_array(t.final_q_deg)},
+                    {"end_stop_peak_torque_Nm", joint_array(t.end_stop_peak_torque_Nm)},
+                    {"peak_winding_temp_C", t.peak_winding_temp_C ? joint_array(*t.peak_winding_temp_C) : json(nullptr)}};
+    }
+  }
   j["timing"] = {{"period_p50_us", r.timing.period_p50_us},   {"period_p99_us", r.timing.period_p99_us},
                  {"period_max_us", r.timing.period_max_us},   {"compute_p50_us", r.timing.compute_p50_us},
                  {"compute_p99_us", r.timing.compute_p99_us}, {"compute_max_us", r.timing.compute_max_us},

@@ -34,7 +34,10 @@ struct PlantBackendConfig {
   double current_noise_A = 0.0;
   std::uint64_t noise_seed = 1;
   // Model angles the plant starts at, at rest; absent: the posture's anatomical neutral.
+  // With a world, the centre of its random start range, or unused when it gives a pose.
   std::optional<std::array<double, 3>> initial_q_rad;
+  // Not a board key: llrr-firmware --start-q-deg, overriding every other start pose.
+  std::optional<std::array<double, 3>> start_q_rad;
 };
 
 struct BackendConfig {

@@ -3,3 +3,5 @@
 llrr_add_test(NAME test_hal_plant SOURCES test_plant_hardware.cpp LIBS llrr_hal_plant LABELS hal)
 llrr_add_test(NAME test_runtime SOURCES test_runtime.cpp LIBS llrr_firmware_app LABELS hal runtime)
 llrr_add_test(NAME test_hal_plant_world SOURCES test_plant_world.cpp LIBS llrr_hal_plant LABELS hal)
+llrr_add_test(NAME test_hal_plant_world_noalloc SOURCES test_plant_world_noalloc.cpp
+              LIBS llrr_hal_plant llrr_test_allocation_counter LABELS hal)

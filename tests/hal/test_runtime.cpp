@@ -4,6 +4,7 @@
 #include <fstream>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "firmware/app/backend_factory.h"
@@ -225,6 +226,24 @@ TEST(Injection, ParsesEveryForm) {
   EXPECT_EQ(e.joint, -1);
   const Injection o = parse_injection("overruns:7@0.25");
   EXPECT_EQ(o.count, 7);
+  const Injection st = parse_injection("joint-sensor-stuck:ankle@0.5");
+  EXPECT_EQ(st.kind, InjectionKind::kJointSensorStuck);
+  EXPECT_EQ(st.joint, 2);
+  EXPECT_DOUBLE_EQ(st.t_s, 0.5);
+  const Injection jj = parse_injection("joint-sensor-jump:knee:-3.5@2");
+  EXPECT_EQ(jj.kind, InjectionKind::kJointSensorJump);
+  EXPECT_EQ(jj.joint, 1);
+  EXPECT_DOUBLE_EQ(jj.value_deg, -3.5);
+  EXPECT_DOUBLE_EQ(jj.t_s, 2.0);
+  const Injection nb = parse_injection("joint-sensor-noise:hip:0.5@1");
+  EXPECT_EQ(nb.kind, InjectionKind::kJointSensorNoise);
+  EXPECT_EQ(nb.joint, 0);
+  EXPECT_DOUBLE_EQ(nb.value_deg, 0.5);
+  EXPECT_DOUBLE_EQ(nb.duration_s, 0.1);  // the default burst
+  EXPECT_DOUBLE_EQ(parse_injection("joint-sensor-noise:hip:2:0.25@1").duration_s, 0.25);
+  EXPECT_STREQ(injection_kind_name(nb.kind), "joint-sensor-noise");
+  EXPECT_STREQ(injection_kind_name(jj.kind), "joint-sensor-jump");
+  EXPECT_STREQ(injection_kind_name(st.kind), "joint-sensor-stuck");
   const PatientTorque p = parse_patient_torque("knee:-4.5@2");
   EXPECT_EQ(p.joint, 1);
   EXPECT_DOUBLE_EQ(p.torque_Nm, -4.5);
@@ -239,6 +258,34 @@ TEST(Injection, RefusesBadSpecsClearly) {
       ADD_FAILURE() << "accepted " << bad;
     } catch (const std::invalid_argument& e) {
       EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+    }
+  }
+  // The joint-sensor faults: each refusal says what is wrong, with the spec.
+  const std::pair<const char*, const char*> sensor_cases[] = {
+      {"joint-sensor-stuck:toe@1", "joint 'toe' is not hip, knee or ankle"},
+      {"joint-sensor-stuck:knee:5@1", "joint 'knee:5' is not hip, knee or ankle"},
+      {"joint-sensor-stuck:knee@-2", "time '-2' is negative"},
+      {"joint-sensor-jump:knee@1", "joint-sensor-jump needs DEG after the joint"},
+      {"joint-sensor-jump:knee:abc@1", "angle 'abc' is not a number"},
+      {"joint-sensor-jump:knee:nan@1", "angle 'nan' is not a finite number"},
+      {"joint-sensor-jump:knee:0@1", "jump '0' is not a non-zero angle within +-180 deg"},
+      {"joint-sensor-jump:knee:200@1", "jump '200' is not a non-zero angle within +-180 deg"},
+      {"joint-sensor-jump:knee:5:1@1", "joint-sensor-jump takes JOINT:DEG only"},
+      {"joint-sensor-jump:elbow:5@1", "joint 'elbow' is not hip, knee or ankle"},
+      {"joint-sensor-noise:hip@1", "joint-sensor-noise needs DEG after the joint"},
+      {"joint-sensor-noise:hip:-1@1", "noise '-1' is not in (0, 90] deg"},
+      {"joint-sensor-noise:hip:0@1", "noise '0' is not in (0, 90] deg"},
+      {"joint-sensor-noise:hip:1:0@1", "duration '0' is not in (0, 3600] s"},
+      {"joint-sensor-noise:hip:1:x@1", "duration 'x' is not a number"},
+  };
+  for (const auto& [spec, why] : sensor_cases) {
+    try {
+      parse_injection(spec);
+      ADD_FAILURE() << "accepted " << spec;
+    } catch (const std::invalid_argument& e) {
+      const std::string m = e.what();
+      EXPECT_EQ(m.rfind(std::string("--inject '") + spec + "': " + why, 0), 0u) << m;
+      EXPECT_NE(m.find("joint-sensor-jump:JOINT:DEG@T"), std::string::npos) << m;  // the forms allowed
     }
   }
   EXPECT_THROW(parse_patient_torque("knee:5"), std::invalid_argument);

@@ -1,0 +1,146 @@
+// Sessions on the plant backend and its world options: summary.json's `world` and `truth`
+// agree with the backend's truth accessors, --start-q-deg puts the limb where it says, and
+// bad world options are refused (exit 1, a message naming the option or file, nothing moved).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <string>
+
+#include "firmware/app/session.h"
+#include "hal/plant/plant_hardware.h"
+#include "tests/support/run_command.h"
+
+namespace llrr::firmware {
+namespace {
+
+constexpr double kDeg = 180.0 / std::numbers::pi;
+const std::string kBin = std::string(LLRR_BIN_DIR) + "/llrr-firmware";
+const std::string kBoard = std::string(LLRR_SOURCE_DIR) + "/boards/sim/board.yaml";
+const std::string kBenchBoard = std::string(LLRR_SOURCE_DIR) + "/boards/vcan-bench/board.yaml";
+
+std::string temp_dir(const std::string& name) {
+  const auto d = std::filesystem::path(::testing::TempDir()) / ("llrr_plant_world_" + name);
+  std::filesystem::remove_all(d);
+  return d.string();
+}
+
+nlohmann::json summary(const std::string& dir) {
+  std::ifstream in(dir + "/summary.json");
+  return nlohmann::json::parse(in);
+}
+
+// The plant's true angles at power-up and after every cycle (the last one is the session's
+// final state: nothing integrates the plant after the loop).
+class TruthProbe final : public SessionProbe {
+ public:
+  void before_first_cycle(hal::PlantHardware* plant) noexcept override {
+    if (plant == nullptr) return;
+    for (std::size_t j = 0; j < 3; ++j) start[j] = last[j] = lo[j] = hi[j] = plant->plant().state().q_rad[static_cast<Eigen::Index>(j)];
+  }
+  void cycle_done(std::uint64_t, double, Supervisor&, hal::PlantHardware* plant) noexcept override {
+    if (plant == nullptr) return;
+    for (std::size_t j = 0; j < 3; ++j) {
+      last[j] = plant->plant().state().q_rad[static_cast<Eigen::Index>(j)];
+      lo[j] = std::min(lo[j], last[j]);
+      hi[j] = std::max(hi[j], last[j]);
+    }
+  }
+  std::array<double, 3> start{}, last{}, lo{}, hi{};
+};
+
+SessionOptions session(const std::string& out, TruthProbe* probe) {
+  SessionOptions o;
+  o.board_path = kBoard;
+  o.exercise = "cpm-knee";
+  o.duration_s = 3.0;
+  o.out_dir = out;
+  o.plots = false;
+  o.keep_telemetry = false;
+  o.probe = probe;
+  return o;
+}
+
+TEST(PlantWorldSession, SummaryTruthIsThePlantsOwn) {
+  const std::string out = temp_dir("truth");
+  TruthProbe probe;
+  const SessionResult r = run_session(session(out, &probe));
+  ASSERT_EQ(r.end, SessionEnd::kCompleted) << r.reason;
+  ASSERT_TRUE(r.truth.has_value());
+  const nlohmann::json j = summary(out);
+  const nlohmann::json& t = j["truth"];
+  for (std::size_t k = 0; k < 3; ++k) {
+    // final_q_deg is the plant's state when the loop ended.
+    EXPECT_DOUBLE_EQ(t["final_q_deg"][k].get<double>(), probe.last[k] * kDeg) << k;
+    // The backend watches every plant step, the probe every cycle: its range holds the probe's.
+    EXPECT_LE(t["min_q_deg"][k].get<double>(), probe.lo[k] * kDeg + 1e-9) << k;
+    EXPECT_GE(t["max_q_deg"][k].get<double>(), probe.hi[k] * kDeg - 1e-9) << k;
+    EXPECT_NEAR(t["min_q_deg"][k].get<double>(), probe.lo[k] * kDeg, 0.05) << k;
+    EXPECT_NEAR(t["max_q_deg"][k].get<double>(), probe.hi[k] * kDeg, 0.05) << k;
+    EXPECT_DOUBLE_EQ(t["end_stop_peak_torque_Nm"][k].get<double>(), 0.0) << k;
+    EXPECT_DOUBLE_EQ(t["final_q_deg"][k].get<double>(), r.truth->final_q_deg[k]);
+  }
+  // cpm-knee moved the knee through tens of degrees.
+  EXPECT_GT(t["max_q_deg"][1].get<double>() - t["min_q_deg"][1].get<double>(), 20.0);
+  EXPECT_TRUE(t["peak_winding_temp_C"].is_null());  // no world: no thermal model
+}
+
+TEST(PlantWorldSession, StartQDegPutsTheLimbThere) {
+  const std::string out = temp_dir("start_q");
+  TruthProbe probe;
+  SessionOptions o = session(out, &probe);
+  o.start_q_deg = std::array<double, 3>{-15.0, -25.0, 100.0};
+  const SessionResult r = run_session(o);
+  ASSERT_EQ(r.end, SessionEnd::kCompleted) << r.reason;
+  EXPECT_NEAR(probe.start[0] * kDeg, -15.0, 1e-9);
+  EXPECT_NEAR(probe.start[1] * kDeg, -25.0, 1e-9);
+  EXPECT_NEAR(probe.start[2] * kDeg, 100.0, 1e-9);
+  // The exercise was planned from there (the knee's first reference is the measured pose).
+  EXPECT_LE(r.truth->min_q_deg[1], -25.0 + 1e-9);
+  EXPECT_GE(r.truth->max_q_deg[1], -25.0 - 1e-9);
+}
+
+struct CliRun {
+  int exit_code = -1;
+  std::string output;
+};
+
+CliRun run_cli(const std::string& args) {
+  const llrr::test::CommandResult r = llrr::test::run_command(kBin + " " + args);
+  return {r.exit_code, r.out + r.err};
+}
+
+void expect_cli_refusal(const std::string& args, const std::string& needle) {
+  const std::string out = temp_dir("cli_" + std::to_string(std::hash<std::string>{}(args)));
+  const CliRun r = run_cli(args + " --exercise cpm-knee --no-plots --out " + out);
+  EXPECT_EQ(r.exit_code, 1) << args << "\n" << r.output;
+  EXPECT_NE(r.output.find(needle), std::string::npos) << args << "\n" << r.output;
+  EXPECT_FALSE(std::filesystem::exists(out + "/telemetry.csv")) << args;  // no cycle ran
+}
+
+TEST(PlantWorldSession, BadStartQDegIsRefused) {
+  expect_cli_refusal("--board " + kBoard + " --start-q-deg 1,2",
+                     "--start-q-deg '1,2': not three comma-separated angles; expected H,K,A");
+  expect_cli_refusal("--board " + kBoard + " --start-q-deg -10,abc,90", "--start-q-deg '-10,abc,90': knee angle 'abc' is not a number");
+  expect_cli_refusal("--board " + kBoard + " --start-q-deg -10,0,inf", "ankle angle 'inf' is not a finite number");
+  expect_cli_refusal("--board " + kBoard + " --start-q-deg 0,-400,90", "knee angle '-400' is not within +-360 deg");
+  expect_cli_refusal("--board " + kBoard + " --start-q-deg 0,0,90,1", "not three comma-separated angles");
+}
+
+TEST(PlantWorldSession, WorldOptionsNeedThePlantBackend) {
+  expect_cli_refusal("--board " + kBenchBoard + " --start-q-deg 0,0,90", "--start-q-deg needs the plant backend");
+}
+
+TEST(PlantWorldSession, JointSensorFaultsNeedAWorld) {
+  expect_cli_refusal("--board " + kBoard + " --inject joint-sensor-jump:knee:5@1",
+                     "--inject joint-sensor-jump:knee:5@1 needs a world with joint sensors");
+}
+
+}  // namespace
+}  // namespace llrr::firmware
