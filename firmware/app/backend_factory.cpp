@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "firmware/exercise/posture.h"
+#include "sim/world/world_yaml.h"
 #if defined(LLRR_HAVE_SOCKETCAN)
 #include "hal/socketcan/socketcan_hardware.h"
 #endif
@@ -41,6 +42,7 @@ hal::PlantHardwareConfig plant_hardware_config(const BoardConfig& board) {
     const auto posture = Posture::from_name(board.posture);
     c.initial_q_rad = posture ? posture->to_model_rad(Vec3::Zero()) : Vec3::Zero();
   }
+  if (!p.world.empty()) c.world = std::make_shared<const sim::World>(sim::load_world(p.world));
   if (p.start_q_rad) c.start_q_rad = sim::Vec3((*p.start_q_rad)[0], (*p.start_q_rad)[1], (*p.start_q_rad)[2]);
   return c;
 }

@@ -24,7 +24,13 @@ void visit_loop(ConfigReader r, LoopConfig& c, SafetyLimits& limits) {
   r.finish();
 }
 
-void visit_plant(ConfigReader r, PlantBackendConfig& c) {
+void visit_plant(ConfigReader r, const std::string& base_dir, PlantBackendConfig& c) {
+  if (r.has("world")) {
+    r.text("world", c.world);
+    std::filesystem::path wp(c.world);
+    if (wp.is_relative()) wp = std::filesystem::path(base_dir) / wp;
+    c.world = wp.lexically_normal().string();
+  }
   r.number("dt_s", c.options.dt_s, 1e-6, 1e-3, "s");
   r.boolean("links", c.options.links);
   r.boolean("gravity", c.options.gravity);
@@ -45,10 +51,10 @@ void visit_plant(ConfigReader r, PlantBackendConfig& c) {
   r.finish();
 }
 
-void visit_backend(ConfigReader r, BackendConfig& c) {
+void visit_backend(ConfigReader r, const std::string& base_dir, BackendConfig& c) {
   r.choice("type", c.type, {"plant", "socketcan"});
   ConfigReader plant = r.child("plant");
-  visit_plant(plant, c.plant);
+  visit_plant(plant, base_dir, c.plant);
   if (r.has("socketcan")) {
     ConfigReader sc = r.child("socketcan");
     c.socketcan = sc;
@@ -233,7 +239,7 @@ void visit_board_config(ConfigReader& r, const std::string& base_dir, BoardConfi
   r.number("supply_V", c.supply_V, 1.0, 60.0, "V");
   r.number("max_session_s", c.max_session_s, 1.0, kMaxSessionCeiling_s, "s");
   visit_loop(r.child("loop"), c.loop, c.limits);
-  visit_backend(r.required_child("backend"), c.backend);
+  visit_backend(r.required_child("backend"), base_dir, c.backend);
   visit_encoders(r.child("encoders"), c.encoders);
   r.boolean("commissioning", c.commissioning);
   if (r.has("joint_sensors")) {

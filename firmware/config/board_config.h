@@ -38,6 +38,9 @@ struct PlantBackendConfig {
   std::optional<std::array<double, 3>> initial_q_rad;
   // Not a board key: llrr-firmware --start-q-deg, overriding every other start pose.
   std::optional<std::array<double, 3>> start_q_rad;
+  // backend.plant.world: the world file the plant simulates (boards/sim/worlds), resolved
+  // against the board's folder; empty: no world (the plant is the board's robot alone).
+  std::string world;
 };
 
 struct BackendConfig {

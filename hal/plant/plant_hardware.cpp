@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "sim/world/plant_world.h"
+
 namespace llrr::hal {
 namespace {
 
@@ -55,7 +57,8 @@ sim::Vec3 start_pose_rad(const PlantHardwareConfig& config) {
 }
 
 PlantHardware::PlantHardware(const PlantHardwareConfig& config)
-    : config_(resolved(config)), plant_(std::make_unique<sim::Plant>(config_.robot, config_.options)),
+    : config_(resolved(config)), plant_(std::make_unique<sim::Plant>(config_.robot, config_.options,
+                                          config_.world ? sim::environment_from(*config_.world) : sim::PlantEnvironment{})),
       noise_(config_.noise_seed) {
   start();
 }
