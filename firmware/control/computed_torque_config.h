@@ -10,7 +10,12 @@ struct ComputedTorqueConfig {
   // 0.5 Hz exercises, slow against the 1 kHz loop and the 50 Hz velocity observer.
   std::array<double, 3> kp_1_s2{1600.0, 1600.0, 1600.0};
   std::array<double, 3> kd_1_s{80.0, 80.0, 80.0};
-  std::array<double, 3> ki_1_s3{0.0, 0.0, 0.0};  // off: the model is exact enough; for mismatch
+  // ki = 16000 1/s^3: s^3 + kd s^2 + kp s + ki has its slow pole near 13 rad/s (2 Hz), well
+  // inside the Routh bound kd kp = 128000. It removes what the model gets wrong at rest and in
+  // slow motion (a heavier leg, the patient's passive torques, friction): in the heavy-leg
+  // world the ankle's cpm-knee error drops from 0.56 to 0.06 deg rms (README.md, "In the
+  // worlds"). The clamp bounds what it can add, 50 rad/s^2 through M.
+  std::array<double, 3> ki_1_s3{16000.0, 16000.0, 16000.0};
   std::array<double, 3> integrator_limit_rad_s2{50.0, 50.0, 50.0};
   // Model options: reflected rotor inertia Kg^2 Im on M's diagonal; friction feedforward as
   // this fraction of the robot's Fc and b (Coulomb on tanh(qd_ref / eps), viscous on qd).

@@ -10,6 +10,9 @@ namespace {
 TEST(ClosedLoopFault, SoftLimitBreachStopsWithinTwoCyclesNeverPassesTheHardLimitAndLatches) {
   Scenario s;
   s.patient_torques = {"knee:6@1.0"};
+  // The push has to deflect the knee: computed torque's outer integral would take up a
+  // constant push within a second and hold the knee on its reference.
+  s.edit_board = [](BoardConfig& b) { b.controller.computed_torque.ki_1_s3 = {0.0, 0.0, 0.0}; };
   s.release = [](hal::PlantHardware& p) { p.set_external_torque(1, 0.0); };
   const FaultRun r = run_scenario(s);
 
