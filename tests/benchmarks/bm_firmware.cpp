@@ -1,7 +1,11 @@
 // Firmware timing targets (README.md, "Measured figures"):
 //  BM_ControlCycle      estimation + computed torque + supervisor for one cycle: <= 2 us.
-//  BM_ClosedLoopSecond  one simulated second, 1 kHz loop + plant at its 0.1 ms step, in
-//                       virtual time: >= 80x faster than real time (counter x_realtime).
+//  BM_ClosedLoopSecond  one simulated second in the nominal world (boards/sim/worlds): the
+//                       robot with the reference patient's leg, end stops, winding
+//                       temperature, joint sensors and incremental encoders; the 1 kHz loop
+//                       with the controller's model (robot + the profile's leg) + the plant at
+//                       its 0.1 ms step, in virtual time: >= 150x faster than real time
+//                       (counter x_realtime).
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -9,11 +13,13 @@
 
 #include "firmware/app/backend_factory.h"
 #include "firmware/config/board_config.h"
+#include "firmware/config/patient_profile.h"
 #include "firmware/control/controller_factory.h"
 #include "firmware/estimation/joint_estimator.h"
 #include "firmware/loop/control_cycle.h"
 #include "firmware/loop/control_loop.h"
 #include "firmware/loop/virtual_clock.h"
+#include "firmware/referencing/start_referencing.h"
 #include "firmware/safety/supervisor.h"
 #include "hal/plant/plant_hardware.h"
 
@@ -28,33 +34,69 @@ std::string repo_root() {
   return f.substr(0, f.rfind("/tests/benchmarks/"));
 }
 const std::string kBoard = repo_root() + "/boards/sim/board.yaml";
+const std::string kNominalWorld = repo_root() + "/boards/sim/worlds/nominal.yaml";
 
-// The firmware of one session, wired by hand the way firmware/app/session.cpp does it.
+// The sim board in the nominal world with the reference patient attached (the session's
+// defaults for a patient board), its joint sensors as the worlds mount them.
+BoardConfig world_board() {
+  BoardConfig b = load_board_config(kBoard);
+  b.backend.plant.world = kNominalWorld;
+  b.commissioning = false;
+  b.encoders.absolute = false;
+  if (!b.joint_sensors) {
+    JointSensorBoardConfig s;
+    s.backlash_rad = 0.3 * 3.14159265358979 / 180.0;
+    s.tolerance_rad = 1.0 * 3.14159265358979 / 180.0;
+    b.joint_sensors = s;
+  }
+  return b;
+}
+
+// The firmware of one session, wired by hand the way firmware/app/session.cpp does it:
+// patient limits and the patient's leg in the controller's model, the plant in the world,
+// the joints referenced to their joint sensors before the loop, the full supervisor.
 struct Rig {
-  BoardConfig board = load_board_config(kBoard);
+  BoardConfig board;
+  PatientProfile patient = load_patient_profile(default_patient_path(kBoard));
   std::unique_ptr<hal::PlantHardware> plant;
-  JointEstimator estimator{board.estimator};
-  std::unique_ptr<JointController> controller = make_controller("computed-torque", board.controller, board.robot);
+  VirtualClock clock;
+  std::unique_ptr<JointEstimator> estimator;
+  std::unique_ptr<JointController> controller;
   Supervisor supervisor;
   std::unique_ptr<ControlCycle> cycle;
+  bool ok = false;
 
-  Rig() {
-    // The same wiring as a session (firmware/app): plant from the board, full supervisor.
+  // `in_world`: the nominal world with the patient; else the board as shipped.
+  explicit Rig(bool in_world) : board(in_world ? world_board() : load_board_config(kBoard)) {
+    const PatientProfile* leg = board.commissioning ? nullptr : &patient;
+    if (leg != nullptr && apply_patient_limits(patient, board)) return;
+    controller = make_controller("computed-torque", board.controller, controller_model(board, leg));
     plant = std::make_unique<hal::PlantHardware>(plant_hardware_config(board));
-    supervisor.configure(board.limits, joint_geometry(board));
+    if (!plant->start()) return;
+    const ReferencingOutcome ref = reference_joints(board, *plant, clock);
+    if (!ref.ok) return;
+    board.estimator.zero_offset_counts = ref.zero_offset_counts;
+    JointGeometry geometry = joint_geometry(board);
+    geometry.joint_sensors = joint_sensor_geometry(board);
+    if (!supervisor.configure(board.limits, geometry)) return;
+    estimator = std::make_unique<JointEstimator>(board.estimator);
     CyclePlan plan;
     plan.period_s = 1.0 / board.loop.rate_hz;
     plan.supply_V = board.supply_V;
+    plan.direction = board.encoders.direction;
+    plan.joint_sensors = geometry.joint_sensors;
     plan.duration_s = 1e9;  // hold: the lifecycle never ends on its own
-    cycle = std::make_unique<ControlCycle>(plan, estimator, *controller, supervisor, nullptr);
+    cycle = std::make_unique<ControlCycle>(plan, *estimator, *controller, supervisor, nullptr);
+    ok = true;
   }
 };
 
 }  // namespace
 
 static void BM_ControlCycle(benchmark::State& state) {
-  Rig rig;
-  VirtualClock clock;
+  Rig rig(false);
+  if (!rig.ok) return state.SkipWithError("the rig could not be wired (limits or referencing)");
+  VirtualClock& clock = rig.clock;
   LoopOptions lo;
   lo.max_cycles = 300;  // through enabling into ENABLED, holding the pose
   ControlLoop loop(lo, clock, *rig.plant, *rig.cycle, nullptr, nullptr);
@@ -81,14 +123,23 @@ BENCHMARK(BM_ControlCycle);
 static void BM_ClosedLoopSecond(benchmark::State& state) {
   for (auto _ : state) {
     state.PauseTiming();
-    auto rig = std::make_unique<Rig>();
-    VirtualClock clock;
+    auto rig = std::make_unique<Rig>(true);
+    if (!rig->ok) {
+      state.ResumeTiming();
+      state.SkipWithError("the rig could not be wired (limits or referencing)");
+      break;
+    }
     LoopOptions lo;
-    lo.max_cycles = 1000;  // one simulated second at 1 kHz
-    ControlLoop loop(lo, clock, *rig->plant, *rig->cycle, nullptr, nullptr);
+    lo.max_cycles = 1000;  // one simulated second at 1 kHz, on from the referencing's time
+    ControlLoop loop(lo, rig->clock, *rig->plant, *rig->cycle, nullptr, nullptr);
     state.ResumeTiming();
     loop.run();
     benchmark::DoNotOptimize(rig->plant->plant().state());
+    // Measured only if the second was the real thing: enabled, holding, no fault.
+    if (rig->supervisor.state() != SafetyState::kEnabled) {
+      state.SkipWithError("did not hold ENABLED");
+      break;
+    }
   }
   state.counters["x_realtime"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
