@@ -23,6 +23,7 @@ sim::World still_world() {
   w.path = "test-world.yaml";
   w.robot.gravity_m_s2 = {0.0, 0.0};
   w.patient.present = false;
+  for (sim::EndStopParams& e : w.end_stops) e.present = false;  // as a world file without end_stops
   w.start.given = true;
   w.start.q_rad = {-0.3, -0.8, 1.5};
   w.encoder_start_counts = {1000, -5, 123456};
