@@ -33,19 +33,23 @@ class Failures {
   std::string text_;
 };
 
+// mlockall(MCL_CURRENT | MCL_FUTURE) when asked: pages now and later stay resident.
+void lock_memory(const RealtimeRequest& request, RealtimeReport& r, Failures& failed) {
+  if (!request.lock_memory) return;
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
+    r.memory_locked = true;
+  } else {
+    failed.add("mlockall", errno);
+  }
+}
+
 }  // namespace
 
 RealtimeReport apply_realtime(const RealtimeRequest& request) {
   RealtimeReport r;
   Failures failed;
   auto note = [&failed](const char* what, int err) { failed.add(what, err); };
-  if (request.lock_memory) {
-    if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
-      r.memory_locked = true;
-    } else {
-      note("mlockall", errno);
-    }
-  }
+  lock_memory(request, r, failed);
   if (request.fifo_priority > 0) {
     sched_param sp{};
     sp.sched_priority = request.fifo_priority;
@@ -95,13 +99,7 @@ RealtimeReport run_realtime_thread(const RealtimeRequest& request, const std::fu
   RealtimeReport r;
   Failures failed;
   auto note = [&failed](const char* what, int err) { failed.add(what, err); };
-  if (request.lock_memory) {
-    if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
-      r.memory_locked = true;
-    } else {
-      note("mlockall", errno);
-    }
-  }
+  lock_memory(request, r, failed);
   const std::size_t prefault = std::min(options.prefault_stack_bytes, options.stack_bytes / 2);
   ThreadStart start{&body, prefault};
   pthread_attr_t attr;
