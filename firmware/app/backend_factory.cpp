@@ -11,7 +11,9 @@
 
 namespace llrr::firmware {
 
-void apply_plant_options(const std::optional<std::array<double, 3>>& start_q_deg, PlantBackendConfig& plant) {
+void apply_plant_options(const std::string& world, const std::optional<std::array<double, 3>>& start_q_deg,
+                         PlantBackendConfig& plant) {
+  if (!world.empty()) plant.world = world;
   if (start_q_deg) {
     constexpr double kRad = std::numbers::pi / 180.0;
     plant.start_q_rad = std::array<double, 3>{(*start_q_deg)[0] * kRad, (*start_q_deg)[1] * kRad, (*start_q_deg)[2] * kRad};
@@ -42,7 +44,13 @@ hal::PlantHardwareConfig plant_hardware_config(const BoardConfig& board) {
     const auto posture = Posture::from_name(board.posture);
     c.initial_q_rad = posture ? posture->to_model_rad(Vec3::Zero()) : Vec3::Zero();
   }
-  if (!p.world.empty()) c.world = std::make_shared<const sim::World>(sim::load_world(p.world));
+  if (!p.world.empty()) {
+    try {
+      c.world = std::make_shared<const sim::World>(sim::load_world(p.world));
+    } catch (const std::exception& e) {
+      throw BackendError("world file '" + p.world + "' refused: " + e.what());
+    }
+  }
   if (p.start_q_rad) c.start_q_rad = sim::Vec3((*p.start_q_rad)[0], (*p.start_q_rad)[1], (*p.start_q_rad)[2]);
   return c;
 }

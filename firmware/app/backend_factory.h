@@ -25,12 +25,14 @@ struct Backend {
   hal::PlantHardware* plant = nullptr;
 };
 
-// llrr-firmware's --start-q-deg (model degrees) into the board's plant section, before
-// anything is built.
-void apply_plant_options(const std::optional<std::array<double, 3>>& start_q_deg, PlantBackendConfig& plant);
+// llrr-firmware's --world (empty: keep the board's backend.plant.world) and --start-q-deg
+// (model degrees) into the board's plant section, before anything is built.
+void apply_plant_options(const std::string& world, const std::optional<std::array<double, 3>>& start_q_deg,
+                         PlantBackendConfig& plant);
 
 // The plant backend's settings from the board: robot, supply, encoders, current sensor and
-// backend.plant (initial pose defaults to the posture's anatomical neutral).
+// backend.plant (initial pose defaults to the posture's anatomical neutral), and the world
+// it names, loaded here: a world file that cannot be loaded is a BackendError naming it.
 hal::PlantHardwareConfig plant_hardware_config(const BoardConfig& board);
 
 // What the supervisor needs of the drive train: encoder counts per joint radian, and the

@@ -55,6 +55,8 @@ int run(int argc, char** argv) {
   app.add_option("--patient", o.patient_path,
                  "patient profile (boards/patients/*.yaml); default: the reference patient next to the board")
       ->check(llrr::cli::non_empty());
+  app.add_option("--world", o.world, "plant backend: the world file to simulate, instead of the board's backend.plant.world")
+      ->check(llrr::cli::non_empty());
   CLI::Option* start_q_opt =
       app.add_option("--start-q-deg", start_q, "H,K,A: plant backend: start the limb here (model degrees), whatever the "
                                                "board or the world say");

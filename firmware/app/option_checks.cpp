@@ -23,14 +23,19 @@ std::optional<std::string> inapplicable_option(const SessionOptions& o, const Bo
            "; add --controller impedance";
   }
   if (board.backend.type == "plant") {
-    // Without a world the plant has no joint-side sensors to fail (worlds are not wired in yet).
+    // Without a world the plant has no joint-side sensors to fail.
+    if (!board.backend.plant.world.empty()) return std::nullopt;
     for (const Injection& i : o.injections) {
-      if (acts_on_a_joint_sensor(i.kind)) return "--inject " + i.spec + " needs a world with joint sensors";
+      if (acts_on_a_joint_sensor(i.kind)) {
+        return "--inject " + i.spec + " needs a world with joint sensors (board " + board.file +
+               " names no backend.plant.world); add --world FILE, e.g. boards/sim/worlds/nominal.yaml";
+      }
     }
     return std::nullopt;
   }
   const std::string where = " needs the plant backend (board " + board.file + " has backend.type: " +
                             board.backend.type + "); on a bench, llrr-drive-emu injects drive-side faults";
+  if (!o.world.empty()) return "--world " + o.world + where + " (llrr-drive-emu --world sets the bench's world)";
   if (o.start_q_deg) return "--start-q-deg" + where;
   for (const Injection& i : o.injections) {
     if (acts_on_the_plant(i.kind)) return "--inject " + i.spec + where + " (only overruns:N@T applies here)";

@@ -201,7 +201,7 @@ SessionResult run_session(const SessionOptions& o) {
   try {
     board = load_board_config(o.board_path);
     if (!o.controller.empty()) board.controller.type = o.controller;
-    apply_plant_options(o.start_q_deg, board.backend.plant);
+    apply_plant_options(o.world, o.start_q_deg, board.backend.plant);
     if (o.edit_board) o.edit_board(board);
     if (auto why = inapplicable_option(o, board)) return refused(r, *why);
     if (o.guidance_percent) board.controller.impedance.guidance_percent = *o.guidance_percent;
@@ -211,6 +211,7 @@ SessionResult run_session(const SessionOptions& o) {
   r.board = board.board;
   r.controller = board.controller.type;
   r.backend = board.backend.type;
+  if (board.backend.type == "plant") r.world = board.backend.plant.world;
   r.rate_hz = board.loop.rate_hz;
   r.realtime = o.realtime || board.loop.realtime;
   r.telemetry_ring_capacity = board.telemetry_ring_capacity;

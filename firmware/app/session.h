@@ -53,6 +53,7 @@ struct SessionOptions {
   bool realtime = false;           // pace on the monotonic clock (also when the board says so)
   std::vector<Injection> injections;
   std::vector<PatientTorque> patient_torques;
+  std::string world;  // plant backend: the world file, instead of the board's backend.plant.world
   std::optional<std::array<double, 3>> start_q_deg;  // plant backend: the start pose (model deg)
   std::string out_dir;             // empty: no files at all
   bool plots = true;               // PNGs into out_dir (needs gnuplot)
@@ -133,6 +134,7 @@ struct SessionResult {
   std::optional<ReferencingRecord> referencing;  // once the session got that far
   std::vector<SessionFault> faults;
   std::vector<InjectionOutcome> injections;
+  std::string world;                // plant backend: the world file simulated (empty: none)
   std::optional<PlantTruth> truth;  // plant backend: read after the loop has ended
   TimingSummary timing;
   std::uint64_t telemetry_dropped = 0;

@@ -123,6 +123,7 @@ std::string summary_json(const SessionResult& r) {
   }
   j["injections"] = inj;
   if (r.backend == "plant") {
+    j["world"] = r.world.empty() ? json(nullptr) : json(r.world);
     if (r.truth) {
       const PlantTruth& t = *r.truth;
       j["truth"] = {{"min_q_deg", joint_array(t.min_q_deg)},

@@ -25,12 +25,6 @@ void visit_loop(ConfigReader r, LoopConfig& c, SafetyLimits& limits) {
 }
 
 void visit_plant(ConfigReader r, const std::string& base_dir, PlantBackendConfig& c) {
-  if (r.has("world")) {
-    r.text("world", c.world);
-    std::filesystem::path wp(c.world);
-    if (wp.is_relative()) wp = std::filesystem::path(base_dir) / wp;
-    c.world = wp.lexically_normal().string();
-  }
   r.number("dt_s", c.options.dt_s, 1e-6, 1e-3, "s");
   r.boolean("links", c.options.links);
   r.boolean("gravity", c.options.gravity);
@@ -47,6 +41,14 @@ void visit_plant(ConfigReader r, const std::string& base_dir, PlantBackendConfig
     std::array<double, 3> q0_deg{};
     r.required_numbers("initial_q_deg", q0_deg, -360.0, 360.0, "deg");
     c.initial_q_rad = std::array<double, 3>{q0_deg[0] * kDeg, q0_deg[1] * kDeg, q0_deg[2] * kDeg};
+  }
+  if (r.has("world")) {
+    std::string world;
+    r.text("world", world);
+    if (world.empty()) r.fail("world", world, "must name a world file (relative to the board file)");
+    std::filesystem::path wp(world);
+    if (wp.is_relative()) wp = std::filesystem::path(base_dir) / wp;
+    c.world = wp.lexically_normal().string();
   }
   r.finish();
 }

@@ -12,17 +12,10 @@ namespace {
 
 constexpr TimeNs kJointSensorStaggerNs = 1'000'000;  // hip +0, knee +1 ms, ankle +2 ms
 
-// The world's robot with the patient's leg strapped to its links.
-sim::RobotParams world_robot(const sim::World& w) {
-  if (!w.patient.present) return w.robot;
-  return sim::with_leg(w.robot, sim::leg_segments(w.patient.height_m, w.patient.mass_kg, w.patient.sex),
-                       w.patient.leg_mass_scale);
-}
-
 PlantHardwareConfig resolved(const PlantHardwareConfig& config) {
   PlantHardwareConfig c = config;
   if (c.world) {
-    c.robot = world_robot(*c.world);
+    c.robot = sim::plant_robot_params(*c.world);
     for (std::size_t j = 0; j < kJointCount; ++j) {
       const sim::JointSensorParams& s = c.world->joint_sensors[j];
       if (!s.present) continue;
@@ -45,19 +38,14 @@ PlantHardwareConfig resolved(const PlantHardwareConfig& config) {
 sim::Vec3 start_pose_rad(const PlantHardwareConfig& config) {
   if (config.start_q_rad) return *config.start_q_rad;
   if (!config.world) return config.initial_q_rad;
-  const sim::StartPose& s = config.world->start;
-  sim::Vec3 q = config.initial_q_rad;
-  if (s.random) {
-    plant::NoiseSource draw(s.seed);
-    for (Eigen::Index j = 0; j < 3; ++j) q[j] += s.range_rad * (2.0 * draw.uniform01() - 1.0);
-  } else if (s.given) {
-    for (Eigen::Index j = 0; j < 3; ++j) q[j] = s.q_rad[static_cast<std::size_t>(j)];
-  }
-  return q;
+  const sim::Vec3& n = config.initial_q_rad;
+  const auto q = sim::start_q_rad(config.world->start, {n[0], n[1], n[2]});
+  return sim::Vec3(q[0], q[1], q[2]);
 }
 
 PlantHardware::PlantHardware(const PlantHardwareConfig& config)
-    : config_(resolved(config)), plant_(std::make_unique<sim::Plant>(config_.robot, config_.options,
+    : config_(resolved(config)),
+      plant_(std::make_unique<sim::Plant>(config_.robot, config_.options,
                                           config_.world ? sim::environment_from(*config_.world) : sim::PlantEnvironment{})),
       noise_(config_.noise_seed) {
   start();
@@ -179,8 +167,9 @@ IoStatus PlantHardware::read(TimeNs now, Feedback& out) noexcept {
     if (d.current_forced) i = d.forced_current_A;
     f.current_A = plant::quantize_current(i, config_.current_resolution_A);
     f.faults = d.faults;
-    f.status = static_cast<std::uint16_t>((estop_ ? 0u : status::kReady) | (d.enabled ? status::kEnabled : 0u) |
-                                          (d.faults != 0 ? status::kFault : 0u));
+    f.status = static_cast<std::uint16_t>(
+        (estop_ ? status::kSafeTorqueOff : status::kReady | status::kMotorPower) |
+        (d.enabled ? status::kEnabled : 0u) | (d.faults != 0 ? status::kFault : 0u));
     f.sample_time_ns = now;
     f.fresh = true;
     sample_joint_sensor(j, now, f);

@@ -6,7 +6,8 @@
 // write() latches duty and enable, applied from then until the next read.
 //
 // The simulated drive (what the real H-bridge drive does, so firmware sees the same thing):
-//  - kReady while powered; the e-stop cuts motor power, so it clears kReady and kEnabled.
+//  - kReady | kMotorPower while powered; the e-stop opens the safe-torque-off input and cuts
+//    motor power: kSafeTorqueOff set, kReady, kMotorPower and kEnabled cleared.
 //  - enable held for enable_delay -> kEnabled; releasing enable disables at once.
 //  - disabled bridge (released, faulted or e-stopped): dynamic braking by default, i.e. the
 //    windings are shorted (U = 0) and the back-EMF brakes the joint; or, with
@@ -18,7 +19,8 @@
 // loop's thread (not thread-safe).
 //
 // With a world (PlantHardwareConfig::world, sim/world/world.h) the plant is that world, not
-// the board's model: its robot with the patient's leg, and
+// the board's model: its robot with the patient's leg, its end stops, winding temperatures
+// and patient torques (sim/world/plant_world.h), and
 //  - incremental motor encoders: a drive's counter reads world.encoder_start_counts[j] at
 //    power-up (start()), wherever the joint is, then follows the motion, so the count alone
 //    says nothing about the pose;
@@ -119,6 +121,13 @@ class PlantHardware final : public RobotHardware {
   // Smallest / largest true angle of each joint since start(), over every plant step.
   const sim::Vec3& min_q_rad() const noexcept { return min_q_rad_; }
   const sim::Vec3& max_q_rad() const noexcept { return max_q_rad_; }
+  // Largest contact torque of each end stop since start(), N m; 0 = never touched (or none).
+  const sim::Vec3& end_stop_peak_torque_Nm() const noexcept { return plant_->end_stop_peak_torque_Nm(); }
+  // Winding temperature of each motor now and its peak since start(), degC: the world's
+  // thermal model; without one (has_thermal_model() false) they hold their initial value.
+  const sim::Vec3& winding_temperature_C() const noexcept { return plant_->winding_temperature_C(); }
+  const sim::Vec3& peak_winding_temperature_C() const noexcept { return plant_->peak_winding_temperature_C(); }
+  bool has_thermal_model() const noexcept { return plant_->environment().has_thermal; }
   const PlantHardwareConfig& config() const noexcept { return config_; }
   // Terminal voltage applied during the last plant step (open bridge: the back-EMF).
   double applied_voltage_V(std::size_t joint) const noexcept { return applied_V_[joint]; }

@@ -137,6 +137,73 @@ TEST(PlantWorldSession, WorldOptionsNeedThePlantBackend) {
   expect_cli_refusal("--board " + kBenchBoard + " --start-q-deg 0,0,90", "--start-q-deg needs the plant backend");
 }
 
+// The shipped sim board and nominal world, rewritten so that the session runs in the world:
+// incremental encoders referenced to the joint sensors (the board's commented section), and
+// the world's robot without the patient (the board's model is the robot alone).
+struct WorldFiles {
+  std::string board, world;
+};
+
+WorldFiles robot_only_world(const std::string& dir) {
+  std::filesystem::create_directories(dir);
+  const std::string sim = std::string(LLRR_SOURCE_DIR) + "/boards/sim/";
+  auto read = [](const std::string& path) {
+    std::ifstream in(path);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  auto replace = [](std::string& text, const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  std::string board = read(sim + "board.yaml");
+  replace(board, "robot: robot.yaml", "robot: " + sim + "robot.yaml");
+  replace(board, "  absolute: true", "  absolute: false");
+  replace(board, "# joint_sensors:", "joint_sensors:\n  bits: [14, 14, 14]\n  zero_offset_counts: [0, 0, 0]\n"
+                                     "  direction: [1, 1, 1]\n  backlash_deg: 0.3\n  tolerance_deg: 1.0\n"
+                                     "  lost_timeout_ms: 20\n  reference_timeout_ms: 100\n# (was:)");
+  std::string world = read(sim + "worlds/nominal.yaml");
+  replace(world, "robot: ../robot.yaml", "robot: " + sim + "robot.yaml");
+  replace(world, "patient:\n  present: true", "patient:\n  present: false");
+  WorldFiles f{dir + "/board.yaml", dir + "/world.yaml"};
+  std::ofstream(f.board) << board;
+  std::ofstream(f.world) << world;
+  return f;
+}
+
+TEST(PlantWorldSession, InAWorldTheSessionReferencesAndRecordsTheWorldsTruth) {
+  const std::string out = temp_dir("in_world");
+  const WorldFiles f = robot_only_world(temp_dir("in_world_files"));
+  if (::testing::Test::HasFatalFailure()) return;
+  TruthProbe probe;
+  SessionOptions o = session(out, &probe);
+  o.board_path = f.board;
+  o.world = f.world;
+  const SessionResult r = run_session(o);
+  ASSERT_EQ(r.end, SessionEnd::kCompleted) << r.reason;
+  const nlohmann::json j = summary(out);
+  EXPECT_EQ(j["world"].get<std::string>(), f.world);
+  EXPECT_EQ(j["referencing"]["method"].get<std::string>(), "joint-sensor");
+  EXPECT_TRUE(j["referencing"]["ok"].get<bool>());
+  // The encoders counted from 0 at the neutral pose, yet the exercise ran where it was meant
+  // to: the knee went through its range and came back.
+  const nlohmann::json& t = j["truth"];
+  EXPECT_GT(t["max_q_deg"][1].get<double>() - t["min_q_deg"][1].get<double>(), 20.0);
+  // The world's thermal model ran: every winding warmed above the 25 degC it started at.
+  ASSERT_TRUE(t["peak_winding_temp_C"].is_array());
+  for (std::size_t k = 0; k < 3; ++k) EXPECT_GT(t["peak_winding_temp_C"][k].get<double>(), 25.0) << k;
+  // Robot-only world, robot-only model: tracking as in the kind world (README: 0.018 deg rms).
+  EXPECT_LT(r.rms_error_deg[1], 0.05);
+}
+
+TEST(PlantWorldSession, AWorldFileThatDoesNotLoadIsRefusedNamingIt) {
+  expect_cli_refusal("--board " + kBoard + " --world /nonexistent/world.yaml",
+                     "world file '/nonexistent/world.yaml' refused");
+  expect_cli_refusal("--board " + kBenchBoard + " --world " + std::string(LLRR_SOURCE_DIR) +
+                         "/boards/sim/worlds/nominal.yaml",
+                     "needs the plant backend");
+}
+
 TEST(PlantWorldSession, JointSensorFaultsNeedAWorld) {
   expect_cli_refusal("--board " + kBoard + " --inject joint-sensor-jump:knee:5@1",
                      "--inject joint-sensor-jump:knee:5@1 needs a world with joint sensors");

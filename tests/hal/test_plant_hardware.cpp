@@ -65,7 +65,7 @@ TEST(PlantHardware, EnableIsDelayedAndReleaseIsImmediate) {
   Feedback fb;
   ASSERT_EQ(hw.read(0, fb), IoStatus::kOk);
   for (const auto& j : fb.joints) {
-    EXPECT_EQ(j.status, status::kReady);
+    EXPECT_EQ(j.status, status::kReady | status::kMotorPower);
     EXPECT_TRUE(j.fresh);
     EXPECT_EQ(j.sample_time_ns, 0);
   }
@@ -152,6 +152,8 @@ TEST(PlantHardware, HooksReachTheFeedback) {
   EXPECT_FLOAT_EQ(fb.joints[1].current_A, 30.0f);
   EXPECT_TRUE(fb.estop_pressed);
   EXPECT_EQ(fb.joints[0].status & status::kReady, 0);  // e-stop cuts drive power
+  EXPECT_EQ(fb.joints[0].status & status::kMotorPower, 0);
+  EXPECT_NE(fb.joints[0].status & status::kSafeTorqueOff, 0);
   EXPECT_FALSE(fb.joints[2].fresh);
   EXPECT_EQ(fb.joints[2].sample_time_ns, 0);
   EXPECT_TRUE(fb.joints[1].fresh);

@@ -27,6 +27,8 @@ sim::World still_world() {
   w.start.given = true;
   w.start.q_rad = {-0.3, -0.8, 1.5};
   w.encoder_start_counts = {1000, -5, 123456};
+  // No end stops: a hand-built world's stop angles default to 0, in contact everywhere else.
+  for (auto& e : w.end_stops) e.present = false;
   return w;
 }
 
@@ -113,6 +115,7 @@ TEST(PlantWorld, StartPoseFromTheWorldOrTheOverride) {
 
 TEST(PlantWorld, RandomStartPoseIsReproducibleBySeedAndInsideTheRange) {
   sim::World w = still_world();
+  w.start.given = false;  // drawn around the neutral pose (a given pose would be the centre)
   w.start.random = true;
   w.start.range_rad = 0.2;
   PlantHardwareConfig cfg = config_for(w);
