@@ -196,6 +196,25 @@ TEST(PlantWorldSession, InAWorldTheSessionReferencesAndRecordsTheWorldsTruth) {
   EXPECT_LT(r.rms_error_deg[1], 0.05);
 }
 
+TEST(PlantWorldSession, TheBoardNamesItsWorldRelativeToItself) {
+  const std::string dir = temp_dir("board_world_files");
+  const WorldFiles f = robot_only_world(dir);
+  if (::testing::Test::HasFatalFailure()) return;
+  std::ifstream in(f.board);
+  std::string board(std::istreambuf_iterator<char>(in), {});
+  const std::string key = "    noise_seed: 1\n";
+  const auto at = board.find(key);
+  ASSERT_NE(at, std::string::npos);
+  board.insert(at + key.size(), "    world: world.yaml\n");
+  std::ofstream(dir + "/board-with-world.yaml") << board;
+  const std::string out = temp_dir("board_world");
+  SessionOptions o = session(out, nullptr);
+  o.board_path = dir + "/board-with-world.yaml";
+  const SessionResult r = run_session(o);
+  ASSERT_EQ(r.end, SessionEnd::kCompleted) << r.reason;
+  EXPECT_EQ(summary(out)["world"].get<std::string>(), f.world);
+}
+
 TEST(PlantWorldSession, AWorldFileThatDoesNotLoadIsRefusedNamingIt) {
   expect_cli_refusal("--board " + kBoard + " --world /nonexistent/world.yaml",
                      "world file '/nonexistent/world.yaml' refused");
