@@ -36,9 +36,6 @@ struct PlantBackendConfig {
   // Model angles the plant starts at, at rest; absent: the posture's anatomical neutral.
   // With a world, the centre of its random start range, or unused when it gives a pose.
   std::optional<std::array<double, 3>> initial_q_rad;
-  // backend.plant.world: the world file the plant simulates (resolved against the board's
-  // folder); empty: the plant is the board's own robot (hal/plant/plant_hardware.h).
-  std::string world;
   // Not a board key: llrr-firmware --start-q-deg, overriding every other start pose.
   std::optional<std::array<double, 3>> start_q_rad;
   // backend.plant.world: the world file the plant simulates (boards/sim/worlds), resolved
