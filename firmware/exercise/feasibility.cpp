@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <vector>
 
 #include "firmware/control/drive_model.h"
 #include "firmware/exercise/exercise_player.h"
@@ -132,6 +133,63 @@ std::string vec_text(const Vec3& v, int decimals) {
   return format("(%.*f, %.*f, %.*f)", decimals, v[0], decimals, v[1], decimals, v[2]);
 }
 
+// The demand at one walked grid point (index k: t = k * dt, the last clamped to the plan's end).
+struct HeatPoint {
+  std::int64_t index = 0;
+  Vec3 current_A = Vec3::Zero();
+};
+
+struct Overheat {
+  std::size_t joint = 0;
+  double t_s = 0.0;  // player time; negative: during the hold before the plan
+};
+
+// The supervisor's winding estimate fed with the plan's currents: the hold at the first
+// point's demand, then every grid step of the plan, forward Euler as the loop integrates it.
+// A grid point the walk skipped (a middle copy) takes its current from the same phase of the
+// first copy, which the walk covers whole: its first window is [0, first copy's end + margin].
+std::optional<Overheat> predict_heat(const std::vector<HeatPoint>& walked, const PlanScope& scope, double dt,
+                                     const WindingThermalSettings& settings, const llrr::sim::RobotParams& robot,
+                                     double hold_s, std::array<double, 3>& peak_C) {
+  std::array<WindingThermalEstimator, 3> est;
+  for (std::size_t j = 0; j < 3; ++j) est[j].configure(settings, robot.drives[j].resistance_Ohm);
+  std::optional<Overheat> over;
+  auto heat = [&](const Vec3& i, double step_s, double t_s) {
+    for (std::size_t j = 0; j < 3; ++j) {
+      est[j].update(i[static_cast<Eigen::Index>(j)], step_s);
+      if (!over && est[j].over()) over = Overheat{j, t_s};
+    }
+  };
+  if (!walked.empty()) {
+    if (hold_s > 0.0) {
+      const auto steps = static_cast<std::int64_t>(std::ceil(hold_s / dt));
+      for (std::int64_t k = 1; k <= steps && !over; ++k) {
+        heat(walked.front().current_A, hold_s / static_cast<double>(steps), -hold_s + hold_s * static_cast<double>(k) / static_cast<double>(steps));
+      }
+    }
+    const auto last = static_cast<std::int64_t>(std::ceil(scope.end_s / dt));
+    const double period_s = scope.repeat_end_s - scope.repeat_begin_s;
+    std::size_t cursor = 0;
+    double t_prev = 0.0;
+    for (std::int64_t i = 1; i <= last && !over; ++i) {
+      const double t = std::min(scope.end_s, static_cast<double>(i) * dt);
+      while (cursor + 1 < walked.size() && walked[cursor].index < i) ++cursor;
+      const HeatPoint* p = &walked[cursor];
+      if (p->index != i && scope.skips && period_s > 0.0 && t >= scope.repeat_begin_s) {
+        const double tm = scope.repeat_begin_s + std::fmod(t - scope.repeat_begin_s, period_s);
+        const auto im = static_cast<std::int64_t>(std::llround(tm / dt));
+        const auto it = std::lower_bound(walked.begin(), walked.end(), im,
+                                         [](const HeatPoint& h, std::int64_t k) { return h.index < k; });
+        p = it == walked.end() ? &walked.back() : &*it;
+      }
+      heat(p->current_A, t - t_prev, t);
+      t_prev = t;
+    }
+  }
+  for (std::size_t j = 0; j < 3; ++j) peak_C[j] = est[j].peak_C();
+  return over;
+}
+
 }  // namespace
 
 std::array<JointDriveDemand, 3> drive_demand(const ExercisePlayer& player, const llrr::sim::RobotParams& robot,
@@ -170,8 +228,15 @@ std::optional<std::string> check_drive_feasibility(const ExercisePlayer& player,
   // The plan only (soft start + exercise), not the soft stops: see feasibility.h.
   const ExerciseLimits grid;  // the validation's grid: 1 ms, stops every 5 ms
   const PlanScope scope = validation_scope(player, grid, options.until_s, options.exhaustive);
+  std::vector<HeatPoint> walked;
+  const double dt = grid.sample_period_s;
   const std::uint64_t visited = walk(player, robot, scope, false, grid.sample_period_s, grid.stop_check_period_s,
                                      [&](const Sample3& m, const Demand& d, double t_s, double stop_t0_s) {
+    if (limits.winding) {
+      const auto k = t_s >= scope.end_s ? static_cast<std::int64_t>(std::ceil(scope.end_s / dt))
+                                        : static_cast<std::int64_t>(std::llround(t_s / dt));
+      walked.push_back(HeatPoint{k, d.current_A});
+    }
     for (std::size_t j = 0; j < 3; ++j) {
       const auto e = static_cast<Eigen::Index>(j);
       const double u = std::abs(d.voltage_V[e]);
@@ -193,6 +258,21 @@ std::optional<std::string> check_drive_feasibility(const ExercisePlayer& player,
     }
   });
   if (options.plan_samples != nullptr) *options.plan_samples = visited;
+  if (!worst && limits.winding) {
+    std::array<double, 3> peak_C{};
+    const std::optional<Overheat> hot =
+        predict_heat(walked, scope, dt, *limits.winding, robot, options.hold_before_s, peak_C);
+    if (options.peak_winding_C != nullptr) *options.peak_winding_C = peak_C;
+    if (!hot) return std::nullopt;
+    const WindingThermalSettings& w = *limits.winding;
+    const std::string when = hot->t_s < 0.0 ? std::string("during the hold before the exercise")
+                                            : format("at t = %.1f s %s", hot->t_s, phase(player, hot->t_s, -1.0).c_str());
+    return format("exercise '%s' would overheat the %s motor in the %s posture: its winding estimate (the board's "
+                  "motor_thermal, from %.0f C) reaches the %.0f C trip (winding limit %.0f C - %.0f K margin) ",
+                  player.name().c_str(), kJointNames[hot->joint], posture_name.c_str(), w.ambient_C, w.trip_C(),
+                  w.winding_limit_C, w.margin_K) +
+           when + "; a shorter, slower or smaller exercise heats less";
+  }
   if (!worst) return std::nullopt;
 
   const Failure& f = *worst;

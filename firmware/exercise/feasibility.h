@@ -16,6 +16,14 @@
 // The defaults below are what run_session() uses; README.md ("Drive feasibility") says why the
 // voltage margin is 95 % and not 90 %.
 //
+// Heat: with `winding` set, the currents above also drive the supervisor's own winding
+// estimate (firmware/safety/winding_thermal.h: the same model, settings and start at the
+// worst-case ambient), over the hold before the plan and the whole plan, every 1 ms; a plan
+// whose estimate would reach the trip temperature is refused before anything moves, rather
+// than stopped mid-exercise by fault 33 with the limb raised. Middle copies of a repeating plan
+// reuse the first copy's currents, so this costs no inverse dynamics per repetition (only a
+// few flops per millisecond of plan, bounded by the board's max_session_s).
+//
 // Soft stops are NOT refused on: a stop lasts 0.25-0.3 s and is only ever requested to end a
 // session; when it asks for more than the drive has (the hip briefly needs 25 V when the knee
 // brakes in supine cpm-knee), the hip's output saturates for part of the stop while the leg
@@ -26,6 +34,7 @@
 #include <optional>
 #include <string>
 
+#include "firmware/safety/winding_thermal.h"
 #include "sim/params/robot_params.h"
 
 namespace llrr::firmware {
@@ -39,6 +48,8 @@ struct DriveFeasibilityLimits {
   double voltage_margin = 0.95;
   std::array<double, 3> current_max_A{};  // per joint (the board's limits.<joint>.current_max_A)
   double current_margin = 0.9;  // fraction of current_max_A the demand may use
+  // The board's motor_thermal: the winding estimate the supervisor trips on (fault 33).
+  std::optional<WindingThermalSettings> winding;
 };
 
 // Where one joint's demand peaks. t_s is player time; for a soft stop, stop_t0_s is when it
@@ -66,12 +77,17 @@ struct FeasibilityOptions {
   double until_s = std::numeric_limits<double>::infinity();  // the session ends by then
   bool exhaustive = false;                    // walk every repetition (for tests)
   std::uint64_t* plan_samples = nullptr;      // the number of plan points walked (for tests)
+  double hold_before_s = 0.0;                 // the session holds the start pose this long first
+  std::array<double, 3>* peak_winding_C = nullptr;  // the predicted peak estimate (for tests)
 };
 
 // std::nullopt when every sample fits; otherwise a message naming the exercise, the posture,
 // the first joint that fails and its worst point, e.g.
 //   exercise 'gait' is beyond the hip drive in the supine posture: it needs 36.8 V (limit 95 %
 //   of the 24 V supply = 22.8 V) and 24.4 A at t = 1.416 s during the exercise (model q = ...)
+// or, when the voltage and current fit but the heat does not,
+//   exercise 'cpm-knee' would overheat the hip motor in the supine posture: its winding
+//   estimate reaches the 145 C trip at t = 4.2 s during the exercise (...)
 // Samples the plan (soft start + exercise) every 1 ms, as drive_demand() does, on the
 // validation's stretches: the first and last copy of a repeating plan, up to until_s.
 std::optional<std::string> check_drive_feasibility(const ExercisePlayer& player, const llrr::sim::RobotParams& robot,

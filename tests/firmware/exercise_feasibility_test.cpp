@@ -193,7 +193,9 @@ void print_demand(const std::string& label, const BoardRun& r) {
   }
 }
 
-TEST(DriveFeasibility, BuiltInsFitTheStandingBoard) {
+// The standing board's robot alone (a commissioning model): with the reference patient's leg
+// in the model, cpm-hip and the full gait are refused at the hip (tests/closed_loop).
+TEST(DriveFeasibility, BuiltInsFitTheStandingRobotAlone) {
   for (const char* name : {"cpm-knee", "cpm-hip", "cpm-ankle", "gait"}) {
     const BoardRun r = on_board(kBoardStanding, name);
     print_demand(std::string("standing ") + name, r);
@@ -270,6 +272,89 @@ TEST(DriveFeasibility, GaitPeakAgreesWithNewtonEuler) {
   const double didt = (hip_current(t, false) - hip_current(t - 0.001, false)) / 0.001;
   const double u = kR * i + kKe * kKg * m.vel[0] + 0.0026 * didt;
   EXPECT_NEAR(d[0].voltage_V.value, std::abs(u), 1e-6);
+}
+
+// --- (3) heat: the winding estimate along the plan ---------------------------------------------
+
+// A constant current i through a winding with R(T) = R0 (1 + alpha (T - Tr)) obeys the linear
+// ODE dT/dt = a T + b, a = (i^2 R0 alpha - 1/Rth) / C, b = (i^2 R0 (1 - alpha Tr) + Ta/Rth) / C,
+// so T(t) = -b/a + (T0 + b/a) e^(a t): the supine straight-leg hold, worked out here.
+TEST(DriveFeasibility, HoldHeatsTheWindingAsTheClosedForm) {
+  const double g1 = kG * (m1 * a1 + m2 * (l1 + a2) + m3 * (l1 + l2 + a3));
+  const double i = (g1 + kFc) / (kKg * kKm);  // 19.15 A
+  WindingThermalSettings w;
+  w.thermal_resistance_K_W = 3.0;
+  w.time_constant_s = 60.0;
+  w.ambient_C = 40.0;
+  const double c = w.time_constant_s / w.thermal_resistance_K_W;
+  const double a = (i * i * kR * w.copper_alpha_per_K - 1.0 / w.thermal_resistance_K_W) / c;
+  const double b = (i * i * kR * (1.0 - w.copper_alpha_per_K * w.resistance_ref_C) + w.ambient_C / w.thermal_resistance_K_W) / c;
+  auto temperature = [&](double t) { return -b / a + (w.ambient_C + b / a) * std::exp(a * t); };
+  const double t_trip = std::log((w.trip_C() + b / a) / (w.ambient_C + b / a)) / a;
+  ASSERT_GT(a, 0.0);  // above ~9 A this winding has no equilibrium: it heats until it trips
+  ASSERT_NEAR(t_trip, 3.93, 0.01);
+
+  DriveFeasibilityLimits limits = paper_limits(1.0);
+  limits.winding = w;
+  // Short of the trip: the predicted peak is the closed form's temperature at the end.
+  {
+    const ModelPlayer p("straight-leg", Posture::supine(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), 3.0);
+    std::array<double, 3> peak{};
+    FeasibilityOptions o;
+    o.peak_winding_C = &peak;
+    EXPECT_EQ(check_drive_feasibility(p, llrr::sim::RobotParams{}, limits, "supine", o), std::nullopt);
+    // Forward Euler at 1 ms on a ~4 s exponential: within 0.1 K.
+    EXPECT_NEAR(peak[0], temperature(3.0), 0.1);
+  }
+  // Past it: refused, at the closed form's trip time; a hold before the plan counts too.
+  for (const double hold_s : {0.0, 1.0}) {
+    const ModelPlayer p("straight-leg", Posture::supine(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), 6.0);
+    FeasibilityOptions o;
+    o.hold_before_s = hold_s;
+    const auto msg = check_drive_feasibility(p, llrr::sim::RobotParams{}, limits, "supine", o);
+    ASSERT_TRUE(msg.has_value());
+    char at[64];
+    std::snprintf(at, sizeof at, "at t = %.1f s", t_trip - hold_s);
+    EXPECT_THAT(*msg, AllOf(StartsWith("exercise 'straight-leg' would overheat the hip motor in the supine posture: "),
+                            HasSubstr("from 40 C) reaches the 145 C trip (winding limit 155 C - 10 K margin)"),
+                            HasSubstr(at), HasSubstr("a shorter, slower or smaller exercise heats less")))
+        << "closed-form trip at " << t_trip << " s";
+  }
+  // Without the board's thermal settings nothing is predicted (the voltage and current fit).
+  const ModelPlayer p("straight-leg", Posture::supine(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), 6.0);
+  EXPECT_EQ(check_drive_feasibility(p, llrr::sim::RobotParams{}, paper_limits(1.0), "supine"), std::nullopt);
+}
+
+// The middle copies of a repeating plan take the first copy's currents: the same prediction as
+// walking every repetition, at any number of them.
+TEST(DriveFeasibility, HeatOfSkippedRepetitionsEqualsTheExhaustiveWalk) {
+  BoardRun r = on_board(kBoardStanding, "cpm-knee");
+  Exercise ex = load_exercise("cpm-knee");
+  const Posture posture = *Posture::from_name(r.board.posture);
+  r.limits.winding = r.board.limits.winding;
+  r.limits.winding->time_constant_s = 600.0;  // slow: the estimate keeps rising over the copies
+  for (const int reps : {3, 12}) {
+    ex.cpm.repetitions = reps;
+    const auto p = compile_exercise(ex, posture, default_exercise_limits(posture), posture.to_model_rad(Vec3::Zero()));
+    std::array<double, 3> bounded{}, all{};
+    std::uint64_t n_bounded = 0, n_all = 0;
+    FeasibilityOptions fb;
+    fb.peak_winding_C = &bounded;
+    fb.plan_samples = &n_bounded;
+    FeasibilityOptions fa = fb;
+    fa.exhaustive = true;
+    fa.peak_winding_C = &all;
+    fa.plan_samples = &n_all;
+    EXPECT_EQ(check_drive_feasibility(*p, r.board.robot, r.limits, r.board.posture, fb), std::nullopt);
+    EXPECT_EQ(check_drive_feasibility(*p, r.board.robot, r.limits, r.board.posture, fa), std::nullopt);
+    if (reps > 3) {
+      EXPECT_LT(n_bounded, n_all);  // copies were skipped ...
+    }
+    for (std::size_t j = 0; j < 3; ++j) {
+      EXPECT_GT(bounded[j], r.limits.winding->ambient_C) << kJointNames[j];
+      EXPECT_NEAR(bounded[j], all[j], 1e-6) << kJointNames[j] << " at " << reps;  // ... and heat the same
+    }
+  }
 }
 
 }  // namespace
