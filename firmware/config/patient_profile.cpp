@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <filesystem>
 #include <numbers>
 
 #include "firmware/exercise/posture.h"
@@ -46,12 +45,28 @@ void visit_joint(ConfigReader r, std::size_t j, PatientProfile& p) {
   r.finish();
 }
 
-}  // namespace
+// A copy of boards/patients/reference.yaml; edit the file and this text together
+// (tests/firmware/test_patient_profile.cpp compares them).
+constexpr const char* kReferenceYaml = R"yaml(# The reference patient: the default profile when llrr-firmware gets no --patient.
+# An adult male of de Leva's (1996) reference stature and mass, rounded (1.741 m, 73.0 kg:
+# /work/shared/REFERENCES.md section 1), the same as the simulated worlds' default patient,
+# with a therapist's range of motion inside normal values (REFERENCES.md section 2: Merck,
+# VA) that every shipped board can reach, and speed caps at the boards' own velocity limit.
+# Schema: firmware/README.md, "Patient profile". Angles are ANATOMICAL degrees: hip
+# flexion +, knee flexion +, ankle dorsiflexion + (plantarflexion -).
+name: reference
+height_m: 1.75
+mass_kg: 75
+sex: male              # female | male: selects de Leva's segment table
+side: right            # left | right: the leg strapped to the robot
+hip:   {rom_deg: {min: -10, max: 90},  velocity_max_deg_s: 250}
+knee:  {rom_deg: {min: -2,  max: 120}, velocity_max_deg_s: 250}
+ankle: {rom_deg: {min: -30, max: 20},  velocity_max_deg_s: 250}
+)yaml";
 
-PatientProfile load_patient_profile(const std::string& path) {
-  ConfigReader r = ConfigReader::load_file(path);
+PatientProfile read_profile(ConfigReader r, const std::string& file) {
   PatientProfile p;
-  p.file = path;
+  p.file = file;
   r.text("name", p.name);
   r.required_number("height_m", p.height_m, PatientBounds::kHeightMin_m, PatientBounds::kHeightMax_m, "m");
   r.required_number("mass_kg", p.mass_kg, PatientBounds::kMassMin_kg, PatientBounds::kMassMax_kg, "kg");
@@ -66,9 +81,18 @@ PatientProfile load_patient_profile(const std::string& path) {
   return p;
 }
 
-std::string default_patient_path(const std::string& board_path) {
-  const std::filesystem::path dir = std::filesystem::path(board_path).parent_path();
-  return (dir / ".." / "patients" / "reference.yaml").lexically_normal().string();
+}  // namespace
+
+const char* const kReferencePatientFile = "boards/patients/reference.yaml (built in)";
+
+const char* reference_patient_yaml() { return kReferenceYaml; }
+
+PatientProfile load_patient_profile(const std::string& path) {
+  return read_profile(ConfigReader::load_file(path), path);
+}
+
+PatientProfile reference_patient_profile() {
+  return read_profile(ConfigReader::load_string(kReferenceYaml, kReferencePatientFile), kReferencePatientFile);
 }
 
 sim::RobotParams controller_model(const BoardConfig& board, const PatientProfile* patient) {

@@ -41,9 +41,12 @@ struct PatientBounds {
 // Non-real-time. Throws sim::yaml::ConfigError (FILE:LINE:COL: key = value: reason).
 PatientProfile load_patient_profile(const std::string& path);
 
-// The default profile's file for a board: boards/patients/reference.yaml next to the board's
-// folder (<board dir>/../patients/reference.yaml).
-std::string default_patient_path(const std::string& board_path);
+// The default profile, used when no --patient is given: boards/patients/reference.yaml,
+// built into the binary (so a board works wherever it lives). Its PatientProfile::file is
+// kReferencePatientFile.
+PatientProfile reference_patient_profile();
+extern const char* const kReferencePatientFile;
+const char* reference_patient_yaml();  // the built-in text (tests compare it with the file)
 
 // The controller's model: the board's robot with the profile's leg attached (none when the
 // board is commissioning: no patient). Never the world's parameters.

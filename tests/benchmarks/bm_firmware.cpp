@@ -57,7 +57,7 @@ BoardConfig world_board() {
 // the joints referenced to their joint sensors before the loop, the full supervisor.
 struct Rig {
   BoardConfig board;
-  PatientProfile patient = load_patient_profile(default_patient_path(kBoard));
+  PatientProfile patient = reference_patient_profile();
   std::unique_ptr<hal::PlantHardware> plant;
   VirtualClock clock;
   std::unique_ptr<JointEstimator> estimator;

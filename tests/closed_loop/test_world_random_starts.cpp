@@ -49,7 +49,7 @@ struct Start {
 SafetyLimits patient_limits() {
   BoardConfig b = load_board_config(kBoard);
   b.commissioning = false;
-  const PatientProfile p = load_patient_profile(default_patient_path(kBoard));
+  const PatientProfile p = reference_patient_profile();
   EXPECT_FALSE(apply_patient_limits(p, b).has_value());
   return b.limits;
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <numbers>
 #include <string>
 
@@ -74,7 +75,26 @@ TEST(PatientProfile, EveryShippedProfileLoadsAndFitsEveryShippedBoard) {
       EXPECT_EQ(apply_patient_limits(p, board), std::nullopt) << name << " on " << b;
     }
   }
-  EXPECT_EQ(default_patient_path(kBoard), std::filesystem::path(kSrc + "/boards/patients/reference.yaml").lexically_normal());
+}
+
+// The default profile is built in: the same text as the shipped file, loaded the same way.
+TEST(PatientProfile, TheBuiltInReferenceIsTheShippedFile) {
+  std::ifstream in(kSrc + "/boards/patients/reference.yaml");
+  const std::string file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(std::string(reference_patient_yaml()), file) << "edit firmware/config/patient_profile.cpp with the file";
+  const PatientProfile a = reference_patient_profile();
+  const PatientProfile b = load_patient_profile(kSrc + "/boards/patients/reference.yaml");
+  EXPECT_EQ(a.file, kReferencePatientFile);
+  EXPECT_EQ(a.name, b.name);
+  EXPECT_EQ(a.height_m, b.height_m);
+  EXPECT_EQ(a.mass_kg, b.mass_kg);
+  EXPECT_EQ(a.sex, b.sex);
+  EXPECT_EQ(a.side, b.side);
+  for (std::size_t j = 0; j < 3; ++j) {
+    EXPECT_EQ(a.rom_rad[j].min_rad, b.rom_rad[j].min_rad);
+    EXPECT_EQ(a.rom_rad[j].max_rad, b.rom_rad[j].max_rad);
+    EXPECT_EQ(a.velocity_max_rad_s[j], b.velocity_max_rad_s[j]);
+  }
 }
 
 TEST(PatientProfile, BadFilesAreRefusedNamingFileLineKeyValueAndRange) {
@@ -192,7 +212,9 @@ TEST(PatientProfile, ControllerModelCarriesTheProfilesLeg) {
   rigid.compute(Vec3(-60 * kDeg, 0.0, 90 * kDeg), Vec3::Zero(), with_leg);
   EXPECT_GT(std::fabs(with_leg.G[0]), 2.0 * std::fabs(robot_only.G[0]));
   // A commissioning board (no patient) keeps the robot alone.
-  EXPECT_EQ(controller_model(board, &p).links[0].mass_kg, board.robot.links[0].mass_kg);
+  BoardConfig commissioning = board;
+  commissioning.commissioning = true;
+  EXPECT_EQ(controller_model(commissioning, &p).links[0].mass_kg, board.robot.links[0].mass_kg);
 }
 
 }  // namespace
