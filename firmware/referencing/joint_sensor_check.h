@@ -42,6 +42,16 @@ class JointSensorCheck {
     if (!started_) {
       started_ = true;
       last_ok_ns_ = now_ns;  // the sensor was read when the joint was referenced, just before
+      prev_now_ns_ = now_ns;
+    }
+    // A drive that does not answer sends no sensor frames either: that silence is the drive's
+    // (the stale-feedback check's, or the start's "no feedback"), not a lost sensor, so the
+    // sensor's clock pauses while the drive's feedback is missing.
+    const hal::TimeNs elapsed = now_ns - prev_now_ns_;
+    prev_now_ns_ = now_ns;
+    if (!f.fresh) {
+      last_ok_ns_ += elapsed;
+      return verdict_;
     }
     if (f.joint_sensor_fresh) {
       if (!f.joint_sensor_ok) {
@@ -73,6 +83,7 @@ class JointSensorCheck {
   bool started_ = false;
   bool not_ok_ = false;
   hal::TimeNs last_ok_ns_ = 0;
+  hal::TimeNs prev_now_ns_ = 0;
   Verdict verdict_{};
 };
 

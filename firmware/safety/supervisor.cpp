@@ -403,7 +403,10 @@ void Supervisor::observe(const SupervisorInput& in) noexcept {
     } else {
       any_stale = true;
     }
-    if (armed()) {
+    // With joint sensors the cross-check below catches a frozen motor encoder from the joint's
+    // own angle; the back-EMF heuristic is left to boards without them, because it trusts the
+    // described motor (a winding 30 % hotter than described reads as motion and false-trips).
+    if (armed() && !geometry_.joint_sensors.present) {
       frozen_[j].update(f.fresh, f.encoder_counts, in.reference.qd_rad_s[ji],
                         in.state.current_A[ji], applied_V_[ji], dt_s);
     } else {
