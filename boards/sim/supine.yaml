@@ -1,5 +1,7 @@
-# Board: the in-process simulator. The controller runs against sim::Plant through the plant
-# backend, in virtual time (lockstep, deterministic, faster than real time).
+# Board: the in-process simulator, lying. The controller runs against the world
+# worlds/supine-robot.yaml through the plant backend, in virtual time (lockstep,
+# deterministic, faster than real time): the robot alone, incremental drive counters, joint
+# sensors, end stops, winding heat.
 # Supine: the leg lies along the base x axis, so the hip holds the whole straight leg against
 # gravity (~18 A of the 20 A the motor draws stalled at 24 V): fine for CPM of the knee, but
 # the hip has no voltage left to lift the leg for gait; board.yaml (standing) is the default.
@@ -24,33 +26,29 @@ backend:
     drive_trip_current_A: 24    # drive's own overcurrent trip (above the firmware limits)
     current_noise_A: 0.0        # std dev of the simulated sensor noise
     noise_seed: 1
-    # initial_q_deg: [0, 0, 90] # default: the posture's anatomical neutral
+    # The world simulated (relative to this file; llrr-firmware --world overrides it): the
+    # robot alone, lying, starting at the supine neutral.
+    world: worlds/supine-robot.yaml
 
 encoders:
   counts_per_motor_rev: 4096    # quadrature counts (4 x 1024 lines) on the motor shaft
   zero_offset_counts: [0, 0, 0]
   direction: [1, 1, 1]
-  # Absolute: these zero offsets hold from power-up, as the plant backend without a world computes the
-  # counts from the true angle. Real drives count incrementally from wherever the joint is
-  # at power-up (false): then the joints are referenced to the joint sensors first.
-  absolute: true
+  # Incremental, as on the robot: referenced to the joint sensors first.
+  absolute: false
 
-# Joint-side sensors: the worlds (boards/sim/worlds/*.yaml) mount 14-bit sensors reading 0 at
-# model angle 0 and counting with q. The plant backend without a world has none, so the section is
-# switched on together with backend.plant.world (and encoders.absolute: false):
-# joint_sensors:
-#   bits: [14, 14, 14]
-#   zero_offset_counts: [0, 0, 0]   # the worlds' mounting; the raw reading wraps at q = 0 (the
-#                                   # hip's range crosses it), which the conversion's window,
-#                                   # one turn centred on the hard range, reads unambiguously
-#   direction: [1, 1, 1]
-#   backlash_deg: 0.3
-#   tolerance_deg: 1.0            # floor 0.353 = 0.3 + 2 x (0.022 + 0.0046); noise and wind-up
-#   lost_timeout_ms: 20
-#   reference_timeout_ms: 100
+# Joint-side sensors as in board.yaml (the worlds' 14-bit sensors, reading 0 at model angle 0).
+joint_sensors:
+  bits: [14, 14, 14]
+  zero_offset_counts: [0, 0, 0]
+  direction: [1, 1, 1]
+  backlash_deg: 0.3
+  tolerance_deg: 1.0
+  lost_timeout_ms: 20
+  reference_timeout_ms: 100
 
-# No patient is attached: the plant backend without a world simulates the robot alone, so the
-# controller's model is the robot alone (no patient profile; firmware/README.md).
+# No patient is attached (the robot alone: lying, the paper's drives cannot hold a patient's
+# leg), so the controller's model is the robot alone (no patient profile; firmware/README.md).
 commissioning: true
 
 current_sensor:
@@ -80,8 +78,10 @@ limits:
 # first-order model (firmware/safety/winding_thermal.h) with the motor's resistance from the
 # robot description. Trips (fault 33, controlled stop) at winding_limit_C - margin_K.
 motor_thermal:
-  thermal_resistance_K_W: 4.0   # winding to ambient (motor datasheet)
-  time_constant_s: 600          # winding to ambient (motor datasheet)
+  # The worlds' motor data (as board.yaml). The hip's ~18 A hold dissipates ~390 W: the estimate
+  # reaches the trip within seconds, so only short sessions fit this board.
+  thermal_resistance_K_W: 3.0
+  time_constant_s: 60
   ambient_C: 40                 # the worst-case room: the estimate starts there every session
   winding_limit_C: 155          # insulation class F
   margin_K: 10

@@ -166,6 +166,7 @@ DriveFeasibilityLimits drive_feasibility_limits(const BoardConfig& board) {
   DriveFeasibilityLimits l;
   l.supply_V = board.supply_V;
   for (std::size_t j = 0; j < 3; ++j) l.current_max_A[j] = board.limits.joints[j].current_max_A;
+  l.winding = board.limits.winding;
   return l;
 }
 
@@ -237,7 +238,7 @@ SessionResult run_session(const SessionOptions& o) {
     }
   } else {
     try {
-      r.patient = load_patient_profile(o.patient_path.empty() ? default_patient_path(o.board_path) : o.patient_path);
+      r.patient = o.patient_path.empty() ? reference_patient_profile() : load_patient_profile(o.patient_path);
     } catch (const std::exception& e) {
       return refuse(std::string("patient profile refused: ") + e.what());
     }
@@ -311,6 +312,7 @@ SessionResult run_session(const SessionOptions& o) {
     ValidationOptions v;
     FeasibilityOptions f;
     if (o.duration_s > 0.0) v.until_s = f.until_s = o.duration_s;
+    f.hold_before_s = CyclePlan{}.settle_s;
     try {
       if (auto why = validate(*player, exercise_limits(board, *posture), v)) throw ExerciseRefused(*why);
       if (auto why = check_drive_feasibility(*player, model, drive_feasibility_limits(board), board.posture, f)) {
@@ -466,10 +468,15 @@ SessionResult run_session(const SessionOptions& o) {
     r.end = SessionEnd::kCompleted;
   } else if (cycle.phase() == LifecyclePhase::kFault) {
     r.end = SessionEnd::kFault;
-    const FaultRecord f = supervisor.first_fault();
+    // The session's own record: the supervisor forgets its first fault on a reset (a probe
+    // may reset it in the epilogue).
+    const FaultRecord live = supervisor.first_fault();
+    const SessionFault f = !r.faults.empty()
+                               ? r.faults.front()
+                               : SessionFault{live.code, live.joint, static_cast<double>(live.t_ns - loop.start_ns()) * 1e-9, live.value};
     r.reason = std::string("fault ") + fault_name(f.code) + " (" + std::to_string(static_cast<int>(f.code)) + ")" +
                (f.joint >= 0 ? std::string(" on ") + hal::kJointNames[static_cast<std::size_t>(f.joint)] : "") +
-               " at t = " + std::to_string(static_cast<double>(f.t_ns - loop.start_ns()) * 1e-9) + " s";
+               " at t = " + std::to_string(f.t_s) + " s";
   } else {
     r.end = cycle.phase() == LifecyclePhase::kRefused && r.tracking_samples == 0 ? SessionEnd::kRefused
                                                                                    : SessionEnd::kError;

@@ -47,7 +47,7 @@ struct SessionOptions {
   std::string board_path;          // e.g. LLRR_SOURCE_DIR "/boards/sim/board.yaml"
   std::string exercise;            // built-in name (cpm-knee, gait...) or a YAML file; empty: hold only
   std::string controller;          // pid | computed-torque | impedance; empty: the board's
-  std::string patient_path;        // --patient; empty: the reference patient (default_patient_path)
+  std::string patient_path;        // --patient; empty: the built-in reference patient
   double duration_s = 0.0;         // > 0: end the session (soft stop) at this time; 0: the exercise's
   std::optional<double> guidance_percent;  // impedance controller only (refused with another one)
   bool realtime = false;           // pace on the monotonic clock (also when the board says so)

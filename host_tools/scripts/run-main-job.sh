@@ -33,18 +33,21 @@ printf '   %s\n' "${plots[@]}"
 
 # --- firmware sessions --------------------------------------------------------------------
 # A default session through the firmware: cpm-knee with computed torque on the sim board
-# (virtual time, plant backend), then the gait cycle.
+# (virtual time, plant backend in the world boards/sim/worlds/nominal.yaml: the reference
+# patient's leg, drive counters from 0, joint sensors), then the gait cycle at the 70 % of
+# its amplitude that the paper's drives carry with that leg (the full gait is refused).
 llrr_firmware="$bin_dir/llrr-firmware"
 if [[ ! -x "$llrr_firmware" ]]; then
   echo "run-main-job: $llrr_firmware not found; build first: cmake --workflow --preset release" >&2
   exit 1
 fi
 fw_plots=()
-for session in "board.yaml cpm-knee" "board.yaml gait"; do
-  read -r board exercise <<<"$session"
-  echo "== llrr-firmware --board boards/sim/$board --exercise $exercise -> $out_dir/firmware-$exercise"
-  "$llrr_firmware" --board "$repo/boards/sim/$board" --exercise "$exercise" --out "$out_dir/firmware-$exercise"
-  for png in angles currents voltages; do fw_plots+=("$out_dir/firmware-$exercise/$png.png"); done
+for session in "cpm-knee cpm-knee" "gait boards/sim/exercises/gait-70.yaml"; do
+  read -r name exercise <<<"$session"
+  [[ $exercise == */* ]] && exercise_arg="$repo/$exercise" || exercise_arg="$exercise"
+  echo "== llrr-firmware --board boards/sim/board.yaml --exercise $exercise -> $out_dir/firmware-$name"
+  "$llrr_firmware" --board "$repo/boards/sim/board.yaml" --exercise "$exercise_arg" --out "$out_dir/firmware-$name"
+  for png in angles currents voltages; do fw_plots+=("$out_dir/firmware-$name/$png.png"); done
 done
 echo "== firmware plots:"
 printf '   %s\n' "${fw_plots[@]}"

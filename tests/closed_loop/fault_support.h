@@ -164,6 +164,9 @@ struct Expectation {
   int max_latency_cycles = 2;  // from the injection's cycle to the cycle that records it
   bool controlled_stop = false;
   bool reset_blocked_while_present = false;  // checked with Scenario::early_reset_after_s
+  // The condition outlives the release (a motor encoder that jumped stays off its joint
+  // sensor until the joints are referenced again): every reset is refused, FAULT stays.
+  bool reset_stays_refused = false;
 };
 
 // Detection, safe state, latch and reset, from the session's report, its telemetry and the
@@ -233,10 +236,14 @@ inline void expect_fault_handled(const FaultRun& run, const Expectation& e,
     }
   }
   EXPECT_TRUE(latched_after_release);
-  EXPECT_TRUE(run.reset_accepted) << "reset refused once the condition had gone";
+  if (e.reset_stays_refused) {
+    EXPECT_FALSE(run.reset_accepted) << "reset accepted while the condition is still there";
+  } else {
+    EXPECT_TRUE(run.reset_accepted) << "reset refused once the condition had gone";
+  }
   for (const CycleTruth& c : run.truth) {
     if (c.t_s + 1e-9 < *run.reset_t_s) continue;
-    EXPECT_EQ(c.state, SafetyState::kDisabled) << "t = " << c.t_s;
+    EXPECT_EQ(c.state, e.reset_stays_refused ? SafetyState::kFault : SafetyState::kDisabled) << "t = " << c.t_s;
     for (std::size_t j = 0; j < 3; ++j) EXPECT_FALSE(c.bridge_on[j]);
   }
 

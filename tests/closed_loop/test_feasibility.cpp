@@ -55,10 +55,25 @@ TEST(FeasibilityRefusal, GaitOnTheSupineBoardIsRefusedBeforeAnythingMoves) {
   EXPECT_EQ(j["final_state"], "disabled");
 }
 
-// The check does not refuse what the drives can do: the same board runs cpm-knee to the end.
+// Lying, the hip holds the robot's straight leg at ~19 A: its winding estimate would pass the
+// trip within the whole cpm-knee, so that is refused before anything moves, naming the heat.
+TEST(FeasibilityRefusal, CpmKneeOnTheSupineBoardWouldOverheatTheHip) {
+  const std::string out = temp_dir("cpm_knee_supine_heat");
+  const CliRun r = run_cli("--board " + kSupine + " --exercise cpm-knee --out " + out + " --no-plots");
+  EXPECT_EQ(r.exit_code, 1) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("exercise 'cpm-knee' would overheat the hip motor in the supine posture: "),
+            std::string::npos)
+      << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("reaches the 145 C trip"), std::string::npos) << r.stderr_text;
+  const nlohmann::json j = summary(out);
+  EXPECT_EQ(j["end"], "refused");
+  EXPECT_EQ(j["cycles"].get<long>(), 0);
+}
+
+// The check does not refuse what the drives can do: cut to the 3 s that fit, it runs.
 TEST(FeasibilityRefusal, CpmKneeOnTheSupineBoardStillRuns) {
   const std::string out = temp_dir("cpm_knee_supine");
-  const CliRun r = run_cli("--board " + kSupine + " --exercise cpm-knee --out " + out + " --no-plots");
+  const CliRun r = run_cli("--board " + kSupine + " --exercise cpm-knee --duration 3 --out " + out + " --no-plots");
   EXPECT_EQ(r.exit_code, 0) << r.stderr_text;
   EXPECT_TRUE(std::filesystem::exists(out + "/telemetry.csv"));
   const nlohmann::json j = summary(out);

@@ -38,12 +38,12 @@ TEST(PatientSession, TheReferencePatientIsTheDefaultAndSummaryRecordsIt) {
   ASSERT_TRUE(r.patient.has_value());
   EXPECT_EQ(r.patient->name, "reference");
   const nlohmann::json s = summary_of(o.out_dir);
-  EXPECT_EQ(s["patient"]["path"], std::filesystem::path(kSrc + "/boards/patients/reference.yaml").lexically_normal().string());
+  EXPECT_EQ(s["patient"]["path"], kReferencePatientFile);
   EXPECT_EQ(s["patient"]["height_m"], 1.75);
   EXPECT_EQ(s["patient"]["sex"], "male");
   EXPECT_EQ(s["patient"]["rom_deg"]["knee"]["max"], 120.0);
   EXPECT_EQ(s["patient"]["velocity_max_deg_s"]["ankle"], 250.0);
-  EXPECT_EQ(s["referencing"]["method"], "absolute");
+  EXPECT_EQ(s["referencing"]["method"], "joint-sensor");
   EXPECT_EQ(s["referencing"]["ok"], true);
   EXPECT_EQ(s["start_step_deg"].size(), 3u);
 }
@@ -82,8 +82,9 @@ TEST(PatientSession, ABadProfileIsRefusedWithItsFileLineAndKey) {
 
 TEST(PatientSession, ACommissioningBoardTakesNoPatient) {
   SessionOptions o;
-  o.board_path = kBoard;
+  o.board_path = kSrc + "/boards/sim/supine.yaml";  // the robot alone, lying
   o.exercise = "cpm-knee";
+  o.duration_s = 2.0;  // what the hip winding allows lying (test_feasibility)
   o.patient_path = kSrc + "/boards/patients/reference.yaml";
   const SessionResult r = run_session(o);
   EXPECT_EQ(r.end, SessionEnd::kRefused);

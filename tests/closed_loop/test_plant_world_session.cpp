@@ -88,19 +88,24 @@ TEST(PlantWorldSession, SummaryTruthIsThePlantsOwn) {
   }
   // cpm-knee moved the knee through tens of degrees.
   EXPECT_GT(t["max_q_deg"][1].get<double>() - t["min_q_deg"][1].get<double>(), 20.0);
-  EXPECT_TRUE(t["peak_winding_temp_C"].is_null());  // no world: no thermal model
+  // The board's world heats the windings from the 25 degC they start at.
+  ASSERT_TRUE(t["peak_winding_temp_C"].is_array());
+  for (std::size_t k = 0; k < 3; ++k) EXPECT_GT(t["peak_winding_temp_C"][k].get<double>(), 25.0) << k;
 }
 
 TEST(PlantWorldSession, StartQDegPutsTheLimbThere) {
   const std::string out = temp_dir("start_q");
   TruthProbe probe;
   SessionOptions o = session(out, &probe);
-  o.start_q_deg = std::array<double, 3>{-15.0, -25.0, 100.0};
+  // Hip flexed 10 deg, knee 25, foot dorsiflexed 10: a pose the drives hold with the leg.
+  o.start_q_deg = std::array<double, 3>{-80.0, -25.0, 100.0};
   const SessionResult r = run_session(o);
   ASSERT_EQ(r.end, SessionEnd::kCompleted) << r.reason;
-  EXPECT_NEAR(probe.start[0] * kDeg, -15.0, 1e-9);
-  EXPECT_NEAR(probe.start[1] * kDeg, -25.0, 1e-9);
-  EXPECT_NEAR(probe.start[2] * kDeg, 100.0, 1e-9);
+  // The probe first sees the plant after referencing (2 ms with the drives off and braking:
+  // the leg sags by thousandths of a degree).
+  EXPECT_NEAR(probe.start[0] * kDeg, -80.0, 0.05);
+  EXPECT_NEAR(probe.start[1] * kDeg, -25.0, 0.05);
+  EXPECT_NEAR(probe.start[2] * kDeg, 100.0, 0.05);
   // The exercise was planned from there (the knee's first reference is the measured pose).
   EXPECT_LE(r.truth->min_q_deg[1], -25.0 + 1e-9);
   EXPECT_GE(r.truth->max_q_deg[1], -25.0 - 1e-9);
@@ -137,9 +142,10 @@ TEST(PlantWorldSession, WorldOptionsNeedThePlantBackend) {
   expect_cli_refusal("--board " + kBenchBoard + " --start-q-deg 0,0,90", "--start-q-deg needs the plant backend");
 }
 
-// The shipped sim board and nominal world, rewritten so that the session runs in the world:
-// incremental encoders referenced to the joint sensors (the board's commented section), and
-// the world's robot without the patient (the board's model is the robot alone).
+// The shipped sim board and nominal world, rewritten for the robot alone: the world's robot
+// without the patient, the board a commissioning board (its model the robot alone) that names
+// that world relative to itself; incremental encoders referenced to the joint sensors, as
+// shipped.
 struct WorldFiles {
   std::string board, world;
 };
@@ -158,10 +164,8 @@ WorldFiles robot_only_world(const std::string& dir) {
   };
   std::string board = read(sim + "board.yaml");
   replace(board, "robot: robot.yaml", "robot: " + sim + "robot.yaml");
-  replace(board, "  absolute: true", "  absolute: false");
-  replace(board, "# joint_sensors:", "joint_sensors:\n  bits: [14, 14, 14]\n  zero_offset_counts: [0, 0, 0]\n"
-                                     "  direction: [1, 1, 1]\n  backlash_deg: 0.3\n  tolerance_deg: 1.0\n"
-                                     "  lost_timeout_ms: 20\n  reference_timeout_ms: 100\n# (was:)");
+  replace(board, "    world: worlds/nominal.yaml", "    world: world.yaml");
+  replace(board, "commissioning: false", "commissioning: true");
   std::string world = read(sim + "worlds/nominal.yaml");
   replace(world, "robot: ../robot.yaml", "robot: " + sim + "robot.yaml");
   replace(world, "patient:\n  present: true", "patient:\n  present: false");
@@ -200,16 +204,9 @@ TEST(PlantWorldSession, TheBoardNamesItsWorldRelativeToItself) {
   const std::string dir = temp_dir("board_world_files");
   const WorldFiles f = robot_only_world(dir);
   if (::testing::Test::HasFatalFailure()) return;
-  std::ifstream in(f.board);
-  std::string board(std::istreambuf_iterator<char>(in), {});
-  const std::string key = "    noise_seed: 1\n";
-  const auto at = board.find(key);
-  ASSERT_NE(at, std::string::npos);
-  board.insert(at + key.size(), "    world: world.yaml\n");
-  std::ofstream(dir + "/board-with-world.yaml") << board;
   const std::string out = temp_dir("board_world");
   SessionOptions o = session(out, nullptr);
-  o.board_path = dir + "/board-with-world.yaml";
+  o.board_path = f.board;  // names "world.yaml", next to it
   const SessionResult r = run_session(o);
   ASSERT_EQ(r.end, SessionEnd::kCompleted) << r.reason;
   EXPECT_EQ(summary(out)["world"].get<std::string>(), f.world);
@@ -224,7 +221,26 @@ TEST(PlantWorldSession, AWorldFileThatDoesNotLoadIsRefusedNamingIt) {
 }
 
 TEST(PlantWorldSession, JointSensorFaultsNeedAWorld) {
-  expect_cli_refusal("--board " + kBoard + " --inject joint-sensor-jump:knee:5@1",
+  // The shipped board without its world: the plant backend alone, absolute counts, no joint
+  // sensors, no patient.
+  const std::string dir = temp_dir("no_world");
+  std::filesystem::create_directories(dir);
+  std::ifstream in(kBoard);
+  std::string board(std::istreambuf_iterator<char>(in), {});
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"robot: robot.yaml", "robot: " + std::string(LLRR_SOURCE_DIR) + "/boards/sim/robot.yaml"},
+           {"    world: worlds/nominal.yaml\n", ""},
+           {"  absolute: false", "  absolute: true"},
+           {"commissioning: false", "commissioning: true"}}) {
+    const auto at = board.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    board.replace(at, from.size(), to);
+  }
+  const auto js = board.find("\njoint_sensors:\n");
+  ASSERT_NE(js, std::string::npos);
+  board.erase(js + 1, board.find("\n\n", js + 1) - js);  // the section, up to its blank line
+  std::ofstream(dir + "/board.yaml") << board;
+  expect_cli_refusal("--board " + dir + "/board.yaml --inject joint-sensor-jump:knee:5@1",
                      "--inject joint-sensor-jump:knee:5@1 needs a world with joint sensors");
 }
 

@@ -2,6 +2,8 @@
 // it never allocates, and telemetry never blocks it.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <cstdlib>
 #include <new>
 
@@ -88,7 +90,7 @@ void expect_no_allocation(const std::string& board, const std::string& exercise,
   o.exercise = exercise;
   o.controller = controller;
   o.test_hook = &hook;
-  o.out_dir = ::testing::TempDir() + "llrr_noalloc_" + exercise + "_" + controller;  // CSV writer active too
+  o.out_dir = ::testing::TempDir() + "llrr_noalloc_" + std::filesystem::path(exercise).stem().string() + "_" + controller;  // CSV writer active too
   o.plots = false;
   for (const auto& s : injections) o.injections.push_back(parse_injection(s));
   const std::uint64_t before = llrr::test::allocation_count();
@@ -101,7 +103,11 @@ void expect_no_allocation(const std::string& board, const std::string& exercise,
 }
 
 TEST(RealtimeRules, CycleNeverAllocatesWithComputedTorque) { expect_no_allocation(kBoard, "cpm-knee", "computed-torque"); }
-TEST(RealtimeRules, CycleNeverAllocatesWithPid) { expect_no_allocation(kBoard, "gait", "pid"); }
+// The gait the drives carry with the patient's leg (PID ends it in an over-current fault at
+// 3.3 s: thousands of cycles, a fault and its stop included).
+TEST(RealtimeRules, CycleNeverAllocatesWithPid) {
+  expect_no_allocation(kBoard, std::string(LLRR_SOURCE_DIR) + "/boards/sim/exercises/gait-70.yaml", "pid");
+}
 TEST(RealtimeRules, CycleNeverAllocatesWithImpedance) { expect_no_allocation(kBoard, "cpm-knee", "impedance"); }
 TEST(RealtimeRules, CycleNeverAllocatesThroughAFaultAndItsStop) {
   expect_no_allocation(kBoard, "cpm-knee", "computed-torque", {"drive-fault:knee@2", "overruns:2@1"});

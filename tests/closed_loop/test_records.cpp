@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include "tests/support/sim_board_files.h"
 #include "firmware/app/session.h"
 #include "firmware/app/session_report.h"
 #include "tests/support/run_command.h"
@@ -51,9 +52,7 @@ void expect_no_temporaries(const fs::path& dir) {
 
 // The shipped sim board with another ring size, next to a copy of its robot description.
 std::string board_with_ring(const fs::path& dir, std::size_t ring) {
-  fs::create_directories(dir);
-  fs::copy_file(fs::path(LLRR_SOURCE_DIR) / "boards/sim/robot.yaml", dir / "robot.yaml",
-                fs::copy_options::overwrite_existing);
+  llrr::test::copy_sim_board_files(dir);
   std::ifstream in(kBoard);
   std::stringstream s;
   s << in.rdbuf();

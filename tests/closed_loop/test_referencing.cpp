@@ -15,6 +15,7 @@
 #include "firmware/app/session.h"
 #include "firmware/config/board_config.h"
 #include "tests/closed_loop/joint_sensor_world.h"
+#include "tests/closed_loop/world_support.h"
 
 namespace llrr::firmware {
 namespace {
@@ -118,7 +119,7 @@ TEST(Referencing, FindsTheJointsFromAnArbitraryEncoderCountAndTheSessionComplete
 }
 
 TEST(Referencing, GaitCompletesToo) {
-  Rig rig("gait");
+  Rig rig(std::string(LLRR_SOURCE_DIR) + "/boards/sim/exercises/gait-70.yaml");
   const SessionResult r = rig.run();
   ASSERT_EQ(r.end, SessionEnd::kCompleted) << r.reason;
   EXPECT_TRUE(r.faults.empty());
@@ -299,8 +300,12 @@ class FreezeAndPush : public SessionProbe {
   long samples_ = 0;
 };
 
-SessionResult hold_with_frozen_knee(double push_Nm, FreezeAndPush& probe) {
+SessionResult hold_with_frozen_knee(double push_Nm, FreezeAndPush& probe, bool robot_alone = false) {
   Rig rig("");
+  if (robot_alone) {
+    rig.o.world = world_test::derived_world("nominal", "robot_alone", {{"  present: true", "  present: false"}});
+    rig.more_edits = [](BoardConfig& b) { b.commissioning = true; };
+  }
   rig.o.duration_s = 3.0;
   rig.o.probe = &probe;
   probe.push_Nm = push_Nm;
@@ -327,9 +332,13 @@ TEST(CrossCheck, FrozenMotorEncoderInAHoldIsDetectedOnceTheJointMoves) {
   EXPECT_EQ(first_fault(r, FaultCode::kEncoderFrozen), nullptr) << "the frozen-encoder heuristic is blind in a hold";
 }
 
+// The robot alone (the nominal world without its patient, a commissioning board): nothing
+// pushes the held knee, so it stays put. (With the patient's leg, a frozen encoder in a hold
+// lets the knee drift under the leg's passive torque, which the check then catches: that is
+// FrozenMotorEncoderInAHoldIsDetectedOnceTheJointMoves's case.)
 TEST(CrossCheck, FrozenMotorEncoderOfAJointThatStaysPutIsNoFault) {
   FreezeAndPush probe;
-  const SessionResult r = hold_with_frozen_knee(0.0, probe);
+  const SessionResult r = hold_with_frozen_knee(0.0, probe, true);
   EXPECT_EQ(r.end, SessionEnd::kCompleted) << r.reason;
   EXPECT_FALSE(probe.shows_s.has_value());
 }

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "tests/support/sim_board_files.h"
 #include "firmware/app/session.h"
 #include "firmware/config/session_bounds.h"
 #include "tests/support/run_command.h"
@@ -164,28 +165,20 @@ TEST(CliRefusals, ASubnormalTorqueIsANumber) {
   EXPECT_EQ(nlohmann::json::parse(in)["end"], "completed");
 }
 
-// --patient: a commissioning board (no patient attached) refuses a profile, naming why; the
-// robot board loads it (and refuses one outside its hard limits, before anything starts).
+// --patient: a commissioning board (no patient attached) refuses a profile, naming why; a
+// board with a patient loads it (and refuses one outside its hard limits, before anything starts).
 TEST(CliRefusals, PatientProfileOnTheCommandLine) {
   const std::string patients = std::string(LLRR_SOURCE_DIR) + "/boards/patients/";
-  const CliRun on_sim = run_cli("--board " + kBoard + " --exercise cpm-knee --no-plots --patient " + patients +
+  const std::string supine = std::string(LLRR_SOURCE_DIR) + "/boards/sim/supine.yaml";
+  const CliRun on_sim = run_cli("--board " + supine + " --exercise cpm-knee --no-plots --patient " + patients +
                                 "reference.yaml --out " + temp_dir("patient_sim"));
   EXPECT_EQ(on_sim.exit_code, 1) << on_sim.output;
   EXPECT_NE(on_sim.output.find("is commissioning (no patient attached)"), std::string::npos) << on_sim.output;
   const CliRun empty = run_cli("--board " + kBoard + " --exercise cpm-knee --patient '' --out " + temp_dir("patient_empty"));
   EXPECT_EQ(empty.exit_code, 1);
   EXPECT_NE(empty.output.find("--patient: must not be empty"), std::string::npos) << empty.output;
-  // The sim board with a patient attached: a copy next to its robot description.
-  const std::filesystem::path dir = temp_dir("patient_board");
-  std::filesystem::create_directories(dir);
-  std::filesystem::copy_file(std::string(LLRR_SOURCE_DIR) + "/boards/sim/robot.yaml", dir / "robot.yaml");
-  std::ifstream in(kBoard);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::string flag = "commissioning: true";
-  ASSERT_NE(text.find(flag), std::string::npos);
-  text.replace(text.find(flag), flag.size(), "commissioning: false");
-  std::ofstream(dir / "board.yaml") << text;
-  const std::string board = (dir / "board.yaml").string();
+  // The standing sim board has a patient attached.
+  const std::string board = kBoard;
   const CliRun missing = run_cli("--board " + board + " --exercise cpm-knee --no-plots --patient /no/such.yaml --out " +
                                  temp_dir("patient_missing"));
   EXPECT_EQ(missing.exit_code, 1);
@@ -301,9 +294,7 @@ TEST(SessionRefusals, InProcessRefusalNeverEnablesADrive) {
 // boards/sim/board.yaml (and its robot) copied into its own directory, with `extra` appended.
 std::string board_with(const std::string& name, const std::string& extra) {
   const auto dir = std::filesystem::path(::testing::TempDir()) / ("llrr_board_" + name);
-  std::filesystem::create_directories(dir);
-  std::filesystem::copy_file(std::string(LLRR_SOURCE_DIR) + "/boards/sim/robot.yaml", dir / "robot.yaml",
-                             std::filesystem::copy_options::overwrite_existing);
+  llrr::test::copy_sim_board_files(dir);
   std::ifstream in(kBoard);
   std::ofstream out(dir / "board.yaml");
   out << in.rdbuf() << "\n" << extra;
@@ -398,7 +389,7 @@ TEST(SessionRefusals, TelemetryLargerThanTheFreeDiskSpaceIsRefused) {
 TEST(SessionRefusals, TheTelemetryEstimateBoundsWhatASessionWrites) {
   SessionOptions o;
   o.board_path = kBoard;
-  o.exercise = "gait";
+  o.exercise = std::string(LLRR_SOURCE_DIR) + "/boards/sim/exercises/gait-70.yaml";
   o.duration_s = 3.0;
   o.plots = false;
   o.keep_telemetry = false;

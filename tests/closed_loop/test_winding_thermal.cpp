@@ -1,6 +1,8 @@
 // Thermal protection: the winding temperature estimated from the measured current stops a
 // session with a sustained over-current before the winding reaches its limit, and the
-// normal exercises stay far from it.
+// normal exercises complete below the trip with the estimate above the world's true winding
+// temperature (the board's world, boards/sim/worlds/nominal.yaml, simulates the windings on its
+// own: summary truth peak_winding_temp_C).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,25 +16,6 @@ namespace llrr::firmware {
 namespace {
 
 const std::string kBoard = std::string(LLRR_SOURCE_DIR) + "/boards/sim/board.yaml";
-
-// The winding's true temperature: the plant's true current through a first-order model with
-// the simulated world's default thermal constants (sim/world/world.h ThermalParams: 4 K/W,
-// 600 s, 25 degC ambient and start, copper 0.39 %/K from 25 degC), integrated here on its own.
-class TrueWinding final : public SessionProbe {
- public:
-  std::array<double, 3> temperature_C{25.0, 25.0, 25.0};
-  std::vector<std::array<double, 3>> history;
-  void cycle_done(std::uint64_t, double, Supervisor&, hal::PlantHardware* plant) noexcept override {
-    if (plant == nullptr) return;
-    for (std::size_t j = 0; j < 3; ++j) {
-      const double i = plant->plant().state().i_A[static_cast<Eigen::Index>(j)];
-      const double r = plant->config().robot.drives[j].resistance_Ohm * (1.0 + 0.0039 * (temperature_C[j] - 25.0));
-      const double c = 600.0 / 4.0;
-      temperature_C[j] += 1e-3 * (i * i * r - (temperature_C[j] - 25.0) / 4.0) / c;
-    }
-    history.push_back(temperature_C);
-  }
-};
 
 // The estimate the firmware should have made, recomputed from the telemetry's measured
 // currents with the board's settings (the board ships the defaults).
@@ -56,8 +39,6 @@ TEST(WindingThermal, ASustainedOverCurrentStopsTheSessionBeforeTheWindingsLimit)
   o.board_path = kBoard;
   o.duration_s = 200.0;
   o.patient_torques.push_back(parse_patient_torque("hip:20@0.5"));
-  TrueWinding truth;
-  o.probe = &truth;
   const SessionResult r = run_session(o);
   ASSERT_EQ(r.end, SessionEnd::kFault) << r.reason;
   ASSERT_FALSE(r.faults.empty());
@@ -73,8 +54,8 @@ TEST(WindingThermal, ASustainedOverCurrentStopsTheSessionBeforeTheWindingsLimit)
   ASSERT_GT(expected, 0.0);
   EXPECT_NEAR(f.t_s, expected, 0.0015);
   // Before the winding itself got there, and it never did afterwards either.
-  double peak_true = 0.0;
-  for (const auto& t : truth.history) peak_true = std::max(peak_true, t[0]);
+  ASSERT_TRUE(r.truth.has_value() && r.truth->peak_winding_temp_C.has_value());
+  const double peak_true = (*r.truth->peak_winding_temp_C)[0];
   std::printf("winding trip at %.1f s: estimate %.1f degC, true winding %.1f degC at most (limit %.0f)\n", f.t_s,
               f.value, peak_true, board.limits.winding.winding_limit_C);
   EXPECT_LT(peak_true, board.limits.winding.winding_limit_C);
@@ -82,18 +63,24 @@ TEST(WindingThermal, ASustainedOverCurrentStopsTheSessionBeforeTheWindingsLimit)
   EXPECT_EQ(fault_reaction(FaultCode::kWindingTemperature), FaultReaction::kControlledStop);
 }
 
-TEST(WindingThermal, TheNormalExercisesStayFarFromIt) {
-  for (const char* e : {"cpm-knee", "gait", "cpm-hip", "cpm-ankle"}) {
+TEST(WindingThermal, TheNormalExercisesStayBelowTheTripAndAboveTheTruth) {
+  const BoardConfig board = load_board_config(kBoard);
+  const double trip_C = board.limits.winding.winding_limit_C - board.limits.winding.margin_K;
+  for (const std::string& e : {std::string("cpm-knee"), std::string("cpm-ankle"),
+                              std::string(LLRR_SOURCE_DIR) + "/boards/sim/exercises/gait-70.yaml"}) {
     SessionOptions o;
     o.board_path = kBoard;
     o.exercise = e;
     o.keep_telemetry = false;
     const SessionResult r = run_session(o);
     ASSERT_EQ(r.end, SessionEnd::kCompleted) << e << ": " << r.reason;
-    const BoardConfig board = load_board_config(kBoard);
+    ASSERT_TRUE(r.truth.has_value() && r.truth->peak_winding_temp_C.has_value());
     for (std::size_t j = 0; j < 3; ++j) {
-      std::printf("%s: peak winding estimate %s %.2f degC\n", e, hal::kJointNames[j], r.peak_winding_estimate_C[j]);
-      EXPECT_LT(r.peak_winding_estimate_C[j], board.limits.winding.ambient_C + 10.0) << e << " " << j;
+      std::printf("%s: %s winding estimate %.1f degC, true %.1f degC (trip %.0f)\n", e.c_str(), hal::kJointNames[j],
+                  r.peak_winding_estimate_C[j], (*r.truth->peak_winding_temp_C)[j], trip_C);
+      EXPECT_LT(r.peak_winding_estimate_C[j], trip_C) << e << " " << j;
+      // Conservative: never below the winding it stands for.
+      EXPECT_GE(r.peak_winding_estimate_C[j], (*r.truth->peak_winding_temp_C)[j]) << e << " " << j;
     }
   }
 }

@@ -48,18 +48,22 @@ TEST_P(WorldMismatch, ComputedTorqueGaitTracksWithinTargets) {
   const WorldRun w = run_in_world(world_file(GetParam()), gait_at_amplitude(kGaitAmplitudeInWorld), "computed-torque");
   print_run(GetParam(), w);
   record(w, "gait");
-  if (GetParam() == "hot-motors") {
-    // Open point, not a tracking limitation: the tracking stays far inside the target until
-    // the frozen-encoder check (fault 22, firmware/safety/README.md "Frozen encoder: why the
-    // back-EMF") trips on the knee at a reversal. It estimates the travel from the back-EMF
-    // with the described R and Ke, and this world's windings are 30 % above R and 10 % below
-    // Ke: the R drift that README names as not handled yet (R estimated online).
-    GTEST_SKIP() << "hot-motors gait: frozen-encoder false trip with R +30 % (open point, see comment)";
+  for (std::size_t j = 0; j < 3; ++j) EXPECT_LT(w.truth.rms_deg[j], 1.5) << hal::kJointNames[j];
+  if (GetParam() == "heavy-leg") {
+    // The leg is 30 % heavier than the profile says: the hip draws more current than planned
+    // (8.8 A rms) and its winding cannot carry that for the whole 24 s. The estimate stops the
+    // session before the winding's limit (fault 33, a controlled stop); the plan, made with
+    // the profile's leg, fitted. Tracking met the target until then.
+    ASSERT_EQ(w.result.end, SessionEnd::kFault) << w.result.reason;
+    ASSERT_FALSE(w.result.faults.empty());
+    EXPECT_EQ(w.result.faults.front().code, FaultCode::kWindingTemperature) << w.result.reason;
+    EXPECT_EQ(w.result.faults.front().joint, 0);
+    EXPECT_GT(static_cast<double>(w.truth.samples), 15.0 * w.result.rate_hz);
+    return;
   }
   ASSERT_EQ(w.result.end, SessionEnd::kCompleted) << w.result.reason;
   EXPECT_TRUE(w.result.faults.empty());
   EXPECT_GT(static_cast<double>(w.truth.samples), 20.0 * w.result.rate_hz);
-  for (std::size_t j = 0; j < 3; ++j) EXPECT_LT(w.truth.rms_deg[j], 1.5) << hal::kJointNames[j];
 }
 
 // For the record: the controllers without the full model (PID) or with a compliant law

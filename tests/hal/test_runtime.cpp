@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "tests/support/sim_board_files.h"
 #include "firmware/app/backend_factory.h"
 #include "firmware/app/injection.h"
 #include "firmware/app/session.h"
@@ -175,9 +176,7 @@ std::string board_with(const std::string& from, const std::string& to) {
   // One folder per edit: ctest runs these cases in parallel processes.
   const auto dir = std::filesystem::temp_directory_path() /
                    ("llrr_test_runtime_" + std::to_string(std::hash<std::string>{}(s)));
-  std::filesystem::create_directories(dir);
-  std::filesystem::copy_file(std::string(LLRR_SOURCE_DIR) + "/boards/sim/robot.yaml", dir / "robot.yaml",
-                             std::filesystem::copy_options::overwrite_existing);
+  llrr::test::copy_sim_board_files(dir);
   const auto path = dir / "board.yaml";
   std::ofstream(path) << s;
   return path.string();

@@ -35,7 +35,7 @@ class PlantRig {
   static constexpr hal::TimeNs kPeriod_ns = 1'000'000;
   static constexpr double kPeriod_s = 1e-3;
 
-  PlantRig() : board_(load_board_config(std::string(LLRR_SOURCE_DIR) + "/boards/sim/board.yaml")),
+  PlantRig() : board_(without_joint_sensors(load_board_config(std::string(LLRR_SOURCE_DIR) + "/boards/sim/board.yaml"))),
                estimator_(board_.estimator) {
     limits = board_.limits;
     limits.frozen_encoder_cycles = 20;  // the acceptance figure (the sim board ships 100)
@@ -47,6 +47,18 @@ class PlantRig {
     estimator_.reset(fb);
     state = estimator_.update(fb, kPeriod_s);
     hold_q_rad = state.q_rad;
+  }
+
+  // The back-EMF heuristic guards boards without joint sensors (with them the supervisor
+  // leaves it off: the joint-sensor cross-check measures the joint itself). Such a board
+  // knows its pose from absolute encoders (or a homing run): here the sim board's robot alone
+  // through the plant without a world, whose counts are absolute.
+  static BoardConfig without_joint_sensors(BoardConfig b) {
+    b.backend.plant.world.clear();
+    b.joint_sensors.reset();
+    b.encoders.absolute = true;
+    b.commissioning = true;
+    return b;
   }
 
   hal::PlantHardware& plant() { return *plant_; }

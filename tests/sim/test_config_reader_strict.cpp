@@ -350,6 +350,7 @@ TEST(ShippedFiles, AllBoardsRobotsCanAndBuiltinExercisesLoad) {
   int others = 0;
   int worlds = 0;
   int patients = 0;
+  int board_exercises = 0;
   {
     for (const auto& e : fs::recursive_directory_iterator(kRoot / "boards")) {
       if (e.path().extension() != ".yaml") continue;
@@ -367,6 +368,9 @@ TEST(ShippedFiles, AllBoardsRobotsCanAndBuiltinExercisesLoad) {
       } else if (e.path().parent_path().filename() == "patients") {
         EXPECT_NO_THROW((void)firmware::load_patient_profile(e.path().string()));
         ++patients;
+      } else if (e.path().parent_path().filename() == "exercises") {
+        EXPECT_NO_THROW((void)firmware::load_exercise(e.path().string()));
+        ++board_exercises;
       } else {
         EXPECT_NO_THROW((void)firmware::load_board_config(e.path().string()));
         ++boards;
@@ -380,11 +384,12 @@ TEST(ShippedFiles, AllBoardsRobotsCanAndBuiltinExercisesLoad) {
     EXPECT_NO_THROW((void)firmware::load_exercise(e.path().string()));
     ++exercises;
   }
-  // Counted from the tree today: 4 board files, 3 robots + 2 can.yaml, 8 worlds, 4 patient
-  // profiles, 4 exercises.
+  // Counted from the tree today: 4 board files, 3 robots + 2 can.yaml, 9 worlds, 4 patient
+  // profiles, 1 board exercise, 4 built-in exercises.
   EXPECT_GE(boards, 4);
   EXPECT_GE(others, 5);
-  EXPECT_GE(worlds, 8);
+  EXPECT_GE(worlds, 9);
+  EXPECT_GE(board_exercises, 1);
   EXPECT_GE(patients, 4);
   EXPECT_GE(exercises, 4);
 }
