@@ -6,4 +6,4 @@ target_link_libraries(llrr_drive_emu PUBLIC llrr_hal_plant llrr_can_protocol llr
                       PRIVATE llrr_firmware_app llrr_cli llrr_warnings)
 
 add_executable(llrr-drive-emu main.cpp)
-target_link_libraries(llrr-drive-emu PRIVATE llrr_drive_emu llrr_cli llrr_warnings)
+target_link_libraries(llrr-drive-emu PRIVATE llrr_drive_emu llrr_firmware_app llrr_cli llrr_warnings)

@@ -205,6 +205,10 @@ void EmulatedDrives::on_command(const hal::CommandMessage& m, hal::TimeNs now_ns
   plant_->write(plant_t_ns_, plant_t_ns_ + period_ns_, cmd);
   plant_t_ns_ += period_ns_;
   plant_->read(plant_t_ns_, last_fb_);
+  for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+    rec.duty[j] = cmd.joints[j].duty;
+    rec.q_true_rad[j] = plant_->plant().state().q_rad[static_cast<Eigen::Index>(j)];
+  }
   refresh_faults(out);
 
   const bool dropping = config_.faults.drop_feedback_pct > 0.0 &&

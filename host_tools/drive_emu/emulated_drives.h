@@ -48,6 +48,11 @@ struct CommandRecord {
   float max_abs_duty = 0.0f;
   std::uint8_t dropped_mask = 0;  // bit j: joint j's answer dropped by --drop-feedback
   std::uint8_t sent_mask = 0;     // bit j: joint j's answer sent (or queued when delayed)
+  // The command's duty per joint as received (wire-quantised; 0 for a drive not OPERATIONAL).
+  std::array<float, hal::kJointCount> duty{};
+  // The plant's TRUE joint angles at the end of this period, where the answers sampled it:
+  // the ground truth a bench test compares the firmware's estimate and reference with.
+  std::array<double, hal::kJointCount> q_true_rad{};
 };
 
 struct InjectionRecord {

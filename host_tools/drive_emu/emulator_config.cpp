@@ -7,14 +7,36 @@
 
 namespace llrr::tools {
 
-EmulatorConfig emulator_config_from_board(const std::string& board_path) {
-  const firmware::BoardConfig board = firmware::load_board_config(board_path);
+EmulatorConfig emulator_config_from_board(const std::string& board_path, const PlantOverrides& overrides) {
+  firmware::BoardConfig board = firmware::load_board_config(board_path);
+  firmware::apply_plant_options(overrides.world, overrides.start_q_deg, board.backend.plant);
   EmulatorConfig c;
   c.can = hal::load_can_config(hal::resolve_can_config_path(board_path));
   c.plant = firmware::plant_hardware_config(board);
   c.rate_hz = board.loop.rate_hz;
   c.command_timeout_ns = static_cast<hal::TimeNs>(c.can.command_timeout_ms) * 1'000'000;
   return c;
+}
+
+std::vector<std::string> board_plant_mismatches(const std::string& board_path, const EmulatorConfig& config) {
+  const firmware::BoardConfig board = firmware::load_board_config(board_path);
+  std::vector<std::string> out;
+  const std::string b = "board " + board.file;
+  if (config.plant.world) {
+    const std::string w = "world " + config.plant.world->path;
+    if (board.encoders.absolute) {
+      out.push_back(b + " says encoders.absolute: true, but the drives of " + w +
+                    " count incrementally from power-up: the firmware would take their counts for the pose");
+    }
+    if (!board.joint_sensors) {
+      out.push_back(b + " has no joint_sensors section, but " + w +
+                    " mounts them: with incremental encoders the firmware cannot reference the joints");
+    }
+  } else if (board.joint_sensors) {
+    out.push_back(b + " has a joint_sensors section, but no world is simulated (no backend.plant.world, no --world): "
+                      "the drives report no joint sensor, so the firmware will refuse to reference");
+  }
+  return out;
 }
 
 }  // namespace llrr::tools

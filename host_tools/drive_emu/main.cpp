@@ -6,10 +6,14 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "firmware/app/backend_factory.h"
+#include "firmware/app/injection.h"
+#include "hal/plant/plant_hardware.h"
 #include "sim/cli/checks.h"
 #include "host_tools/drive_emu/emulator_config.h"
 #include "host_tools/drive_emu/emulator_runner.h"
@@ -22,6 +26,22 @@ constexpr int kExitCanError = 2;
 
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop.store(true); }
+
+// The plant being served, once at start: which world (or none), where the limb starts and
+// what the drives' counters read at power-up.
+void print_start_line(const std::string& board, const std::string& iface, const llrr::tools::EmulatorConfig& c,
+                      const llrr::tools::EmulatedDrives& drives) {
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  const auto& q = drives.plant().plant().state().q_rad;
+  std::string world = "none (the board's robot alone, absolute encoders, no joint sensors)";
+  if (c.plant.world) {
+    const llrr::sim::World& w = *c.plant.world;
+    world = w.path + " (" + w.description + "; encoder counts at power-up " + std::to_string(w.encoder_start_counts[0]) +
+            ", " + std::to_string(w.encoder_start_counts[1]) + ", " + std::to_string(w.encoder_start_counts[2]) + ")";
+  }
+  std::fprintf(stderr, "llrr-drive-emu: board %s, world %s, start q %.2f, %.2f, %.2f deg; serving %s at %g Hz (lockstep)\n",
+               board.c_str(), world.c_str(), q[0] * kDeg, q[1] * kDeg, q[2] * kDeg, iface.c_str(), c.rate_hz);
+}
 
 int run(int argc, char** argv) {
   using namespace llrr::tools;
@@ -47,6 +67,7 @@ int run(int argc, char** argv) {
        {kExitBadArguments, "bad arguments, or the board cannot be read"},
        {kExitCanError, "the CAN interface failed (cannot be opened, read or written), or another run-time error"}}));
   std::string iface = "vcan0", board;
+  std::string world, start_q;
   std::string drop;
   double delay_ms = 0.0, idle_s = 0.0, command_timeout_ms = 0.0;
   double stop_answering_s = 0.0, estop_s = 0.0;
@@ -57,6 +78,11 @@ int run(int argc, char** argv) {
   app.add_option("--board", board, "board file, e.g. boards/vcan-bench/board.yaml")
       ->required()
       ->check(llrr::cli::non_empty());
+  app.add_option("--world", world,
+                 "world file to simulate instead of the board's backend.plant.world (relative to the current directory)")
+      ->check(llrr::cli::non_empty());
+  CLI::Option* start_q_opt = app.add_option(
+      "--start-q-deg", start_q, "H,K,A: start the limb here (model degrees), whatever the board or the world say");
   app.add_option("--drop-feedback", drop, "PCT[@T]: drop PCT % of feedback frames (from emulated time T)")
       ->check(llrr::cli::non_empty());
   app.add_option("--delay-feedback-ms", delay_ms, "send every feedback frame MS ms later (wall clock)")
@@ -77,11 +103,20 @@ int run(int argc, char** argv) {
                                      ->check(llrr::cli::finite_in(0.0, 100000.0));
   app.add_option("--exit-after-idle", idle_s, "exit once no frame arrived for S s after the first command")
       ->check(llrr::cli::finite_in(0.0, 1e6));
-  app.add_flag("--quiet", quiet, "no summary on exit");
+  app.add_flag("--quiet", quiet, "no start line, no summary on exit");
   EmulatorConfig config;
   try {
     app.parse(static_cast<int>(argv2.size()), argv2.data());
-    config = emulator_config_from_board(board);
+    PlantOverrides overrides;
+    overrides.world = world;
+    if (*start_q_opt) overrides.start_q_deg = llrr::firmware::parse_start_q_deg(start_q);
+    try {
+      config = emulator_config_from_board(board, overrides);
+    } catch (const llrr::firmware::BackendError& e) {
+      // The only plant error is the world's: name the option when it came from there.
+      if (world.empty()) throw;
+      throw std::invalid_argument("--world: " + std::string(e.what()));
+    }
     FaultPlan& p = config.faults;
     // The spec parsers name the spec; the message names the option too.
     auto for_option = [](const char* option, auto&& parse) {
@@ -118,7 +153,11 @@ int run(int argc, char** argv) {
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  for (const std::string& m : board_plant_mismatches(board, config)) {
+    std::fprintf(stderr, "llrr-drive-emu: warning: %s\n", m.c_str());
+  }
   EmulatedDrives drives(config);
+  if (!quiet) print_start_line(board, iface, config, drives);
   RunnerOptions ro;
   ro.iface = iface;
   ro.exit_after_idle_s = idle_s;
@@ -131,9 +170,10 @@ int run(int argc, char** argv) {
   if (!quiet) {
     const EmulatorStats& s = drives.stats();
     std::fprintf(stderr,
-                 "llrr-drive-emu: %llu commands, %llu cycles (%.3f s emulated), feedback sent %llu dropped %llu "
+                 "llrr-drive-emu: world %s: %llu commands, %llu cycles (%.3f s emulated), feedback sent %llu dropped %llu "
                  "silenced %llu, joint sensor sent %llu unencodable %llu, heartbeats %llu, EMCY %llu, malformed in %llu, "
                  "send failures %llu\n",
+                 config.plant.world ? config.plant.world->path.c_str() : "none",
                  static_cast<unsigned long long>(s.commands), static_cast<unsigned long long>(s.cycles),
                  drives.emulated_time_s(), static_cast<unsigned long long>(s.feedback_sent),
                  static_cast<unsigned long long>(s.feedback_dropped), static_cast<unsigned long long>(s.feedback_silenced),

@@ -157,12 +157,33 @@ TEST(DriveEmuRejects, BadNumbersWithTheOptionAndTheDocumentedCode) {
       // A subnormal time is a number: parsed, then the interface is opened (and is missing).
       {"--drive-fault knee@1e-320", 2, "llrr_none0"},
       {"--seed 3", 2, "warning: --seed has no effect without --drop-feedback"},
+      // The plant: --world and --start-q-deg as llrr-firmware's, refused before any socket.
+      {"--world /nonexistent/world.yaml", 1, "--world: world file '/nonexistent/world.yaml' refused"},
+      {"--world ''", 1, "--world: must not be empty"},
+      {"--start-q-deg 1,2", 1, "--start-q-deg '1,2': not three comma-separated angles"},
+      {"--start-q-deg -90,x,90", 1, "--start-q-deg '-90,x,90': knee angle 'x' is not a number"},
+      {"--start-q-deg -90,0,400", 1, "--start-q-deg '-90,0,400': ankle angle '400' is not within +-360 deg"},
+      {"--start-q-deg -90,0,nan", 1, "--start-q-deg '-90,0,nan': ankle angle 'nan' is not a finite number"},
   };
   for (const auto& c : cases) {
     const CommandResult r = run_command(base + c.args);
     EXPECT_EQ(r.exit_code, c.exit_code) << c.args << " -> " << r.err;
     EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << " -> " << r.err;
+    // Bad arguments: refused before the interface is even opened (nothing sent).
+    if (c.exit_code == 1) {
+      EXPECT_EQ(r.err.find("llrr_none0"), std::string::npos) << c.args << " -> " << r.err;
+    }
   }
+  // Well-formed: the start line names the world and the pose before the interface is opened.
+  const std::string world = std::string(LLRR_SOURCE_DIR) + "/boards/sim/worlds/heavy-leg.yaml";
+  const CommandResult ok = run_command(base + "--world " + world + " --start-q-deg -83,-35,97");
+  EXPECT_EQ(ok.exit_code, 2) << ok.err;
+  EXPECT_NE(ok.err.find("world " + world + " ("), std::string::npos) << ok.err;
+  EXPECT_NE(ok.err.find("start q -83.00, -35.00, 97.00 deg"), std::string::npos) << ok.err;
+  EXPECT_EQ(ok.err.find("warning"), std::string::npos) << "the bench board matches a world: " << ok.err;
+  const CommandResult board_world = run_command(base);
+  EXPECT_NE(board_world.err.find("/boards/sim/worlds/nominal.yaml ("), std::string::npos) << board_world.err;
+  EXPECT_NE(board_world.err.find("start q -90.00, 0.00, 90.00 deg"), std::string::npos) << board_world.err;
   const CommandResult help = run_command(bin + " --help");
   EXPECT_EQ(help.exit_code, 0);
   EXPECT_NE(help.out.find("2  the CAN interface failed"), std::string::npos) << help.out;
