@@ -3,6 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
 #include <vector>
 
 #include "firmware/app/backend_factory.h"
@@ -11,6 +16,8 @@
 #include "hal/can_protocol/sequence.h"
 #include "hal/socketcan/feedback_tracker.h"
 #include "host_tools/drive_emu/emulator_config.h"
+#include "sim/world/world_yaml.h"
+#include "tests/closed_loop/world_support.h"
 
 namespace llrr {
 namespace {
@@ -494,6 +501,141 @@ TEST(EmulatedDrives, EstopOfTheFaultPlanPressesThePlantEstop) {
   EXPECT_EQ(inj[0].what, "estop");
   EXPECT_EQ(inj[0].cycle, 5u);
   EXPECT_DOUBLE_EQ(inj[0].t_s, 0.004);
+}
+
+// --- the plant the emulator serves: the board's world, or --world and --start-q-deg ---
+
+namespace fs = std::filesystem;
+constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+const std::string kBenchBoard = LLRR_SOURCE_DIR "/boards/vcan-bench/board.yaml";
+
+// A joint sensor as the shipped worlds mount it (reading 0 at model angle 0, counting with q,
+// 14 bits): the reading of angle q, from the angle alone.
+int sensor_raw(double q_rad) {
+  const long n = std::lround(q_rad * 16384.0 / (2.0 * std::numbers::pi));
+  return static_cast<int>(((n % 16384) + 16384) % 16384);
+}
+// Counts between two 14-bit readings, the short way round the circle.
+int sensor_distance(int a, int b) {
+  const int d = std::abs(a - b) % 16384;
+  return std::min(d, 16384 - d);
+}
+
+// The first answer of each drive (and the joint sensors of sequences 0, 1, 2: hip, knee,
+// ankle), drives disabled, against what the world says the drives power up with: counter at
+// encoders.start_counts, sensors reading the start pose. The limb hardly moves in these 3 ms
+// (braked bridges, the leg near its rest): one count of either is the allowance.
+void expect_power_up_answers(const tools::EmulatorConfig& cfg, const std::array<double, 3>& q0_deg,
+                             const std::array<std::int32_t, 3>& start_counts) {
+  Bus bus(cfg);
+  const auto& q = bus.drives.plant().plant().state().q_rad;
+  for (std::size_t j = 0; j < 3; ++j) {
+    EXPECT_NEAR(q[static_cast<Eigen::Index>(j)], q0_deg[j] * kRadPerDeg, 1e-12) << "the plant starts at the pose, joint " << j;
+  }
+  bus.start_operational();
+  std::array<bool, 3> counts_seen{}, sensor_seen{};
+  for (std::uint8_t seq = 0; seq < 3; ++seq) {
+    bus.command(hal::Command{}, seq, 0);
+    for (const auto& d : bus.take()) {
+      if (seq == 0 && d.type.kind == hal::FrameKind::kFeedback) {
+        const auto j = static_cast<std::size_t>(d.feedback.joint);
+        // The wire carries the counter's low 24 bits, sign-extended (PROTOCOL.md).
+        const std::int32_t expected = hal::sign_extend_24(static_cast<std::uint32_t>(start_counts[j]) & 0xFFFFFFu);
+        EXPECT_LE(std::abs(d.feedback.encoder_counts - expected), 1) << "joint " << j << ": " << d.feedback.encoder_counts;
+        counts_seen[j] = true;
+      }
+      if (d.type.kind == hal::FrameKind::kJointSensor) {
+        const auto j = static_cast<std::size_t>(d.joint_sensor.joint);
+        EXPECT_EQ(j, seq);
+        EXPECT_TRUE(d.joint_sensor.ok);
+        EXPECT_LE(sensor_distance(d.joint_sensor.raw, sensor_raw(q0_deg[j] * kRadPerDeg)), 1)
+            << "joint " << j << ": " << d.joint_sensor.raw << " for " << q0_deg[j] << " deg";
+        sensor_seen[j] = true;
+      }
+    }
+  }
+  EXPECT_EQ(counts_seen, (std::array<bool, 3>{true, true, true}));
+  EXPECT_EQ(sensor_seen, (std::array<bool, 3>{true, true, true}));
+}
+
+TEST(EmulatorPlant, TheBenchBoardServesTheNominalWorld) {
+  const tools::EmulatorConfig cfg = bench_config();
+  ASSERT_NE(cfg.plant.world, nullptr) << "boards/vcan-bench/board.yaml names backend.plant.world";
+  EXPECT_EQ(fs::path(cfg.plant.world->path), (fs::path(LLRR_SOURCE_DIR) / "boards/sim/worlds/nominal.yaml").lexically_normal());
+  EXPECT_TRUE(cfg.plant.world->patient.present) << "the reference patient's leg is in the world";
+  EXPECT_TRUE(tools::board_plant_mismatches(kBenchBoard, cfg).empty());
+  // The nominal world: standing neutral, counters at 0.
+  expect_power_up_answers(cfg, {-90.0, 0.0, 90.0}, {0, 0, 0});
+}
+
+TEST(EmulatorPlant, WorldAndStartPoseOverridesActAsTheFirmwares) {
+  // --world resolves against the current directory, not the board's folder.
+  const fs::path world = fs::path(LLRR_SOURCE_DIR) / "boards/sim/worlds/heavy-leg.yaml";
+  tools::PlantOverrides o;
+  o.world = fs::relative(world, fs::current_path()).string();
+  ASSERT_TRUE(fs::path(o.world).is_relative()) << o.world;
+  ASSERT_FALSE(fs::exists(fs::path(kBenchBoard).parent_path() / o.world)) << "the board's folder would not find it";
+  o.start_q_deg = std::array<double, 3>{-83.0, -35.0, 97.0};
+  const tools::EmulatorConfig cfg = tools::emulator_config_from_board(kBenchBoard, o);
+  ASSERT_NE(cfg.plant.world, nullptr);
+  EXPECT_TRUE(fs::equivalent(cfg.plant.world->path, world));
+  EXPECT_EQ(cfg.plant.world->description, sim::load_world(world.string()).description);
+  EXPECT_GT(cfg.plant.world->patient.leg_mass_scale, 1.0) << "the heavy leg, not the board's nominal one";
+  expect_power_up_answers(cfg, *o.start_q_deg, {0, 0, 0});
+  // A world that does not load is the world's error, naming the file.
+  tools::PlantOverrides bad;
+  bad.world = "/nonexistent/world.yaml";
+  try {
+    (void)tools::emulator_config_from_board(kBenchBoard, bad);
+    ADD_FAILURE() << "a missing world loaded";
+  } catch (const firmware::BackendError& e) {
+    EXPECT_NE(std::string(e.what()).find("world file '/nonexistent/world.yaml' refused"), std::string::npos) << e.what();
+  }
+}
+
+// A world's power-up counts anywhere in the drive's 32-bit counter: beyond the wire's 24 bits
+// (the hip), just below the 24-bit wrap (the knee), small (the ankle).
+TEST(EmulatorPlant, TheWorldsEncoderStartCountsAreTheDrivesPowerUpCounts) {
+  const std::array<std::int32_t, 3> counts{-1234567890, 8388000, 123457};
+  tools::PlantOverrides o;
+  o.world = firmware::world_test::derived_world(
+      "nominal", "emu_counts",
+      {{"encoders:", "encoders: {start_counts: [-1234567890, 8388000, 123457]}"}, {"start_q_deg:", "start_q_deg: [-83, -35, 97]"}});
+  const tools::EmulatorConfig cfg = tools::emulator_config_from_board(kBenchBoard, o);
+  ASSERT_NE(cfg.plant.world, nullptr);
+  EXPECT_EQ(cfg.plant.world->encoder_start_counts, counts);
+  expect_power_up_answers(cfg, {-83.0, -35.0, 97.0}, counts);
+}
+
+// The board must describe what the emulated drives do, or the firmware misreads them.
+TEST(EmulatorPlant, BoardAndPlantMismatchesAreNamed) {
+  std::ifstream in(kBenchBoard);
+  std::ostringstream text;
+  text << in.rdbuf();
+  std::string board = text.str();
+  const std::string dir = fs::path(kBenchBoard).parent_path().string() + "/";
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"robot: robot.yaml", "robot: " + dir + "robot.yaml"},
+           {"can: can.yaml", "can: " + dir + "can.yaml"},
+           {"world: ../sim/worlds/nominal.yaml", "world: " + dir + "../sim/worlds/nominal.yaml"},
+           {"  absolute: false", "  absolute: true"}}) {
+    const auto at = board.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    board.replace(at, from.size(), to);
+  }
+  const std::string path = (fs::path(::testing::TempDir()) / "llrr_emu_absolute_board.yaml").string();
+  firmware::world_test::write_atomically(path, board);
+  const tools::EmulatorConfig cfg = tools::emulator_config_from_board(path);
+  const auto m = tools::board_plant_mismatches(path, cfg);
+  ASSERT_EQ(m.size(), 1u);
+  EXPECT_NE(m[0].find("encoders.absolute: true"), std::string::npos) << m[0];
+  EXPECT_NE(m[0].find("nominal.yaml"), std::string::npos) << m[0];
+  // And the other way round: joint sensors on the board, no world behind the drives.
+  tools::EmulatorConfig robot_alone = bench_config();
+  robot_alone.plant.world = nullptr;
+  const auto n = tools::board_plant_mismatches(kBenchBoard, robot_alone);
+  ASSERT_EQ(n.size(), 1u);
+  EXPECT_NE(n[0].find("joint_sensors"), std::string::npos) << n[0];
 }
 
 TEST(FaultPlan, RejectsMalformedSpecs) {
