@@ -12,6 +12,8 @@ llrr_add_test(NAME socketcan_noalloc_test SOURCES ${_bench}/socketcan_noalloc_te
               LIBS llrr_hal_socketcan llrr_drive_emu llrr_test_allocation_counter LABELS vcan TIMEOUT 120)
 llrr_add_test(NAME bench_closed_loop_test SOURCES ${_bench}/bench_closed_loop_test.cpp
               LIBS llrr_firmware_app llrr_hal_socketcan llrr_drive_emu LABELS vcan TIMEOUT 300)
+llrr_add_test(NAME bench_world_test SOURCES ${_bench}/bench_world_test.cpp
+              LIBS llrr_firmware_app llrr_hal_socketcan llrr_drive_emu LABELS vcan TIMEOUT 300)
 llrr_add_test(NAME candump_capture_test SOURCES ${_bench}/candump_capture_test.cpp
               LIBS llrr_firmware_app llrr_hal_socketcan llrr_drive_emu nlohmann_json::nlohmann_json
               LABELS vcan TIMEOUT 180)

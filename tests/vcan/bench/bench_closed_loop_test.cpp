@@ -1,10 +1,13 @@
 // The firmware session with the SocketCAN backend (boards/vcan-bench/board.yaml) against the
-// drive emulator over vcan: cpm-knee to the simulation's tracking targets, every injected
+// drive emulator over vcan, in the board's world (the nominal world: the reference patient's
+// leg, counters from 0 at power-up, joint sensors on the bus): cpm-knee referenced over CAN
+// and to the simulation's tracking targets against the emulator's truth, every injected
 // fault detected within its documented time (hal/socketcan/README.md) with the drives
 // commanded to zero and disabled and the fault latched, plus the round-trip measurement.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <set>
 
@@ -12,6 +15,7 @@
 #include "hal/can_protocol/drive_protocol.h"
 #include "hal/socketcan/frame_convert.h"
 #include "tests/vcan/bench/bench_support.h"
+#include "tests/vcan/bench/bench_truth.h"
 
 namespace llrr {
 namespace {
@@ -43,28 +47,53 @@ std::string describe(const firmware::SessionResult& r) {
 TEST(BenchClosedLoop, CpmKneeTracksAsInSimulation) {
   bench::Sniffer sniff;
   ASSERT_TRUE(sniff.ok());
-  bench::EmulatorThread emu(bench::bench_emulator_config());
-  const firmware::SessionResult r = firmware::run_session(session(0.0));
+  const tools::EmulatorConfig cfg = bench::bench_emulator_config();
+  bench::EmulatorThread emu(cfg);
+  firmware::SessionOptions o = session(0.0);
+  o.keep_telemetry = true;
+  const firmware::SessionResult r = firmware::run_session(o);
   emu.stop();
   sniff.stop();
   ASSERT_EQ(r.end, SessionEnd::kCompleted) << describe(r);
+  EXPECT_TRUE(r.faults.empty()) << describe(r);
+  // Incremental counters: the joints were referenced to the JOINT_SENSOR frames first.
+  ASSERT_TRUE(r.referencing.has_value());
+  EXPECT_EQ(r.referencing->method, "joint-sensor");
+  EXPECT_TRUE(r.referencing->ok);
   ASSERT_GT(r.tracking_samples, 4000u);
   for (std::size_t j = 0; j < 3; ++j) {
+    EXPECT_LT(r.start_step_deg[j], 0.1) << hal::kJointNames[j];
     EXPECT_LT(r.rms_error_deg[j], 0.5) << hal::kJointNames[j];
     EXPECT_LT(r.max_error_deg[j], 1.5) << hal::kJointNames[j];
   }
   std::printf("tracking RMS deg: %.4f %.4f %.4f  max deg: %.4f %.4f %.4f\n", r.rms_error_deg[0], r.rms_error_deg[1],
               r.rms_error_deg[2], r.max_error_deg[0], r.max_error_deg[1], r.max_error_deg[2]);
+  // The same targets against what the limb really did (the emulator's truth), as the
+  // simulation's world tests measure them (tests/closed_loop/test_world_mismatch.cpp).
+  const hal::DriveProtocol p(hal::load_can_config(LLRR_SOURCE_DIR "/boards/vcan-bench/can.yaml"));
+  const auto& cmds = emu.drives().commands();
+  const bench::BenchTruth truth = bench::measure_against_truth(r.telemetry, cmds, p);
+  ASSERT_EQ(truth.offsets_matching, 1);
+  EXPECT_EQ(truth.samples, r.tracking_samples);
+  for (std::size_t j = 0; j < 3; ++j) {
+    EXPECT_LT(truth.rms_deg[j], 0.5) << hal::kJointNames[j];
+    EXPECT_LT(truth.max_deg[j], 1.5) << hal::kJointNames[j];
+  }
+  std::printf("true tracking RMS deg: %.4f %.4f %.4f  max deg: %.4f %.4f %.4f; estimate - truth max deg: %.4f %.4f %.4f\n",
+              truth.rms_deg[0], truth.rms_deg[1], truth.rms_deg[2], truth.max_deg[0], truth.max_deg[1],
+              truth.max_deg[2], truth.estimate_max_deg[0], truth.estimate_max_deg[1], truth.estimate_max_deg[2]);
 
   // Every command the loop sent was answered in lockstep: emulator cycles = loop cycles + the
-  // handshake command + the first read's poll + the shutdown commands (1 zero-duty + >= 1 disable).
-  const auto& cmds = emu.drives().commands();
-  EXPECT_GE(cmds.size(), r.cycles + 4);
-  EXPECT_LE(cmds.size(), r.cycles + 6);
+  // handshake command (whose answers the referencing's first read takes) + the referencing's
+  // polls (one per period until the last joint's sample: t_s x rate of them) + the loop's
+  // first read's poll + the shutdown commands (1 zero-duty + >= 1 disable).
+  const auto referencing_polls = static_cast<std::uint64_t>(std::llround(r.referencing->t_s * r.rate_hz));
+  EXPECT_EQ(truth.offset, 2 + referencing_polls) << "handshake, referencing polls, the loop's first poll";
+  EXPECT_GE(cmds.size(), r.cycles + 4 + referencing_polls);
+  EXPECT_LE(cmds.size(), r.cycles + 6 + referencing_polls);
   EXPECT_EQ(emu.drives().stats().feedback_sent, 3 * cmds.size());
 
   // Round trips from the sniffer's kernel timestamps: command -> last of its three answers.
-  const hal::DriveProtocol p(hal::load_can_config(LLRR_SOURCE_DIR "/boards/vcan-bench/can.yaml"));
   std::vector<double> rtt_us;
   hal::TimeNs cmd_t = 0, first_cmd = 0, last_cmd = 0;
   int answers = 0;
