@@ -32,6 +32,23 @@ std::vector<std::string> board_plant_mismatches(const std::string& board_path, c
       out.push_back(b + " has no joint_sensors section, but " + w +
                     " mounts them: with incremental encoders the firmware cannot reference the joints");
     }
+    for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+      const sim::JointSensorParams& s = config.plant.world->joint_sensors[j];
+      const std::string joint = hal::kJointNames[j];
+      if (!s.present) {
+        if (board.joint_sensors) out.push_back(w + " mounts no " + joint + " joint sensor, but " + b + " expects one");
+        continue;
+      }
+      if (s.bits > hal::kJointSensorWireBits) {
+        out.push_back(w + "'s " + joint + " joint sensor has " + std::to_string(s.bits) + " bits; the JOINT_SENSOR frame carries " +
+                      std::to_string(hal::kJointSensorWireBits) + ": readings beyond are not sent");
+      }
+      if (board.joint_sensors && board.joint_sensors->bits[j] != s.bits) {
+        out.push_back(b + " says joint_sensors.bits[" + std::to_string(j) + "] = " +
+                      std::to_string(board.joint_sensors->bits[j]) + ", but " + w + "'s " + joint + " joint sensor has " +
+                      std::to_string(s.bits) + ": the firmware would misread its angle");
+      }
+    }
   } else if (board.joint_sensors) {
     out.push_back(b + " has a joint_sensors section, but no world is simulated (no backend.plant.world, no --world): "
                       "the drives report no joint sensor, so the firmware will refuse to reference");

@@ -22,8 +22,9 @@ EmulatorConfig emulator_config_from_board(const std::string& board_path, const P
 
 // Where the board and the plant disagree on what the firmware will see: a world counts the
 // motor encoders incrementally from power-up and mounts joint sensors, so the board must say
-// encoders.absolute: false and have a joint_sensors section; without a world the encoders are
-// absolute and there are no joint sensors. One line per disagreement (empty: consistent).
+// encoders.absolute: false and have a joint_sensors section of the world's resolution (at most
+// the wire's 14 bits); without a world the encoders are absolute and there are no joint
+// sensors. One line per disagreement (empty: consistent).
 std::vector<std::string> board_plant_mismatches(const std::string& board_path, const EmulatorConfig& config);
 
 }  // namespace llrr::tools

@@ -636,6 +636,20 @@ TEST(EmulatorPlant, BoardAndPlantMismatchesAreNamed) {
   const auto n = tools::board_plant_mismatches(kBenchBoard, robot_alone);
   ASSERT_EQ(n.size(), 1u);
   EXPECT_NE(n[0].find("joint_sensors"), std::string::npos) << n[0];
+  // A world whose knee sensor the board reads at another resolution, or the wire cannot carry.
+  for (const int bits : {12, 16}) {
+    tools::EmulatorConfig other = bench_config();
+    auto w = std::make_shared<sim::World>(*other.plant.world);
+    w->joint_sensors[1].bits = bits;
+    other.plant.world = w;
+    const auto b = tools::board_plant_mismatches(kBenchBoard, other);
+    ASSERT_EQ(b.size(), bits > 14 ? 2u : 1u) << bits;
+    EXPECT_NE(b.back().find("joint_sensors.bits[1] = 14"), std::string::npos) << b.back();
+    EXPECT_NE(b.back().find("knee joint sensor has " + std::to_string(bits)), std::string::npos) << b.back();
+    if (bits > 14) {
+      EXPECT_NE(b.front().find("the JOINT_SENSOR frame carries 14"), std::string::npos) << b.front();
+    }
+  }
 }
 
 TEST(FaultPlan, RejectsMalformedSpecs) {
