@@ -4,9 +4,9 @@
 # strapped on, drive counters that start at 0 wherever the leg is, joint-side sensors sent as
 # JOINT_SENSOR frames, end stops, winding heat. The controller's model is this board's
 # robot.yaml plus the patient profile's leg (boards/patients/reference.yaml by default).
-# With that leg the paper's drives carry cpm-knee, cpm-hip and cpm-ankle, and the gait cycle
-# at 70 % of its amplitude; the full-amplitude gait needs 29 V at the hip (22.8 V available)
-# and the feasibility check refuses it before anything moves.
+# With that leg the paper's drives carry cpm-knee and cpm-ankle, and the gait cycle at 70 %
+# of its amplitude; cpm-hip (28.5 V at the hip) and the full-amplitude gait (29.1 V) need more
+# than the 22.8 V available, and the feasibility check refuses them before anything moves.
 # The session runs in virtual time by default: each cycle
 # waits (up to feedback_wait_ms of wall time) for the drives' answers, and the emulated plant
 # advances one period per command answered, so the bench is deterministic however slowly the
