@@ -1,6 +1,8 @@
 // llrr-firmware: runs one session of the controller against the backend of a board file.
 // Exit codes: exit_codes() below (also in --help and firmware/README.md).
 #include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -13,6 +15,21 @@
 
 namespace {
 
+// SIGINT / SIGTERM received so far. Lock-free, so the handler only does what is
+// async-signal-safe; the session's loop reads it once per cycle.
+std::atomic<int> g_stop_signals{0};
+static_assert(std::atomic<int>::is_always_lock_free);
+extern "C" void on_stop_signal(int) { g_stop_signals.fetch_add(1, std::memory_order_relaxed); }
+
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;  // the writer thread's and the loop's calls carry on
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
 // SessionEnd's numbers (session.h), and the codes main() adds.
 std::string exit_codes() {
   return llrr::cli::exit_codes_footer({
@@ -20,7 +37,7 @@ std::string exit_codes() {
       {1, "refused: bad arguments, board, exercise or controller (nothing was enabled, nothing moved)"},
       {2, "ended by a latched fault"},
       {3, "other error (files, the session's time cap, internal)"},
-      {4, "reserved for a stop by a signal (not returned yet)"},
+      {4, "stopped by SIGINT/SIGTERM: a controlled stop, then the drives off (a second signal: off at once)"},
       {5, "completed, but telemetry records were lost (see Records in firmware/README.md)"},
   });
 }
@@ -81,6 +98,8 @@ int run(int argc, char** argv) {
   o.plots = !no_plots;
   if (*guidance) o.guidance_percent = guidance_percent;
 
+  install_stop_handlers();
+  o.stop_signals = &g_stop_signals;
   const SessionResult r = run_session(o);
   if (r.end != SessionEnd::kRefused) std::fputs(format_session_report(r).c_str(), stdout);
   if (r.end != SessionEnd::kCompleted) {

@@ -37,15 +37,19 @@ constexpr double kEncoderJumpRad = 10.0 * std::numbers::pi / 180.0;
 class SessionHook final : public CycleHook {
  public:
   SessionHook(const SessionOptions& o, const BoardConfig& board, hal::PlantHardware* plant, VirtualClock* vclock,
-              hal::TimeNs period_ns, Supervisor* supervisor)
+              hal::TimeNs period_ns, Supervisor* supervisor, ControlCycle* cycle)
       : board_(board), plant_(plant), vclock_(vclock), period_ns_(period_ns), user_(o.test_hook),
-        probe_(o.probe), supervisor_(supervisor) {
+        probe_(o.probe), supervisor_(supervisor), cycle_(cycle), stop_signals_(o.stop_signals) {
     for (const Injection& i : o.injections) injections_.push_back({i, false, 0.0});
     for (const PatientTorque& p : o.patient_torques) torques_.push_back({p, false});
   }
 
   void before_cycle(std::uint64_t index, double t_s) noexcept override {
     t_s_ = t_s;
+    if (stop_signals_ != nullptr) {
+      const int n = stop_signals_->load(std::memory_order_relaxed);
+      if (n > 0) cycle_->request_operator_stop(n >= 2);
+    }
     if (user_ != nullptr) user_->before_cycle(index, t_s);
     for (auto& p : injections_) {
       if (p.applied || t_s + 1e-9 < p.injection.t_s) continue;
@@ -123,6 +127,8 @@ class SessionHook final : public CycleHook {
   CycleHook* user_;
   SessionProbe* probe_;
   Supervisor* supervisor_;
+  ControlCycle* cycle_;
+  const std::atomic<int>* stop_signals_;
   double t_s_ = 0.0;  // this cycle's loop time, for the probe
   MonotonicClock wall_;
   std::vector<Pending> injections_;
@@ -189,6 +195,7 @@ const char* session_end_name(SessionEnd e) noexcept {
     case SessionEnd::kFault: return "fault";
     case SessionEnd::kError: return "error";
     case SessionEnd::kTelemetryLost: return "telemetry-lost";
+    case SessionEnd::kStopped: return "stopped";
   }
   return "unknown";
 }
@@ -383,7 +390,7 @@ SessionResult run_session(const SessionOptions& o) {
   if (o.stall_telemetry_consumer) telemetry->set_paused(true);
 
   const hal::TimeNs period_ns = static_cast<hal::TimeNs>(std::llround(1e9 * period_s));
-  SessionHook hook(o, board, backend.plant, r.realtime ? nullptr : &vclock, period_ns, &supervisor);
+  SessionHook hook(o, board, backend.plant, r.realtime ? nullptr : &vclock, period_ns, &supervisor, &cycle);
   LoopOptions lopt;
   lopt.rate_hz = board.loop.rate_hz;
   lopt.max_cycles = max_cycles;
@@ -464,6 +471,11 @@ SessionResult run_session(const SessionOptions& o) {
     r.end = SessionEnd::kError;
     r.reason = "the session did not end within its time cap of " + std::to_string(cap_s) + " s (lifecycle phase " +
                lifecycle_phase_name(cycle.phase()) + ")";
+  } else if (cycle.phase() == LifecyclePhase::kDone && cycle.operator_stopped()) {
+    r.end = SessionEnd::kStopped;
+    r.reason = cycle.operator_powered_off()
+                   ? "stopped by a second signal: the drives were powered off at once (stop category 0)"
+                   : "stopped by a signal: a controlled stop, then the drives off (stop category 1)";
   } else if (cycle.phase() == LifecyclePhase::kDone) {
     r.end = SessionEnd::kCompleted;
   } else if (cycle.phase() == LifecyclePhase::kFault) {

@@ -7,6 +7,7 @@
 //   measured pose (refused -> nothing is enabled, nothing moves); loop until the lifecycle
 //   ends; telemetry (in memory and/or DIR/telemetry.csv), summary.json and plots.
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -71,6 +72,9 @@ struct SessionOptions {
   // incremental encoders around the plant); the wrapper owns the backend it is given.
   std::function<std::unique_ptr<hal::RobotHardware>(std::unique_ptr<hal::RobotHardware>, const BoardConfig&)>
       wrap_backend;
+  // Operator stops received so far (llrr-firmware's SIGINT/SIGTERM count), read once per
+  // cycle: 1 ends the session with a controlled stop, 2 or more power the drives off at once.
+  const std::atomic<int>* stop_signals = nullptr;
   // For tests: the free bytes under out_dir, instead of statvfs (a test cannot fill the disk).
   std::function<std::optional<std::uint64_t>(const std::string& dir)> free_disk_bytes;
 };
@@ -80,6 +84,7 @@ enum class SessionEnd : std::uint8_t {
   kRefused = 1,    // never enabled: bad board, exercise, controller, arguments...: exit 1
   kFault = 2,      // a latched fault ended it: exit 2
   kError = 3,      // anything else (time cap, an output that could not be written): exit 3
+  kStopped = 4,    // an operator's stop (SIGINT/SIGTERM) ended it: exit 4
   kTelemetryLost = 5,  // ran as planned, but telemetry records were lost: exit 5
 };
 const char* session_end_name(SessionEnd e) noexcept;

@@ -156,9 +156,27 @@ void ControlCycle::advance_lifecycle(double t_s, const SupervisorVerdict& v, con
     enter(LifecyclePhase::kFault);
     failure_ = "fault";
   }
-  const bool duration_over = plan_.duration_s > 0.0 && t_s >= plan_.duration_s;
+  const bool live = phase_ != LifecyclePhase::kDone && phase_ != LifecyclePhase::kFault &&
+                    phase_ != LifecyclePhase::kRefused;
+  if (operator_power_off_ && !operator_power_off_taken_ && live) {
+    operator_power_off_taken_ = operator_stop_taken_ = true;
+    supervisor_.request_power_off();
+    if (phase_ == LifecyclePhase::kStarting) {
+      enter(LifecyclePhase::kDone);
+    } else if (phase_ != LifecyclePhase::kDisabling) {
+      enter(LifecyclePhase::kDisabling);
+    }
+    return;
+  }
+  if (operator_stop_ && live) operator_stop_taken_ = true;
+  // An operator's stop ends the session as its duration does.
+  const bool duration_over = (plan_.duration_s > 0.0 && t_s >= plan_.duration_s) || operator_stop_;
   switch (phase_) {
     case LifecyclePhase::kStarting:
+      if (operator_stop_) {
+        enter(LifecyclePhase::kDone);  // nothing was enabled
+        break;
+      }
       // One cycle of disabled observation first: the supervisor refuses to enable a limb it
       // has not seen inside its soft limits.
       if (supervisor_.request_enable()) {
@@ -170,7 +188,9 @@ void ControlCycle::advance_lifecycle(double t_s, const SupervisorVerdict& v, con
       }
       break;
     case LifecyclePhase::kEnabling:
-      if (v.state == SafetyState::kEnabled) {
+      if (operator_stop_) {
+        if (supervisor_.request_disable()) enter(LifecyclePhase::kDisabling);
+      } else if (v.state == SafetyState::kEnabled) {
         // The limb may still be moving (sagging through the enable delay): the hold begins
         // at the measured pose and speed and brings it to rest smoothly, no step in either.
         Sample3 measured;

@@ -72,6 +72,16 @@ class ControlCycle {
     return phase_ == LifecyclePhase::kDone || phase_ == LifecyclePhase::kRefused ||
            (phase_ == LifecyclePhase::kFault && fault_epilogue_over_);
   }
+  // An operator's stop (SIGINT/SIGTERM), taken at the next step(): the first ends the session
+  // as its duration would (controlled stop, then disable: stop category 1), `immediate` powers
+  // the drives off at once (category 0). Real-time: sets flags only.
+  void request_operator_stop(bool immediate) noexcept {
+    operator_stop_ = true;
+    operator_power_off_ = operator_power_off_ || immediate;
+  }
+  // Whether an operator's stop ended (or is ending) the session, and whether at once.
+  bool operator_stopped() const noexcept { return operator_stop_taken_; }
+  bool operator_powered_off() const noexcept { return operator_power_off_taken_; }
   // Why the session did not end as planned (static text), or nullptr.
   const char* failure() const noexcept { return failure_; }
   // Phase kRefused at the start: what refused the enable (why == kNone otherwise).
@@ -96,6 +106,10 @@ class ControlCycle {
   LifecyclePhase phase_ = LifecyclePhase::kStarting;
   bool first_ = true;
   bool stop_requested_ = false;
+  bool operator_stop_ = false;
+  bool operator_power_off_ = false;
+  bool operator_stop_taken_ = false;
+  bool operator_power_off_taken_ = false;
   bool fault_epilogue_over_ = false;
   const char* failure_ = nullptr;
   EnableBlock start_refusal_{};

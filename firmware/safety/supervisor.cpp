@@ -252,6 +252,12 @@ void Supervisor::enter_fault() noexcept {
   drives_.request_disable();
 }
 
+bool Supervisor::request_power_off() noexcept {
+  if (state_ == SafetyState::kFault) return true;  // already off
+  enter_disabled();
+  return true;
+}
+
 void Supervisor::enter_disabled() noexcept {
   state_ = SafetyState::kDisabled;
   stop_pending_ = false;

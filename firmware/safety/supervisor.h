@@ -169,6 +169,9 @@ class Supervisor {
   bool request_run() noexcept;      // ENABLED -> RUNNING
   bool request_stop() noexcept;     // RUNNING -> STOPPING -> ENABLED (idempotent while STOPPING)
   bool request_disable() noexcept;  // any -> DISABLED (through a controlled stop when RUNNING)
+  // Stop category 0 (IEC 60204-1) on an operator's demand: any state but FAULT -> DISABLED at
+  // once, no controlled stop first; the disabled bridges short the windings and brake.
+  bool request_power_off() noexcept;
   // FAULT -> DISABLED, clears the latch. Refused in any other state and while a condition
   // that caused or would cause a fault is still present (see README).
   bool reset() noexcept;

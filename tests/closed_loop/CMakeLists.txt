@@ -10,6 +10,9 @@ llrr_add_test(NAME test_closed_loop_refusals SOURCES test_refusals.cpp
               LIBS llrr_firmware_app nlohmann_json::nlohmann_json llrr_test_run_command
               LABELS closed_loop)
 add_dependencies(test_closed_loop_refusals llrr-firmware)
+llrr_add_test(NAME test_closed_loop_operator_stop SOURCES test_operator_stop.cpp
+              LIBS llrr_firmware_app nlohmann_json::nlohmann_json llrr_test_run_command LABELS closed_loop)
+add_dependencies(test_closed_loop_operator_stop llrr-firmware)
 llrr_add_test(NAME test_closed_loop_session_start SOURCES test_session_start.cpp
               LIBS llrr_firmware_app nlohmann_json::nlohmann_json LABELS closed_loop)
 
