@@ -55,9 +55,13 @@ int run(int argc, char** argv) {
   app.add_option("--board", o.board_path, "board file, e.g. boards/sim/board.yaml")
       ->required()
       ->check(llrr::cli::non_empty());
-  app.add_option("--exercise", o.exercise, "built-in exercise (cpm-knee, gait, ...) or an exercise YAML file")
-      ->required()
-      ->check(llrr::cli::non_empty());
+  CLI::Option* exercise_opt =
+      app.add_option("--exercise", o.exercise,
+                     "built-in exercise (cpm-knee, gait, ...) or an exercise YAML file (required unless --home)")
+          ->check(llrr::cli::non_empty());
+  app.add_flag("--home", o.home,
+               "home the joints against their end stops first (a commissioning board without joint sensors, "
+               "incremental encoders); alone, without --exercise, the session ends once homed");
   app.add_option("--out", o.out_dir, "output directory: telemetry.csv, summary.json, PNG plots")
       ->required()
       ->check(llrr::cli::non_empty());
@@ -89,6 +93,7 @@ int run(int argc, char** argv) {
     for (const std::string& s : injects) o.injections.push_back(parse_injection(s));
     for (const std::string& s : torques) o.patient_torques.push_back(parse_patient_torque(s));
     if (*start_q_opt) o.start_q_deg = parse_start_q_deg(start_q);
+    if (!*exercise_opt && !o.home) throw CLI::RequiredError("--exercise (or --home alone, to home the joints)");
   } catch (const CLI::ParseError& e) {
     return llrr::cli::exit_for(app, e, 1);
   } catch (const std::invalid_argument& e) {

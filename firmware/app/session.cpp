@@ -236,6 +236,9 @@ SessionResult run_session(const SessionOptions& o) {
     return out;
   };
 
+  // Homing: --home only where it applies; a board that needs it is refused without it.
+  if (auto why = homing_refusal(board, o.home)) return refuse(*why);
+
   // The patient: their leg goes into the controller's model, their range and speed caps
   // tighten the board's limits (none on a commissioning board: no patient is attached).
   if (board.commissioning) {
@@ -285,11 +288,26 @@ SessionResult run_session(const SessionOptions& o) {
   hal::Clock& clock = r.realtime ? static_cast<hal::Clock&>(mclock) : static_cast<hal::Clock&>(vclock);
 
   // Where the joints are, drives disabled: nothing is planned or enabled before.
-  const ReferencingOutcome referencing = reference_joints(board, *backend.hardware, clock);
-  r.referencing = ReferencingRecord{referencing.method, referencing.t_s, referencing.ok};
+  const ReferencingOutcome referencing = reference_joints(board, *backend.hardware, clock, o.home);
+  r.referencing = ReferencingRecord{referencing.method, referencing.t_s, referencing.ok, referencing.failure,
+                                    referencing.failure_joint};
   if (!referencing.ok) {
     backend.hardware->stop();
-    return refuse("not referenced (" + referencing.method + "): " + referencing.why);
+    if (!referencing.moved) return refuse("not referenced (" + referencing.method + "): " + referencing.why);
+    // Homing moved the joints before it failed: a fault, with what the limb really did.
+    if (backend.plant != nullptr) r.truth = plant_truth(*backend.plant);
+    r.end = SessionEnd::kFault;
+    r.reason = "homing failed: " + referencing.why;
+    if (!o.out_dir.empty()) write_session_files(o.out_dir, r, false);
+    return r;
+  }
+  if (o.home && !exercise) {
+    // --home alone: the joints are homed, nothing else is asked for.
+    backend.hardware->stop();
+    if (backend.plant != nullptr) r.truth = plant_truth(*backend.plant);
+    r.end = SessionEnd::kCompleted;
+    if (!o.out_dir.empty()) write_session_files(o.out_dir, r, false);
+    return r;
   }
   board.estimator.zero_offset_counts = referencing.zero_offset_counts;
   // The measured pose: the exercise is planned (and checked) from here.
@@ -404,7 +422,8 @@ SessionResult run_session(const SessionOptions& o) {
   // On the real clock, setting up took real time that the simulated limb would have spent
   // falling with its drives off; put the simulated limb back at rest so the session starts
   // where the exercise was planned from (the plant's time origin is the loop's first read).
-  if (backend.plant != nullptr && r.realtime) backend.plant->start();
+  // Not after homing: the restart would put the encoders back to their power-up counts.
+  if (backend.plant != nullptr && r.realtime && referencing.method != "homing") backend.plant->start();
   if (r.realtime) {
     RealtimeRequest rq;
     rq.fifo_priority = board.loop.fifo_priority;

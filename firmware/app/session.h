@@ -56,6 +56,9 @@ struct SessionOptions {
   std::vector<PatientTorque> patient_torques;
   std::string world;  // plant backend: the world file, instead of the board's backend.plant.world
   std::optional<std::array<double, 3>> start_q_deg;  // plant backend: the start pose (model deg)
+  // --home: home the joints against their end stops first (a commissioning board without
+  // joint sensors, incremental encoders); with no exercise the session ends after homing.
+  bool home = false;
   std::string out_dir;             // empty: no files at all
   bool plots = true;               // PNGs into out_dir (needs gnuplot)
   bool keep_telemetry = true;      // SessionResult::telemetry holds every record
@@ -113,6 +116,8 @@ struct ReferencingRecord {
   std::string method;  // joint-sensor | absolute | homing
   double t_s = 0.0;    // from the first feedback read, before the loop's t = 0
   bool ok = false;
+  std::string failure;  // homing: what ended it (homing-travel-limit, ...); empty: none
+  int failure_joint = -1;
 };
 
 struct SessionResult {

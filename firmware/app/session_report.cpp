@@ -106,7 +106,14 @@ std::string summary_json(const SessionResult& r) {
   j["patient"] = patient_json(r.patient);
   j["referencing"] = r.referencing ? json{{"method", r.referencing->method},
                                           {"t_s", r.referencing->t_s},
-                                          {"ok", r.referencing->ok}}
+                                          {"ok", r.referencing->ok},
+                                          {"failure", r.referencing->failure.empty()
+                                                          ? json(nullptr)
+                                                          : json(r.referencing->failure)},
+                                          {"failure_joint", r.referencing->failure_joint >= 0
+                                                                ? json(hal::kJointNames[static_cast<std::size_t>(
+                                                                      r.referencing->failure_joint)])
+                                                                : json(nullptr)}}
                                    : json(nullptr);
   json faults = json::array();
   for (const SessionFault& f : r.faults) {

@@ -256,6 +256,10 @@ void visit_board_config(ConfigReader& r, const std::string& base_dir, BoardConfi
   visit_estimator(r.child("estimator"), c.estimator);
   visit_limits(r.required_child("limits"), c.limits);
   visit_motor_thermal(r.child("motor_thermal"), c.limits.winding);
+  if (r.has("homing")) {
+    c.homing.emplace();
+    visit_homing_config(r.child("homing"), c.limits, *c.homing);
+  }
   {
     ConfigReader ctrl = r.child("controller");
     if (ctrl.has("supply_V")) ctrl.fail("supply_V", "", "set supply_V once, at the top level of the board file");

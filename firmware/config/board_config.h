@@ -11,6 +11,7 @@
 
 #include "firmware/control/controller_config.h"
 #include "firmware/estimation/estimator_config.h"
+#include "firmware/referencing/homing_config.h"
 #include "firmware/safety/supervisor.h"
 #include "sim/params/robot_params.h"
 #include "sim/plant/plant.h"
@@ -93,6 +94,8 @@ struct BoardConfig {
   // No patient is attached (commissioning, a bench, the plant without a patient): the
   // controller's model is the robot alone, --patient is refused, --home is allowed.
   bool commissioning = false;
+  // Absent: the board cannot be homed against its end stops (firmware/README.md, "Referencing").
+  std::optional<HomingBoardConfig> homing;
   double current_resolution_A = 0.01;
   EstimatorConfig estimator{};  // geometry filled from encoders + robot
   SafetyLimits limits{};
