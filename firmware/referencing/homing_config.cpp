@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <string>
 
@@ -22,7 +23,14 @@ constexpr double kStopBeyondHardMax_deg = 30.0;
 // enable a joint outside them.
 constexpr double kParkMargin_deg = 1.0;
 
-std::string deg_text(double rad) { return std::to_string(rad / kDeg); }
+// Shortest readable form of a number for messages (4, 0.35, 1e-05).
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
+std::string deg_text(double rad) { return num(rad / kDeg); }
 
 void visit_joint(ConfigReader r, const JointSafetyLimits& l, HomingJointConfig& c) {
   std::string stop;
@@ -48,8 +56,8 @@ void visit_joint(ConfigReader r, const JointSafetyLimits& l, HomingJointConfig& 
   c.current_cap_A = std::min(1.5 * c.current_threshold_A, l.current_max_A);
   r.number("current_cap_A", c.current_cap_A, 0.1, l.current_max_A, "A (at most the joint's limits.current_max_A)");
   if (!(c.current_cap_A >= 1.1 * c.current_threshold_A)) {
-    r.fail("current_cap_A", std::to_string(c.current_cap_A),
-           "must be at least 1.1 x current_threshold_A = " + std::to_string(1.1 * c.current_threshold_A) +
+    r.fail("current_cap_A", num(c.current_cap_A),
+           "must be at least 1.1 x current_threshold_A = " + num(1.1 * c.current_threshold_A) +
                " A: the contact current must reach the threshold whatever the winding's resistance");
   }
 
@@ -65,10 +73,10 @@ void visit_joint(ConfigReader r, const JointSafetyLimits& l, HomingJointConfig& 
   const double park_rad = c.at_max ? c.stop_rad - c.backoff_rad : c.stop_rad + c.backoff_rad;
   const double margin = kParkMargin_deg * kDeg;
   if (!(park_rad >= l.soft_min_rad + margin && park_rad <= l.soft_max_rad - margin)) {
-    r.fail("backoff_deg", std::to_string(backoff_deg),
+    r.fail("backoff_deg", num(backoff_deg),
            "leaves the joint at " + deg_text(park_rad) + " deg, not within its soft limits [" +
                deg_text(l.soft_min_rad) + ", " + deg_text(l.soft_max_rad) + "] deg with " +
-               std::to_string(kParkMargin_deg) + " deg to spare (the session would refuse to enable there)");
+               num(kParkMargin_deg) + " deg to spare (the session would refuse to enable there)");
   }
 
   // Default: from anywhere between the stops to this one, plus the clearing move and 5 deg.
@@ -80,8 +88,8 @@ void visit_joint(ConfigReader r, const JointSafetyLimits& l, HomingJointConfig& 
   double vmax_deg_s = std::max(2.0 * speed_deg_s, speed_deg_s + 10.0);
   r.number("velocity_max_deg_s", vmax_deg_s, 1.0, 2000.0, "deg/s");
   if (!(vmax_deg_s >= 1.5 * speed_deg_s)) {
-    r.fail("velocity_max_deg_s", std::to_string(vmax_deg_s),
-           "must be at least 1.5 x approach_speed_deg_s = " + std::to_string(1.5 * speed_deg_s) +
+    r.fail("velocity_max_deg_s", num(vmax_deg_s),
+           "must be at least 1.5 x approach_speed_deg_s = " + num(1.5 * speed_deg_s) +
                " deg/s (tracking overshoot must not trip it)");
   }
   c.velocity_max_rad_s = vmax_deg_s * kDeg;
@@ -92,8 +100,8 @@ void visit_joint(ConfigReader r, const JointSafetyLimits& l, HomingJointConfig& 
   r.number("timeout_s", c.timeout_s, 0.1, 600.0, "s");
   const double needed_s = (backoff_deg + 2.0) / speed_deg_s + c.hold_s;
   if (!(c.timeout_s > needed_s)) {
-    r.fail("timeout_s", std::to_string(c.timeout_s),
-           "shorter than the clearing move and the back-off alone (" + std::to_string(needed_s) + " s)");
+    r.fail("timeout_s", num(c.timeout_s),
+           "shorter than the clearing move and the back-off alone (" + num(needed_s) + " s)");
   }
   r.finish();
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "firmware/loop/cycle_pacer.h"
 #include "firmware/referencing/homing.h"
@@ -12,6 +13,13 @@ namespace llrr::firmware {
 namespace {
 
 constexpr double kRadToDeg = 57.29577951308232;
+
+// Shortest readable form of a number for messages (4, 0.35, 1e-05).
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
 
 // The homing run's plan from the board: its homing: section, the drives of its robot
 // description, its limits and loop.
@@ -56,21 +64,21 @@ std::string describe_failure(const HomingCycle& h, const BoardConfig& board, dou
   const int j = h.failure_joint();
   std::string what = std::string(homing_failure_name(f));
   if (j >= 0) what += std::string(" on the ") + hal::kJointNames[static_cast<std::size_t>(j)];
-  what += " at t = " + std::to_string(t_s) + " s";
+  what += " at t = " + num(t_s) + " s";
   const double v = h.failure_value();
   switch (f) {
     case HomingFailure::kTravelLimit:
-      what += ": moved " + std::to_string(v * kRadToDeg) + " deg from where homing found it without meeting its stop (travel_max_deg " +
-              std::to_string(board.homing->joints[static_cast<std::size_t>(j)].travel_max_rad * kRadToDeg) +
+      what += ": moved " + num(v * kRadToDeg) + " deg from where homing found it without meeting its stop (travel_max_deg " +
+              num(board.homing->joints[static_cast<std::size_t>(j)].travel_max_rad * kRadToDeg) +
               "): is the stop where homing.stop_deg says?";
       break;
     case HomingFailure::kBlocked:
-      what += ": the joint met resistance " + std::to_string(v * kRadToDeg) +
+      what += ": the joint met resistance " + num(v * kRadToDeg) +
               " deg from where homing found it, before it could reach its stop (blocked, or an obstacle)";
       break;
-    case HomingFailure::kTimeout: what += ": the joint's homing took " + std::to_string(v) + " s"; break;
-    case HomingFailure::kOvercurrent: what += ": measured " + std::to_string(v) + " A"; break;
-    case HomingFailure::kOverspeed: what += ": " + std::to_string(v * kRadToDeg) + " deg/s"; break;
+    case HomingFailure::kTimeout: what += ": the joint's homing took " + num(v) + " s"; break;
+    case HomingFailure::kOvercurrent: what += ": measured " + num(v) + " A"; break;
+    case HomingFailure::kOverspeed: what += ": " + num(v * kRadToDeg) + " deg/s"; break;
     default: break;
   }
   return what + "; the drives were disabled";
@@ -112,7 +120,7 @@ void run_homing(const BoardConfig& board, hal::RobotHardware& hardware, hal::Clo
   }
   if (!cycle.done()) {
     out.failure = "homing-timeout";
-    out.why = "homing did not end within its cap of " + std::to_string(cap_s) + " s; the drives were disabled";
+    out.why = "homing did not end within its cap of " + num(cap_s) + " s; the drives were disabled";
     return;
   }
   out.failure = homing_failure_name(cycle.failure());
