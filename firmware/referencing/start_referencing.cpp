@@ -21,44 +21,6 @@ std::string num(double v) {
   return b;
 }
 
-// The homing run's plan from the board: its homing: section, the drives of its robot
-// description, its limits and loop.
-HomingPlan homing_plan(const BoardConfig& board) {
-  HomingPlan p;
-  p.joints = board.homing->joints;
-  p.period_s = 1.0 / board.loop.rate_hz;
-  p.supply_V = board.supply_V;
-  p.direction = board.encoders.direction;
-  p.estimator = board.estimator;
-  p.enable_timeout_ns = board.limits.enable_timeout_ns;
-  p.stale_timeout_ns = board.limits.stale_timeout_ns;
-  p.max_consecutive_overruns = board.limits.max_consecutive_overruns;
-  // The largest inertia each joint carries over the distal joints' hard ranges (the robot
-  // alone: homing runs with no patient), plus the rotor's through the gearbox.
-  const sim::RigidModel model(board.robot);
-  Vec3 inertia = Vec3::Zero();
-  for (int a = 0; a <= 8; ++a) {
-    for (int b = 0; b <= 8; ++b) {
-      const auto& lk = board.limits.joints[1];
-      const auto& la = board.limits.joints[2];
-      const Vec3 q(0.0, lk.hard_min_rad + (lk.hard_max_rad - lk.hard_min_rad) * a / 8.0,
-                   la.hard_min_rad + (la.hard_max_rad - la.hard_min_rad) * b / 8.0);
-      const Mat3 m = model.mass_matrix(q);
-      for (int j = 0; j < 3; ++j) inertia[j] = std::max(inertia[j], m(j, j));
-    }
-  }
-  for (int j = 0; j < 3; ++j) {
-    const auto k = static_cast<std::size_t>(j);
-    const auto& d = board.robot.drives[k];
-    p.resistance_Ohm[j] = d.resistance_Ohm;
-    p.back_emf_V_s_rad[j] = d.back_emf_V_s * d.gear_ratio;
-    p.torque_per_amp_Nm_A[j] = d.torque_constant_Nm_A * d.gear_ratio;
-    p.inertia_kg_m2[j] = inertia[j] + d.gear_ratio * d.gear_ratio * d.rotor_inertia_kg_m2;
-    p.current_limit_A[k] = board.limits.joints[k].current_max_A;
-  }
-  return p;
-}
-
 std::string describe_failure(const HomingCycle& h, const BoardConfig& board, double t_s) {
   const HomingFailure f = h.failure();
   const int j = h.failure_joint();
@@ -129,6 +91,42 @@ void run_homing(const BoardConfig& board, hal::RobotHardware& hardware, hal::Clo
 }
 
 }  // namespace
+
+HomingPlan homing_plan(const BoardConfig& board) {
+  HomingPlan p;
+  p.joints = board.homing->joints;
+  p.period_s = 1.0 / board.loop.rate_hz;
+  p.supply_V = board.supply_V;
+  p.direction = board.encoders.direction;
+  p.estimator = board.estimator;
+  p.enable_timeout_ns = board.limits.enable_timeout_ns;
+  p.stale_timeout_ns = board.limits.stale_timeout_ns;
+  p.max_consecutive_overruns = board.limits.max_consecutive_overruns;
+  // The largest inertia each joint carries over the distal joints' hard ranges (the robot
+  // alone: homing runs with no patient), plus the rotor's through the gearbox.
+  const sim::RigidModel model(board.robot);
+  Vec3 inertia = Vec3::Zero();
+  for (int a = 0; a <= 8; ++a) {
+    for (int b = 0; b <= 8; ++b) {
+      const auto& lk = board.limits.joints[1];
+      const auto& la = board.limits.joints[2];
+      const Vec3 q(0.0, lk.hard_min_rad + (lk.hard_max_rad - lk.hard_min_rad) * a / 8.0,
+                   la.hard_min_rad + (la.hard_max_rad - la.hard_min_rad) * b / 8.0);
+      const Mat3 m = model.mass_matrix(q);
+      for (int j = 0; j < 3; ++j) inertia[j] = std::max(inertia[j], m(j, j));
+    }
+  }
+  for (int j = 0; j < 3; ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    const auto& d = board.robot.drives[k];
+    p.resistance_Ohm[j] = d.resistance_Ohm;
+    p.back_emf_V_s_rad[j] = d.back_emf_V_s * d.gear_ratio;
+    p.torque_per_amp_Nm_A[j] = d.torque_constant_Nm_A * d.gear_ratio;
+    p.inertia_kg_m2[j] = inertia[j] + d.gear_ratio * d.gear_ratio * d.rotor_inertia_kg_m2;
+    p.current_limit_A[k] = board.limits.joints[k].current_max_A;
+  }
+  return p;
+}
 
 std::optional<std::string> homing_refusal(const BoardConfig& board, bool home) {
   const bool needs_homing = !board.joint_sensors && !board.encoders.absolute;

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "firmware/config/board_config.h"
+#include "firmware/referencing/homing.h"
 #include "firmware/referencing/joint_sensor_geometry.h"
 #include "hal/clock.h"
 #include "hal/robot_hardware.h"
@@ -40,6 +41,10 @@ struct ReferencingOutcome {
 // The board's joint sensors as the referencer and the cross-check read them (present = false
 // when the board has none). The conversion window is centred on each joint's hard range.
 JointSensorGeometry joint_sensor_geometry(const BoardConfig& board);
+
+// The homing run's plan from a board with a homing: section: that section, the drives of its
+// robot description, its limits and loop.
+HomingPlan homing_plan(const BoardConfig& board);
 
 // Why --home cannot apply to this board (joint sensors, absolute encoders, a patient
 // attached, no homing: section), or why the board cannot start without it; nothing if fine.

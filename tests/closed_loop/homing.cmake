@@ -4,3 +4,5 @@ llrr_add_test(NAME test_closed_loop_homing SOURCES ${CMAKE_CURRENT_LIST_DIR}/tes
               LIBS llrr_firmware_app nlohmann_json::nlohmann_json llrr_test_run_command
               LABELS closed_loop TIMEOUT 300)
 add_dependencies(test_closed_loop_homing llrr-firmware)
+llrr_add_test(NAME test_closed_loop_homing_realtime SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_homing_realtime.cpp
+              LIBS llrr_firmware_app llrr_test_allocation_counter LABELS closed_loop)
