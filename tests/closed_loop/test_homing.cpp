@@ -15,7 +15,8 @@
 // - the cpm-knee session that follows completes without a jump at its start;
 // - refusals (no --home, a patient attached, joint sensors, absolute encoders, bad values);
 // - a stop missing from the world ends in homing-travel-limit, a clamped joint in
-//   homing-blocked, each on that joint, exit 2, and the joints not being homed stayed put.
+//   homing-blocked, a joint given too little time in homing-timeout, each on that joint,
+//   exit 2, and the joints not being homed stayed put.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -335,6 +336,22 @@ TEST(Homing, AClampedJointEndsInBlockedOnThatJointAndNothingElseMoves) {
   EXPECT_GT(r.truth->min_q_deg[0], -90.0 - kStayedPut_deg);
   EXPECT_LT(r.truth->max_q_deg[0], -90.0 + kStayedPut_deg);
   EXPECT_NEAR(r.truth->final_q_deg[2], 118.0, kStayedPut_deg);
+}
+
+TEST(Homing, AJointThatTakesLongerThanItsTimeoutEndsInTimeoutOnThatJoint) {
+  // The knee needs 2 s from the neutral to its stop 10 deg away at 5 deg/s; give it 1 s.
+  SessionOptions o = homing_options("cpm-knee");
+  o.edit_board = [](BoardConfig& b) { b.homing->joints[1].timeout_s = 1.0; };
+  const SessionResult r = run_session(o);
+  ASSERT_EQ(r.end, SessionEnd::kFault) << r.reason;
+  ASSERT_TRUE(r.referencing.has_value());
+  EXPECT_EQ(r.referencing->failure, "homing-timeout");
+  EXPECT_EQ(r.referencing->failure_joint, 1);
+  EXPECT_NE(r.reason.find("homing-timeout on the knee"), std::string::npos) << r.reason;
+  ASSERT_TRUE(r.truth.has_value());
+  EXPECT_EQ(r.truth->end_stop_peak_torque_Nm[1], 0.0) << "the knee never reached its stop";
+  EXPECT_GT(r.truth->min_q_deg[0], -90.0 - kStayedPut_deg);
+  EXPECT_LT(r.truth->max_q_deg[0], -90.0 + kStayedPut_deg);
 }
 
 TEST(Homing, CliHomeAloneHomesAndWithoutHomeTheBoardIsRefused) {
