@@ -279,6 +279,27 @@ TEST(Homing, BadHomingValuesAreRefusedNamingFileKeyAndValue) {
   }
 }
 
+TEST(Homing, TheDefaultsParkInsideTheSoftLimitsAndReachTheStopFromTheOtherOne) {
+  const BoardConfig b = load_board_config(kHomingBoard);
+  ASSERT_TRUE(b.homing.has_value());
+  for (std::size_t j = 0; j < 3; ++j) {
+    SCOPED_TRACE(hal::kJointNames[j]);
+    const HomingJointConfig& h = b.homing->joints[j];
+    const JointSafetyLimits& l = b.limits.joints[j];
+    // The back-off ends where the session may enable: inside the soft limits.
+    const double park = h.at_max ? h.stop_rad - h.backoff_rad : h.stop_rad + h.backoff_rad;
+    EXPECT_GT(park, l.soft_min_rad);
+    EXPECT_LT(park, l.soft_max_rad);
+    // From the other stop (3 deg beyond the other hard limit in the world) the joint clears
+    // 2 deg and then travels to this stop: within the travel limit.
+    const double other = h.at_max ? l.hard_min_rad - 3.0 / kDeg : l.hard_max_rad + 3.0 / kDeg;
+    EXPECT_GT(h.travel_max_rad, std::fabs(h.stop_rad - other) + 2.0 / kDeg);
+    // And within the time: clear, travel at the approach speed, back off.
+    EXPECT_GT(h.timeout_s, (h.travel_max_rad + 2.0 / kDeg + h.backoff_rad) / h.approach_rad_s);
+    EXPECT_GE(h.velocity_max_rad_s, 1.5 * h.approach_rad_s);
+  }
+}
+
 // The joints that were not being homed when it failed: the ankle (homed first, parked) and
 // the hip (not yet homed) stayed where they were, within this (the knee's motion couples
 // into them through the leg's dynamics; the holds take it up).
