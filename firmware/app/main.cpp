@@ -35,7 +35,7 @@ std::string exit_codes() {
   return llrr::cli::exit_codes_footer({
       {0, "completed as planned"},
       {1, "refused: bad arguments, board, exercise or controller (nothing was enabled, nothing moved)"},
-      {2, "ended by a latched fault (or a failed --home)"},
+      {2, "ended by a latched fault"},
       {3, "other error (files, the session's time cap, internal)"},
       {4, "stopped by SIGINT/SIGTERM: a controlled stop, then the drives off (a second signal: off at once)"},
       {5, "completed, but telemetry records were lost (see Records in firmware/README.md)"},
