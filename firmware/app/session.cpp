@@ -288,7 +288,7 @@ SessionResult run_session(const SessionOptions& o) {
   hal::Clock& clock = r.realtime ? static_cast<hal::Clock&>(mclock) : static_cast<hal::Clock&>(vclock);
 
   // Where the joints are, drives disabled: nothing is planned or enabled before.
-  const ReferencingOutcome referencing = reference_joints(board, *backend.hardware, clock, o.home);
+  const ReferencingOutcome referencing = reference_joints(board, *backend.hardware, clock, o.home, o.stop_signals);
   r.referencing = ReferencingRecord{referencing.method, referencing.t_s, referencing.ok, referencing.failure,
                                     referencing.failure_joint};
   if (!referencing.ok) {
@@ -296,8 +296,9 @@ SessionResult run_session(const SessionOptions& o) {
     if (!referencing.moved) return refuse("not referenced (" + referencing.method + "): " + referencing.why);
     // Homing moved the joints before it failed: a fault, with what the limb really did.
     if (backend.plant != nullptr) r.truth = plant_truth(*backend.plant);
-    r.end = SessionEnd::kFault;
-    r.reason = "homing failed: " + referencing.why;
+    const bool stopped = referencing.failure == homing_failure_name(HomingFailure::kOperatorStop);
+    r.end = stopped ? SessionEnd::kStopped : SessionEnd::kFault;
+    r.reason = (stopped ? "stopped by a signal during homing: " : "homing failed: ") + referencing.why;
     if (!o.out_dir.empty()) write_session_files(o.out_dir, r, false);
     return r;
   }

@@ -30,6 +30,7 @@ const char* homing_failure_name(HomingFailure f) noexcept {
     case HomingFailure::kEstop: return "homing-estop";
     case HomingFailure::kOverruns: return "homing-overruns";
     case HomingFailure::kNonFinite: return "homing-non-finite";
+    case HomingFailure::kOperatorStop: return "homing-stopped";
   }
   return "unknown";
 }
@@ -250,6 +251,10 @@ void HomingCycle::step(hal::TimeNs now_ns, double dt_s, int consecutive_overruns
   }
   if (phase_ == Phase::kDisabling) {
     phase_ = Phase::kDone;  // releasing enable disables the bridges at once
+    return;
+  }
+  if (stop_requested_) {
+    fail(HomingFailure::kOperatorStop, -1, 0.0, now_ns);
     return;
   }
   if (!protections(now_ns, consecutive_overruns, fb)) return;

@@ -47,6 +47,7 @@ enum class HomingFailure : std::uint8_t {
   kEstop,
   kOverruns,       // loop.max_consecutive_overruns in a row
   kNonFinite,      // a non-finite measurement or command
+  kOperatorStop,   // the operator stopped the session (SIGINT/SIGTERM): released at once
 };
 // "homing-travel-limit", "homing-timeout", ... (stable names: summary.json and messages).
 const char* homing_failure_name(HomingFailure f) noexcept;
@@ -88,6 +89,9 @@ class HomingCycle {
   void step(hal::TimeNs now_ns, double dt_s, int consecutive_overruns, const hal::Feedback& fb,
             hal::Command& cmd) noexcept;
 
+  // Real-time: the operator's stop; the next step() releases every drive.
+  void request_operator_stop() noexcept { stop_requested_ = true; }
+
   Phase phase() const noexcept { return phase_; }
   bool done() const noexcept { return phase_ == Phase::kDone || phase_ == Phase::kFailed; }
   bool moved() const noexcept { return enabled_once_; }  // the drives were enabled
@@ -114,6 +118,7 @@ class HomingCycle {
   Phase phase_ = Phase::kEnabling;
   bool first_ = true;
   bool enabled_once_ = false;
+  bool stop_requested_ = false;
   hal::TimeNs phase_t0_ns_ = 0;
   std::size_t step_ = 0;  // index into plan_.order
   Stage stage_ = Stage::kClear;

@@ -47,7 +47,8 @@ std::string describe_failure(const HomingCycle& h, const BoardConfig& board, dou
 }
 
 // Homes every joint, drives on, at the loop's rate on the session's clock.
-void run_homing(const BoardConfig& board, hal::RobotHardware& hardware, hal::Clock& clock, ReferencingOutcome& out) {
+void run_homing(const BoardConfig& board, hal::RobotHardware& hardware, hal::Clock& clock,
+                const std::atomic<int>* stop_signals, ReferencingOutcome& out) {
   HomingCycle cycle(homing_plan(board));
   const auto period_ns = static_cast<hal::TimeNs>(std::llround(1e9 / board.loop.rate_hz));
   double cap_s = 5.0;
@@ -66,6 +67,7 @@ void run_homing(const BoardConfig& board, hal::RobotHardware& hardware, hal::Clo
                                    2e-9 * static_cast<double>(period_ns));
     last = now;
     hardware.read(now, out.last);
+    if (stop_signals != nullptr && stop_signals->load(std::memory_order_relaxed) > 0) cycle.request_operator_stop();
     cycle.step(now, dt_s, overruns, out.last, cmd);
     hardware.write(now, due + period_ns, cmd);
     overruns = pacer.finish(clock.now()) > 0 ? overruns + 1 : 0;
@@ -175,7 +177,7 @@ JointSensorGeometry joint_sensor_geometry(const BoardConfig& board) {
 }
 
 ReferencingOutcome reference_joints(const BoardConfig& board, hal::RobotHardware& hardware, hal::Clock& clock,
-                                    bool home) {
+                                    bool home, const std::atomic<int>* stop_signals) {
   ReferencingOutcome out;
   out.zero_offset_counts = board.estimator.zero_offset_counts;
   out.first_read_ns = clock.now();
@@ -191,7 +193,7 @@ ReferencingOutcome reference_joints(const BoardConfig& board, hal::RobotHardware
       out.why = *why;
       return out;
     }
-    run_homing(board, hardware, clock, out);
+    run_homing(board, hardware, clock, stop_signals, out);
     return out;
   }
   out.method = "joint-sensor";

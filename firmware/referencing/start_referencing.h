@@ -12,6 +12,7 @@
 //                 without, the session is refused.
 // Non-real-time (it builds the refusal text); the polling and the homing cycles allocate nothing.
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -52,7 +53,8 @@ std::optional<std::string> homing_refusal(const BoardConfig& board, bool home);
 
 // Reads the drives (drives disabled) until referenced or refused; homes first when the board
 // needs it and `home` is set. The backend must be started.
+// `stop_signals` (may be null): the operator's stops so far; one ends homing at once.
 ReferencingOutcome reference_joints(const BoardConfig& board, hal::RobotHardware& hardware, hal::Clock& clock,
-                                    bool home = false);
+                                    bool home = false, const std::atomic<int>* stop_signals = nullptr);
 
 }  // namespace llrr::firmware

@@ -20,6 +20,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -373,6 +374,26 @@ TEST(Homing, AJointThatTakesLongerThanItsTimeoutEndsInTimeoutOnThatJoint) {
   EXPECT_EQ(r.truth->end_stop_peak_torque_Nm[1], 0.0) << "the knee never reached its stop";
   EXPECT_GT(r.truth->min_q_deg[0], -90.0 - kStayedPut_deg);
   EXPECT_LT(r.truth->max_q_deg[0], -90.0 + kStayedPut_deg);
+}
+
+TEST(Homing, AnOperatorStopDuringHomingReleasesTheDrivesAtOnceAndEndsStopped) {
+  const std::atomic<int> signals{1};  // llrr-firmware's SIGINT/SIGTERM count
+  SessionOptions o = homing_options("cpm-knee");
+  o.stop_signals = &signals;
+  const SessionResult r = run_session(o);
+  ASSERT_EQ(r.end, SessionEnd::kStopped) << r.reason;
+  EXPECT_EQ(r.exit_code(), 4);
+  ASSERT_TRUE(r.referencing.has_value());
+  EXPECT_EQ(r.referencing->failure, "homing-stopped");
+  EXPECT_NE(r.reason.find("stopped by a signal during homing"), std::string::npos) << r.reason;
+  ASSERT_TRUE(r.truth.has_value());
+  for (std::size_t j = 0; j < 3; ++j) EXPECT_EQ(r.truth->end_stop_peak_torque_Nm[j], 0.0);
+  // Released on its first cycle: the limb moved no more than it sags in a millisecond.
+  const std::array<double, 3> start{-90, 0, 90};
+  for (std::size_t j = 0; j < 3; ++j) {
+    EXPECT_NEAR(r.truth->min_q_deg[j], start[j], 0.01);
+    EXPECT_NEAR(r.truth->max_q_deg[j], start[j], 0.01);
+  }
 }
 
 TEST(Homing, CliHomeAloneHomesAndWithoutHomeTheBoardIsRefused) {
