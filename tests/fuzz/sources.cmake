@@ -21,6 +21,7 @@ set(LLRR_FUZZ_SOURCES_can_loader ${_config_reader} hal/can_protocol/can_config.c
 set(LLRR_FUZZ_SOURCES_board_loader ${_config_reader}
   sim/params/robot_params_yaml.cpp
   firmware/config/board_config.cpp
+  firmware/referencing/homing_config.cpp
   firmware/control/controller_config.cpp
   firmware/estimation/estimator_config.cpp
   hal/can_protocol/can_config.cpp
