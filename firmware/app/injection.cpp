@@ -9,7 +9,7 @@ namespace llrr::firmware {
 namespace {
 
 constexpr const char* kInjectForms =
-    "encoder-jump:JOINT@T, encoder-freeze:JOINT@T, drive-fault:JOINT@T, overcurrent:JOINT@T, estop@T, overruns:N@T, "
+    "encoder-jump:JOINT@T, encoder-freeze:JOINT@T, drive-fault:JOINT@T, overcurrent:JOINT@T, estop@T, overruns:N@T, stall:MS@T, "
     "joint-sensor-stuck:JOINT@T, joint-sensor-jump:JOINT:DEG@T, joint-sensor-noise:JOINT:DEG[:S]@T "
     "(JOINT hip|knee|ankle, T seconds from the start, DEG degrees, S seconds)";
 constexpr double kJointSensorJumpMax_deg = 180.0;
@@ -87,6 +87,7 @@ const char* injection_kind_name(InjectionKind k) noexcept {
     case InjectionKind::kOvercurrent: return "overcurrent";
     case InjectionKind::kEstop: return "estop";
     case InjectionKind::kOverruns: return "overruns";
+    case InjectionKind::kStall: return "stall";
     case InjectionKind::kJointSensorStuck: return "joint-sensor-stuck";
     case InjectionKind::kJointSensorJump: return "joint-sensor-jump";
     case InjectionKind::kJointSensorNoise: return "joint-sensor-noise";
@@ -119,6 +120,13 @@ Injection parse_injection(const std::string& spec) {
     }
     inj.kind = InjectionKind::kOverruns;
     inj.count = static_cast<int>(n);
+    return inj;
+  }
+  if (kind == "stall") {
+    const double ms = number(opt, spec, "stall", arg, kInjectForms);
+    if (!(ms > 0.0 && ms <= 10000.0)) bad(opt, spec, "stall '" + arg + "' ms is not in (0, 10000]", kInjectForms);
+    inj.kind = InjectionKind::kStall;
+    inj.value_deg = ms;  // the stall's length in ms (the generic value field)
     return inj;
   }
   if (kind == "joint-sensor-jump" || kind == "joint-sensor-noise") return joint_sensor_value(inj, kind, arg);

@@ -13,6 +13,7 @@ enum class InjectionKind {
   kOvercurrent,    // overcurrent:JOINT@T    the current sensor reads 1.5 x the joint's limit
   kEstop,          // estop@T                the e-stop is pressed (drive power cut)
   kOverruns,       // overruns:N@T           N cycles in a row each compute 1.5 periods
+  kStall,          // stall:MS@T             one cycle computes MS ms (a preempted loop)
   // The joint-side sensor (plant backend in a world):
   kJointSensorStuck,  // joint-sensor-stuck:JOINT@T       it repeats its last reading
   kJointSensorJump,   // joint-sensor-jump:JOINT:DEG@T    its angle jumps by DEG

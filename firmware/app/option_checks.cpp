@@ -7,7 +7,7 @@ namespace {
 
 std::string seconds(double t_s) { return cli::number_g(t_s) + " s"; }
 
-bool acts_on_the_plant(InjectionKind k) { return k != InjectionKind::kOverruns; }
+bool acts_on_the_plant(InjectionKind k) { return k != InjectionKind::kOverruns && k != InjectionKind::kStall; }
 
 bool acts_on_a_joint_sensor(InjectionKind k) {
   return k == InjectionKind::kJointSensorStuck || k == InjectionKind::kJointSensorJump ||

@@ -65,9 +65,13 @@ class SessionHook final : public CycleHook {
   }
 
   void after_cycle(std::uint64_t index) noexcept override {
-    if (stall_cycles_ > 0) {
-      --stall_cycles_;
-      const hal::TimeNs stall = period_ns_ + period_ns_ / 2;
+    if (stall_cycles_ > 0 || long_stall_ns_ > 0) {
+      const hal::TimeNs stall = long_stall_ns_ > 0 ? long_stall_ns_ : period_ns_ + period_ns_ / 2;
+      if (long_stall_ns_ > 0) {
+        long_stall_ns_ = 0;
+      } else {
+        --stall_cycles_;
+      }
       if (vclock_ != nullptr) {
         vclock_->advance(stall);
       } else {
@@ -108,6 +112,7 @@ class SessionHook final : public CycleHook {
         break;
       case InjectionKind::kEstop: plant_->set_estop(true); break;
       case InjectionKind::kOverruns: stall_cycles_ += i.count; break;
+      case InjectionKind::kStall: long_stall_ns_ = static_cast<hal::TimeNs>(std::llround(i.value_deg * 1e6)); break;
       case InjectionKind::kJointSensorStuck: plant_->joint_sensor_stuck(j); break;
       case InjectionKind::kJointSensorJump: plant_->joint_sensor_jump(j, i.value_deg / kRadToDeg); break;
       case InjectionKind::kJointSensorNoise:
@@ -134,6 +139,7 @@ class SessionHook final : public CycleHook {
   std::vector<Pending> injections_;
   std::vector<PendingTorque> torques_;
   int stall_cycles_ = 0;
+  hal::TimeNs long_stall_ns_ = 0;  // stall:MS@T, once
 };
 
 struct SessionLength {
@@ -184,6 +190,9 @@ void fill_timing(const CycleStats& s, TimingSummary& t) {
   t.compute_p99_us = static_cast<double>(s.compute.percentile(0.99)) * 1e-3;
   t.compute_max_us = static_cast<double>(s.compute.max()) * 1e-3;
   t.max_consecutive_overruns = s.max_consecutive_overruns;
+  t.missed_slots = s.missed_slots;
+  t.max_missed_in_window = s.max_missed_in_window;
+  t.dt_clamped_cycles = s.dt_clamped;
 }
 
 }  // namespace
@@ -413,6 +422,7 @@ SessionResult run_session(const SessionOptions& o) {
   LoopOptions lopt;
   lopt.rate_hz = board.loop.rate_hz;
   lopt.max_cycles = max_cycles;
+  lopt.overrun_window_cycles = board.limits.overrun_window_cycles;
   ControlLoop loop(lopt, clock, *backend.hardware, cycle, telemetry.get(), &hook);
 
   // The writer thread starts first so it does not inherit the loop's real-time priority.

@@ -108,7 +108,10 @@ struct InjectionOutcome {
 struct TimingSummary {
   double period_p50_us = 0, period_p99_us = 0, period_max_us = 0;   // on the loop's clock
   double compute_p50_us = 0, compute_p99_us = 0, compute_max_us = 0;  // host time, read..write
-  int max_consecutive_overruns = 0;
+  int max_consecutive_overruns = 0;     // missed start times in a row, at most
+  std::uint64_t missed_slots = 0;       // start times missed in all (a stall through k: k)
+  std::int64_t max_missed_in_window = 0;  // the overrun window's peak (loop.overrun_window_cycles)
+  std::uint64_t dt_clamped_cycles = 0;  // cycles whose measured period was clamped to [T/2, 2T]
 };
 
 // How the joints were referenced before the session (firmware/referencing/start_referencing.h).

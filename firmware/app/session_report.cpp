@@ -143,7 +143,10 @@ std::string summary_json(const SessionResult& r) {
   j["timing"] = {{"period_p50_us", r.timing.period_p50_us},   {"period_p99_us", r.timing.period_p99_us},
                  {"period_max_us", r.timing.period_max_us},   {"compute_p50_us", r.timing.compute_p50_us},
                  {"compute_p99_us", r.timing.compute_p99_us}, {"compute_max_us", r.timing.compute_max_us},
-                 {"max_consecutive_overruns", r.timing.max_consecutive_overruns}};
+                 {"max_consecutive_overruns", r.timing.max_consecutive_overruns},
+                 {"missed_slots", r.timing.missed_slots},
+                 {"max_missed_in_window", r.timing.max_missed_in_window},
+                 {"dt_clamped_cycles", r.timing.dt_clamped_cycles}};
   json intervals = json::array();
   for (const DropInterval& d : r.telemetry_dropped_intervals) intervals.push_back({d.t_first_s, d.t_last_s, d.records});
   json windows = json::array();

@@ -1,9 +1,11 @@
 #include "firmware/config/board_config.h"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <numbers>
 
+#include "firmware/loop/overrun_window.h"
 #include "sim/params/robot_params_yaml.h"
 
 namespace llrr::firmware {
@@ -18,6 +20,12 @@ constexpr const char* kJointKeys[] = {"hip", "knee", "ankle"};
 void visit_loop(ConfigReader r, LoopConfig& c, SafetyLimits& limits) {
   r.number("rate_hz", c.rate_hz, 50.0, 10000.0, "Hz");
   r.integer("max_consecutive_overruns", limits.max_consecutive_overruns, 1, 1000);
+  r.integer("max_overruns_in_window", limits.max_overruns_in_window, 1, OverrunWindow::kMaxCycles);
+  r.integer("overrun_window_cycles", limits.overrun_window_cycles, 1, OverrunWindow::kMaxCycles);
+  if (limits.max_overruns_in_window > limits.overrun_window_cycles) {
+    r.fail("max_overruns_in_window", std::to_string(limits.max_overruns_in_window),
+           "more than the window's overrun_window_cycles (" + std::to_string(limits.overrun_window_cycles) + ")");
+  }
   r.boolean("realtime", c.realtime);
   r.integer("fifo_priority", c.fifo_priority, 0, 99);
   r.integer("cpu", c.cpu, -1, 1023);
@@ -185,7 +193,7 @@ void visit_joint_limits(ConfigReader r, JointSafetyLimits& l) {
   r.finish();
 }
 
-void visit_limits(ConfigReader r, SafetyLimits& l) {
+void visit_limits(ConfigReader r, SafetyLimits& l, double rate_hz) {
   for (std::size_t j = 0; j < 3; ++j) {
     ConfigReader jr = r.required_child(kJointKeys[j]);
     visit_joint_limits(jr, l.joints[j]);
@@ -196,6 +204,15 @@ void visit_limits(ConfigReader r, SafetyLimits& l) {
   l.frozen_min_ref_speed_rad_s = frozen_speed * kDeg;
   double stale_ms = static_cast<double>(l.stale_timeout_ns) * 1e-6;
   r.number("stale_timeout_ms", stale_ms, 0.1, 1000.0, "ms");
+  // A drive answers once per cycle: a sample is one period old when it is read, so a timeout
+  // under two periods makes every cycle stale and would refuse or fault any session.
+  const double floor_ms = 2e3 / rate_hz;
+  if (stale_ms < floor_ms) {
+    char why[160];
+    std::snprintf(why, sizeof why, "under two loop periods (2 x %.3g ms at loop.rate_hz %.6g): every sample would be stale",
+                  1e3 / rate_hz, rate_hz);
+    r.fail("stale_timeout_ms", r.has("stale_timeout_ms") ? std::to_string(stale_ms) : "<default>", why);
+  }
   l.stale_timeout_ns = static_cast<hal::TimeNs>(std::llround(stale_ms * 1e6));
   double enable_ms = static_cast<double>(l.enable_timeout_ns) * 1e-6;
   r.number("enable_timeout_ms", enable_ms, 1.0, 10000.0, "ms");
@@ -254,7 +271,7 @@ void visit_board_config(ConfigReader& r, const std::string& base_dir, BoardConfi
     cs.finish();
   }
   visit_estimator(r.child("estimator"), c.estimator);
-  visit_limits(r.required_child("limits"), c.limits);
+  visit_limits(r.required_child("limits"), c.limits, c.loop.rate_hz);
   visit_motor_thermal(r.child("motor_thermal"), c.limits.winding);
   if (r.has("homing")) {
     c.homing.emplace();

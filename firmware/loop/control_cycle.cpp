@@ -37,7 +37,7 @@ Reference ControlCycle::hold_reference(double t_s) const noexcept {
   return to_reference(catch_.eval(t_s - catch_t0_s_));
 }
 
-void ControlCycle::step(double t_s, hal::TimeNs now_ns, double dt_s, int consecutive_overruns,
+void ControlCycle::step(double t_s, hal::TimeNs now_ns, double dt_s, int consecutive_overruns, int overruns_in_window,
                         const hal::Feedback& fb, hal::Command& cmd, TelemetryRecord& rec) noexcept {
   if (first_) {
     estimator_.reset(fb);
@@ -89,6 +89,7 @@ void ControlCycle::step(double t_s, hal::TimeNs now_ns, double dt_s, int consecu
   in.reference = ref_;
   in.output = out;
   in.consecutive_overruns = consecutive_overruns;
+  in.overruns_in_window = overruns_in_window;
   in.stop_finished = exercise_ != nullptr ? (run_t0_s_ < 0.0 || exercise_->finished(t_s - run_t0_s_)) : true;
   const SupervisorVerdict v = supervisor_.update(in);
   if (v.begin_controlled_stop && exercise_ != nullptr && run_t0_s_ >= 0.0) {

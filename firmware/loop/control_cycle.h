@@ -64,7 +64,10 @@ class ControlCycle {
 
   // Real-time. One cycle at loop time `t_s` (since the session start), measured period
   // `dt_s`, with this cycle's feedback. Fills the command to write and the telemetry record.
-  void step(double t_s, hal::TimeNs now_ns, double dt_s, int consecutive_overruns, const hal::Feedback& fb,
+  // consecutive_overruns / overruns_in_window: missed start times in a row and within the
+  // overrun window, this cycle's late start included.
+  void step(double t_s, hal::TimeNs now_ns, double dt_s, int consecutive_overruns, int overruns_in_window,
+            const hal::Feedback& fb,
             hal::Command& cmd, TelemetryRecord& rec) noexcept;
 
   LifecyclePhase phase() const noexcept { return phase_; }

@@ -8,6 +8,7 @@
 #include "firmware/loop/control_cycle.h"
 #include "firmware/loop/cycle_pacer.h"
 #include "firmware/loop/cycle_stats.h"
+#include "firmware/loop/overrun_window.h"
 #include "firmware/loop/monotonic_clock.h"
 #include "firmware/telemetry/telemetry_writer.h"
 #include "hal/clock.h"
@@ -32,6 +33,7 @@ class CycleHook {
 struct LoopOptions {
   double rate_hz = 1000.0;
   std::uint64_t max_cycles = 0;  // safety cap; 0 = none
+  int overrun_window_cycles = 1000;  // W of the overrun policy (SafetyLimits)
 };
 
 class ControlLoop {
@@ -51,6 +53,8 @@ class ControlLoop {
   hal::TimeNs start_ns() const noexcept { return t0_ns_; }
 
  private:
+  void count_missed(std::int64_t slots) noexcept;
+
   LoopOptions options_;
   hal::Clock& clock_;
   hal::RobotHardware& hardware_;
@@ -61,6 +65,7 @@ class ControlLoop {
   hal::TimeNs period_ns_;
   hal::TimeNs t0_ns_ = 0;
   CycleStats stats_{};
+  OverrunWindow window_{};
   std::uint64_t io_errors_ = 0;
 };
 

@@ -22,10 +22,22 @@ class CyclePacer {
   // The cycle that was due at next_ns() ended at end_ns. Returns how many start times it
   // overran: 0 on time, 1 when it ended within one period after the next start time, k when
   // it stalled through k of them. Moves next_ns() to the next start time to use.
+  // The cycle due at next_ns() woke at wake_ns. Returns how many later start times had already
+  // passed (an oversleep or a stall before the cycle began: 0 when it woke within its slot)
+  // and moves next_ns() onto the latest of them, so finish() counts only this cycle's own
+  // overrun and a stall is counted once.
+  // A start time reached exactly is not missed (here and in finish()).
+  std::int64_t late(hal::TimeNs wake_ns) noexcept {
+    if (wake_ns <= next_ns_ + period_ns_) return 0;
+    const std::int64_t lost = (wake_ns - next_ns_ - 1) / period_ns_;
+    next_ns_ += lost * period_ns_;
+    return lost;
+  }
+
   std::int64_t finish(hal::TimeNs end_ns) noexcept {
     next_ns_ += period_ns_;
     if (end_ns <= next_ns_) return 0;
-    const std::int64_t lost = (end_ns - next_ns_) / period_ns_;
+    const std::int64_t lost = (end_ns - next_ns_ - 1) / period_ns_;
     next_ns_ += lost * period_ns_;
     return 1 + lost;
   }

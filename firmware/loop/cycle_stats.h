@@ -36,8 +36,11 @@ struct CycleStats {
   DurationHistogram compute;  // wake to the end of the cycle's work
   std::uint64_t cycles = 0;
   std::uint64_t overruns = 0;
-  int consecutive_overruns = 0;
+  int consecutive_overruns = 0;      // missed start times in a row (a stall through k counts k)
   int max_consecutive_overruns = 0;
+  std::uint64_t missed_slots = 0;    // start times missed in all (overruns and late wakes)
+  std::int64_t max_missed_in_window = 0;  // the overrun window's peak
+  std::uint64_t dt_clamped = 0;      // cycles whose measured period was clamped to [T/2, 2T]
 };
 
 }  // namespace llrr::firmware

@@ -97,7 +97,9 @@ bool Supervisor::configure(const SafetyLimits& limits, const JointGeometry& geom
       return false;
     }
   }
-  if (limits.max_consecutive_overruns < 1 || limits.frozen_encoder_cycles < 1 ||
+  if (limits.max_consecutive_overruns < 1 || limits.max_overruns_in_window < 1 ||
+      limits.overrun_window_cycles < limits.max_overruns_in_window || limits.overrun_window_cycles > 4096 ||
+      limits.frozen_encoder_cycles < 1 ||
       !(std::isfinite(limits.frozen_min_motion_rad) && limits.frozen_min_motion_rad >= 0.0) ||
       !(std::isfinite(limits.frozen_min_ref_speed_rad_s) &&
         limits.frozen_min_ref_speed_rad_s >= 0.0) ||
@@ -302,6 +304,9 @@ void Supervisor::observe(const SupervisorInput& in) noexcept {
   }
   if (in.consecutive_overruns >= limits_.max_consecutive_overruns) {
     present(FC::kOverruns, kRobotSlot, static_cast<double>(in.consecutive_overruns));
+  } else if (in.overruns_in_window >= limits_.max_overruns_in_window) {
+    // Negative: the window's count (a reader tells the two rules apart by the sign).
+    present(FC::kOverruns, kRobotSlot, -static_cast<double>(in.overruns_in_window));
   }
   if (fb != nullptr) {
     counters_.link_errors += fb->link_errors;

@@ -42,7 +42,9 @@ struct JointSafetyLimits {
 
 struct SafetyLimits {
   std::array<JointSafetyLimits, hal::kJointCount> joints{};
-  int max_consecutive_overruns = 5;
+  int max_consecutive_overruns = 5;   // N missed start times in a row ...
+  int max_overruns_in_window = 10;    // ... or M missed within the last W cycles
+  int overrun_window_cycles = 1000;   // W (at most OverrunWindow::kMaxCycles)
   int frozen_encoder_cycles = 20;       // unchanged counts while |qd_ref| is clearly nonzero
   double frozen_min_ref_speed_rad_s = 0.05;
   // ...and the back-EMF shows the joint moved more than this meanwhile (frozen_encoder.h):
@@ -83,6 +85,7 @@ struct SupervisorInput {
   Reference reference;                      // what the controller was asked to follow
   ControlOutput output;                     // what the controller wants to send
   int consecutive_overruns = 0;
+  int overruns_in_window = 0;               // missed start times within the last W cycles
   bool estop = false;                       // OR-ed with feedback->estop_pressed
   // The soft-stop reference has come to rest (ReferenceSource::finished): a controlled
   // stop may end before stop_time_s.

@@ -111,7 +111,7 @@ static void BM_ControlCycle(benchmark::State& state) {
   for (auto _ : state) {
     // Feedback of a live cycle: fresh, stamped now (the supervisor checks staleness).
     for (auto& j : fb.joints) j.sample_time_ns = now;
-    rig.cycle->step(t, now, 0.001, 0, fb, cmd, rec);
+    rig.cycle->step(t, now, 0.001, 0, 0, fb, cmd, rec);
     benchmark::DoNotOptimize(cmd);
     t += 0.001;
     now += 1'000'000;

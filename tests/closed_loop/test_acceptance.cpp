@@ -165,9 +165,12 @@ TEST(Acceptance, InjectedOverrunsAreCountedByTheLoop) {
   o.exercise = "cpm-knee";
   o.injections.push_back(parse_injection("overruns:3@1"));
   const SessionResult r = run_session(o);
-  // Three stalled cycles of 1.5 periods: three overruns, below the board's 5 in a row.
+  // Three stalled cycles of 1.5 periods: three cycles overran, and the loop fell 1.5 periods
+  // behind, so the start times 1.001 to 1.004 s passed while they ran (the fourth cycle wakes
+  // at 1.0045 s): four missed start times in a row, below the board's 5.
   EXPECT_EQ(r.overruns, 3u);
-  EXPECT_EQ(r.timing.max_consecutive_overruns, 3);
+  EXPECT_EQ(r.timing.max_consecutive_overruns, 4);
+  EXPECT_EQ(r.timing.missed_slots, 4u);
   EXPECT_EQ(r.end, SessionEnd::kCompleted) << r.reason;
 }
 

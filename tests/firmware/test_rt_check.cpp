@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "firmware/loop/cycle_pacer.h"
+#include "firmware/loop/overrun_window.h"
 #include "firmware/loop/realtime_setup.h"
 #include "firmware/rtcheck/rt_check.h"
 
@@ -28,6 +29,36 @@ TEST(CyclePacer, CountsTheStartTimesACycleOverran) {
   EXPECT_EQ(p.next_ns(), 6 * kP);  // still on the grid
   EXPECT_EQ(p.finish(6 * kP + 10), 0);
   EXPECT_EQ(p.next_ns(), 7 * kP);
+}
+
+// A cycle that wakes after later start times passed counts them at its wake, in the cycle
+// that shows them, and runs in the latest; its own overrun is then counted from there.
+TEST(CyclePacer, CountsTheStartTimesPassedBeforeACycleWoke) {
+  CyclePacer p(kP);
+  p.start(0);
+  EXPECT_EQ(p.late(kP / 2), 0);  // within its own slot
+  EXPECT_EQ(p.late(kP), 0);      // reached the next start exactly: not missed
+  EXPECT_EQ(p.next_ns(), 0);
+  EXPECT_EQ(p.late(3 * kP + kP / 2), 3);  // woke at 3.5 ms: 1, 2 and 3 ms had passed
+  EXPECT_EQ(p.next_ns(), 3 * kP);
+  EXPECT_EQ(p.finish(3 * kP + kP / 2 + 10), 0);  // its own work fits before 4 ms
+  EXPECT_EQ(p.next_ns(), 4 * kP);
+}
+
+TEST(OverrunWindow, SumsTheLastWCyclesMissedStartTimes) {
+  OverrunWindow w;
+  w.configure(4);
+  EXPECT_EQ(w.add(1), 1);
+  EXPECT_EQ(w.add(0), 1);
+  EXPECT_EQ(w.add(3), 4);
+  EXPECT_EQ(w.add(0), 4);
+  EXPECT_EQ(w.add(0), 3);  // the first cycle's 1 left the window
+  EXPECT_EQ(w.add(2), 5);
+  EXPECT_EQ(w.add(0), 2);  // the 3 left
+  w.configure(100000);     // clamped to the fixed storage
+  for (int k = 0; k < OverrunWindow::kMaxCycles; ++k) w.add(1);
+  EXPECT_EQ(w.total(), OverrunWindow::kMaxCycles);
+  EXPECT_EQ(w.add(1), OverrunWindow::kMaxCycles);
 }
 
 // Wakes `late[k]` after the k-th requested time (0 when absent).

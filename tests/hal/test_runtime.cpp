@@ -199,6 +199,27 @@ TEST(BoardConfig, ErrorsNameFileKeyValueAndRange) {
   expect_refused(board_with("soft_min_deg: -120", "soft_min_deg: -130"), {"limits.knee.soft_min_deg"});
 }
 
+// The overrun policy's window (M of W) and the stale timeout against the loop's period.
+TEST(BoardConfig, TimingPolicyIsCheckedAgainstItselfAndTheLoopPeriod) {
+  const BoardConfig b = load_board_config(board_with("max_consecutive_overruns: 5",
+                                                     "max_consecutive_overruns: 5\n  max_overruns_in_window: 20\n"
+                                                     "  overrun_window_cycles: 2000"));
+  EXPECT_EQ(b.limits.max_overruns_in_window, 20);
+  EXPECT_EQ(b.limits.overrun_window_cycles, 2000);
+  const BoardConfig d = load_board_config(kSimBoard);  // the defaults: 10 in 1000
+  EXPECT_EQ(d.limits.max_overruns_in_window, 10);
+  EXPECT_EQ(d.limits.overrun_window_cycles, 1000);
+  expect_refused(board_with("max_consecutive_overruns: 5",
+                            "max_consecutive_overruns: 5\n  max_overruns_in_window: 20\n  overrun_window_cycles: 10"),
+                 {"loop.max_overruns_in_window = 20", "more than the window's overrun_window_cycles (10)"});
+  expect_refused(board_with("max_consecutive_overruns: 5", "max_consecutive_overruns: 5\n  overrun_window_cycles: 5000"),
+                 {"loop.overrun_window_cycles", "5000", "4096"});
+  expect_refused(board_with("stale_timeout_ms: 3", "stale_timeout_ms: 1.5"),
+                 {"limits.stale_timeout_ms = 1.5", "under two loop periods (2 x 1 ms at loop.rate_hz 1000)"});
+  // At 500 Hz the same 3 ms is under two periods of 2 ms.
+  expect_refused(board_with("rate_hz: 1000", "rate_hz: 500"), {"limits.stale_timeout_ms = 3", "2 x 2 ms"});
+}
+
 TEST(BoardConfig, SocketcanSectionIsKeptUnreadForItsBackend) {
   const std::string path =
       board_with("  type: plant\n", "  type: socketcan\n  socketcan: {iface: vcan0, can: can.yaml, bogus: 1}\n");
@@ -225,6 +246,12 @@ TEST(Injection, ParsesEveryForm) {
   EXPECT_EQ(e.joint, -1);
   const Injection o = parse_injection("overruns:7@0.25");
   EXPECT_EQ(o.count, 7);
+  const Injection sl = parse_injection("stall:100.5@2");
+  EXPECT_EQ(sl.kind, InjectionKind::kStall);
+  EXPECT_DOUBLE_EQ(sl.value_deg, 100.5);  // ms
+  for (const char* bad : {"stall:0@1", "stall:-5@1", "stall:20000@1", "stall:abc@1", "stall@1"}) {
+    EXPECT_THROW(parse_injection(bad), std::invalid_argument) << bad;
+  }
   const Injection st = parse_injection("joint-sensor-stuck:ankle@0.5");
   EXPECT_EQ(st.kind, InjectionKind::kJointSensorStuck);
   EXPECT_EQ(st.joint, 2);
