@@ -23,6 +23,8 @@ supply_V: 24
 loop:
   rate_hz: 1000
   max_consecutive_overruns: 50  # VM scheduling: tolerate bursts, still catch a stalled loop
+  max_overruns_in_window: 500   # VM scheduling: half the slots of a second may go, not more
+  overrun_window_cycles: 1000
   realtime: false               # virtual time (see above); --realtime for monotonic pacing
   fifo_priority: 80
   cpu: -1
