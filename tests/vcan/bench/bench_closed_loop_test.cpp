@@ -14,6 +14,7 @@
 #include "firmware/app/session.h"
 #include "hal/can_protocol/drive_protocol.h"
 #include "hal/socketcan/frame_convert.h"
+#include "tests/vcan/bench/bench_describe.h"
 #include "tests/vcan/bench/bench_support.h"
 #include "tests/vcan/bench/bench_truth.h"
 
@@ -36,13 +37,7 @@ firmware::SessionOptions session(double duration_s) {
   return o;
 }
 
-std::string describe(const firmware::SessionResult& r) {
-  std::string s = std::string(firmware::session_end_name(r.end)) + ": " + r.reason + "; faults:";
-  for (const auto& f : r.faults) {
-    s += std::string(" ") + firmware::fault_name(f.code) + "@" + std::to_string(f.t_s) + "(j" + std::to_string(f.joint) + ")";
-  }
-  return s;
-}
+using bench::describe;
 
 TEST(BenchClosedLoop, CpmKneeTracksAsInSimulation) {
   bench::Sniffer sniff;

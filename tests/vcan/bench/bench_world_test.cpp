@@ -15,6 +15,7 @@
 
 #include "firmware/app/session.h"
 #include "tests/closed_loop/world_support.h"
+#include "tests/vcan/bench/bench_describe.h"
 #include "tests/vcan/bench/bench_support.h"
 #include "tests/vcan/bench/bench_truth.h"
 
@@ -33,13 +34,7 @@ firmware::SessionOptions bench_session(const std::string& exercise) {
   return o;
 }
 
-std::string describe(const firmware::SessionResult& r) {
-  std::string s = std::string(firmware::session_end_name(r.end)) + ": " + r.reason + "; faults:";
-  for (const auto& f : r.faults) {
-    s += std::string(" ") + firmware::fault_name(f.code) + "@" + std::to_string(f.t_s) + "(j" + std::to_string(f.joint) + ")";
-  }
-  return s;
-}
+using bench::describe;
 
 const hal::DriveProtocol& protocol() {
   static const hal::DriveProtocol p(hal::load_can_config(LLRR_SOURCE_DIR "/boards/vcan-bench/can.yaml"));
