@@ -3,6 +3,7 @@
 # closed-loop tests, the fault-injection specs, summary.json and the plots.
 add_library(llrr_firmware_app STATIC
   backend_factory.cpp
+  fault_table.cpp
   injection.cpp
   option_checks.cpp
   plant_truth.cpp

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "sim/cli/checks.h"
+#include "firmware/app/fault_table.h"
 #include "firmware/app/injection.h"
 #include "firmware/app/session.h"
 #include "firmware/app/session_report.h"
@@ -42,8 +43,26 @@ std::string exit_codes() {
   });
 }
 
+// llrr-firmware --list-faults [--json]: the table alone, no board or session.
+int list_faults(int argc, char** argv) {
+  CLI::App app{"llrr-firmware --list-faults: every fault code, its stop category, scope, reaction and reset rule"};
+  bool list = false, json = false;
+  app.add_flag("--list-faults", list, "print the fault table and exit");
+  app.add_flag("--json", json, "as JSON");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return llrr::cli::exit_for(app, e, 1);
+  }
+  std::fputs((json ? llrr::firmware::fault_table_json() : llrr::firmware::fault_table_text()).c_str(), stdout);
+  return 0;
+}
+
 int run(int argc, char** argv) {
   using namespace llrr::firmware;
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--list-faults") return list_faults(argc, argv);
+  }
   CLI::App app{"llrr-firmware: the LLRR controller, one session against the board's backend"};
   SessionOptions o;
   std::vector<std::string> injects;
@@ -70,11 +89,11 @@ int run(int argc, char** argv) {
   app.add_flag("--realtime", o.realtime, "pace on the monotonic clock (real time) instead of virtual time");
   app.add_option("--inject", injects,
                  "FAULT@T: encoder-jump:JOINT, encoder-freeze:JOINT, drive-fault:JOINT, overcurrent:JOINT, "
-                 "estop, overruns:N, joint-sensor-stuck:JOINT, joint-sensor-jump:JOINT:DEG, "
+                 "estop, overruns:N, stall:MS, joint-sensor-stuck:JOINT, joint-sensor-jump:JOINT:DEG, "
                  "joint-sensor-noise:JOINT:DEG[:S] (repeatable)");
   app.add_option("--patient-torque", torques, "JOINT:NM@T: a step of external torque from T on (repeatable)");
   app.add_option("--patient", o.patient_path,
-                 "patient profile (boards/patients/*.yaml); default: the reference patient next to the board")
+                 "patient profile (boards/patients/*.yaml); default: the reference patient (built in)")
       ->check(llrr::cli::non_empty());
   app.add_option("--world", o.world, "plant backend: the world file to simulate, instead of the board's backend.plant.world")
       ->check(llrr::cli::non_empty());
@@ -88,6 +107,10 @@ int run(int argc, char** argv) {
                      "impedance controller only: assist level in percent (0 = transparent, 100 = full guidance)")
           ->check(llrr::cli::finite_in(0.0, 100.0));
   app.add_flag("--no-plots", no_plots, "skip the PNG plots");
+  bool unused = false;
+  app.add_flag("--list-faults", unused,
+               "print every fault code with its stop category, scope, reaction and reset rule, and exit "
+               "(--json: as JSON); takes no other option");
   try {
     app.parse(argc, argv);
     for (const std::string& s : injects) o.injections.push_back(parse_injection(s));

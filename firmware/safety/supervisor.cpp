@@ -227,6 +227,8 @@ bool Supervisor::request_disable() noexcept {
   return false;
 }
 
+bool fault_blocks_reset(FaultCode code) noexcept { return (fault_bit(code) & kResetBlocking) != 0; }
+
 bool Supervisor::reset() noexcept {
   bool blocked = false;
   for (std::size_t s = 0; s < kSlots; ++s) blocked = blocked || (present_[s] & kResetBlocking) != 0;

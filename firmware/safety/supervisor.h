@@ -19,6 +19,9 @@
 
 namespace llrr::firmware {
 
+// Whether reset() is refused while this code's condition is still present (README: "Reset").
+bool fault_blocks_reset(FaultCode code) noexcept;
+
 enum class SafetyState : std::uint8_t {
   kDisabled = 0,  // drives disabled, states readable, no commands
   kEnabled = 1,   // drives enabled, holding the current pose
