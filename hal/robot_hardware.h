@@ -1,6 +1,7 @@
 #pragma once
 // The one boundary between the controller and the world (ros2_control style):
 // read() once and write() once per cycle, fixed-size data, never blocking past its deadline.
+#include "hal/can_bus_report.h"
 #include "hal/types.h"
 
 namespace llrr::hal {
@@ -21,6 +22,13 @@ class RobotHardware {
   virtual IoStatus read(TimeNs now, Feedback& out) noexcept = 0;
   // Real-time: sends the cycle's command as one batch. Non-blocking, bounded by deadline.
   virtual IoStatus write(TimeNs now, TimeNs deadline, const Command& cmd) noexcept = 0;
+
+  // Not real-time (after stop()): a CAN backend fills `out` with its bus counters and
+  // returns true; a backend without a bus returns false (summary.json `can: null`).
+  virtual bool can_report(CanBusReport& out) const noexcept {
+    (void)out;
+    return false;
+  }
 
   virtual const char* name() const noexcept = 0;
   virtual const char* error() const noexcept = 0;

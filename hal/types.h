@@ -63,9 +63,24 @@ struct JointFeedback {
 struct Feedback {
   std::array<JointFeedback, kJointCount> joints{};
   bool estop_pressed = false;  // the e-stop input, as wired to the controller
-  // Bus / transport problems seen since the last read (error frames, lost frames...).
+  // Bus / transport events since the last read that are advisories, never faults on their
+  // own (error-warning/passive transitions, protocol errors, lost or dropped frames, frames
+  // in a format the protocol does not use): counted, shown, judged by their effect (missing
+  // answers are the feedback timeout).
   std::uint32_t link_errors = 0;
+  // Bus conditions that are faults by themselves (link_fault::*), present while they last.
+  std::uint8_t link_faults = 0;
 };
+
+namespace link_fault {
+// The controller's CAN interface is bus-off: nothing it sends reaches a drive.
+inline constexpr std::uint8_t kBusOff = 1u << 0;
+// Frames go unacknowledged while no drive answers: no drive on the bus (cable, power).
+inline constexpr std::uint8_t kNoAck = 1u << 1;
+// The transport itself failed (a send or receive error other than a full queue: interface
+// down, socket closed).
+inline constexpr std::uint8_t kTransport = 1u << 2;
+}  // namespace link_fault
 
 struct JointCommand {
   float duty = 0.0f;    // PWM duty in [-1, 1]; motor voltage = duty * supply. Ignored when disabled.

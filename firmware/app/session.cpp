@@ -449,6 +449,7 @@ SessionResult run_session(const SessionOptions& o) {
   const bool within_cap = loop.run();
   const hal::TimeNs end_ns = clock.now();
   backend.hardware->stop();
+  if (hal::CanBusReport bus; backend.hardware->can_report(bus)) r.can = bus;
   if (backend.plant != nullptr) r.truth = plant_truth(*backend.plant);
   telemetry->set_paused(false);
   telemetry->stop();

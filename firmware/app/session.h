@@ -150,6 +150,8 @@ struct SessionResult {
   std::string world;                // plant backend: the world file simulated (empty: none)
   std::optional<PlantTruth> truth;  // plant backend: read after the loop has ended
   TimingSummary timing;
+  // The backend's bus counters (RobotHardware::can_report()); none for a backend without a bus.
+  std::optional<hal::CanBusReport> can;
   std::uint64_t telemetry_dropped = 0;
   std::uint64_t telemetry_written = 0;
   std::size_t telemetry_ring_capacity = 0;

@@ -64,6 +64,46 @@ void write_fault_windows_csv(const std::filesystem::path& path, const SessionRes
 }
 
 // The profile as used: its file and values (anatomical degrees, as in the file).
+// summary.json's `can` block (schema: firmware/README.md); keys are stable, indices are
+// hal::DecodeResult's stable numbers.
+json can_json(const hal::CanBusReport& c) {
+  static constexpr const char* kRejected[] = {nullptr,         "unknown_id",   "bad_length", "out_of_range",
+                                              "reserved_bits", "inconsistent", "unsupported", "wrong_kind"};
+  json rejected = json::object();
+  for (std::size_t i = 1; i < c.decode.size(); ++i) rejected[kRejected[i]] = c.decode[i];
+  return json{
+      {"decode_accepted", c.decode[0]},
+      {"decode_rejected", rejected},
+      {"rx_formats", {{"extended_29bit", c.rx_extended}, {"remote_rtr", c.rx_remote}, {"fd", c.rx_fd}}},
+      {"error_frames",
+       {{"total", c.error_frames},
+        {"bus_off", c.err_bus_off},
+        {"no_ack", c.err_no_ack},
+        {"lost_arbitration", c.err_lost_arbitration},
+        {"error_warning", c.err_warning},
+        {"error_passive", c.err_passive},
+        {"protocol", c.err_protocol},
+        {"controller", c.err_controller},
+        {"transceiver", c.err_transceiver},
+        {"tx_timeout", c.err_tx_timeout},
+        {"restarted", c.err_restarted},
+        {"other", c.err_other}}},
+      {"max_tx_error_count", c.max_tx_error_count},
+      {"max_rx_error_count", c.max_rx_error_count},
+      {"bus_state", hal::can_bus_state_name(c.bus_state)},
+      {"worst_bus_state", hal::can_bus_state_name(c.worst_bus_state)},
+      {"bus_state_changes", c.bus_state_changes},
+      {"rx_overflows", c.rx_overflows},
+      {"tx_frames", c.tx_frames},
+      {"tx_drops", c.tx_drops},
+      {"tx_retries", c.tx_retries},
+      {"tx_errors", c.tx_errors},
+      {"round_trip", {{"count", c.round_trips},
+                      {"p50_us", c.round_trip_p50_us},
+                      {"p99_us", c.round_trip_p99_us},
+                      {"max_us", c.round_trip_max_us}}}};
+}
+
 json patient_json(const std::optional<PatientProfile>& p) {
   if (!p) return nullptr;
   // Back to the file's degrees, to the nanodegree (the round trip through radians is not exact).
@@ -159,6 +199,7 @@ std::string summary_json(const SessionResult& r) {
                                        {"windows", windows},
                                        {"records", r.fault_window.size()},
                                        {"lost", r.fault_window_lost}}}};
+  j["can"] = r.can ? can_json(*r.can) : json(nullptr);
   j["warnings"] = r.warnings;
   return j.dump(2) + "\n";
 }
@@ -223,6 +264,20 @@ std::string format_session_report(const SessionResult& r) {
   s << "  period us p50/p99/max " << r.timing.period_p50_us << " / " << r.timing.period_p99_us << " / "
     << r.timing.period_max_us << "; compute us p50/p99/max " << r.timing.compute_p50_us << " / "
     << r.timing.compute_p99_us << " / " << r.timing.compute_max_us << "\n";
+  if (r.can) {
+    const hal::CanBusReport& c = *r.can;
+    std::uint64_t rejected = 0;
+    for (std::size_t i = 1; i < c.decode.size(); ++i) rejected += c.decode[i];
+    s << "  can: bus " << hal::can_bus_state_name(c.bus_state) << " (worst " << hal::can_bus_state_name(c.worst_bus_state)
+      << ", " << c.bus_state_changes << " changes); error frames " << c.error_frames << " (bus-off " << c.err_bus_off
+      << ", no-ack " << c.err_no_ack << ", warning " << c.err_warning << ", passive " << c.err_passive << ", protocol "
+      << c.err_protocol << ", lost arbitration " << c.err_lost_arbitration << ")\n";
+    s << "  can: tx " << c.tx_frames << " frames, " << c.tx_drops << " dropped, " << c.tx_errors << " errors; rx "
+      << c.decode[0] << " accepted, " << rejected << " rejected (29-bit " << c.rx_extended << ", rtr " << c.rx_remote
+      << ", fd " << c.rx_fd << "), " << c.rx_overflows << " overflows; round trip us p50/p99/max "
+      << c.round_trip_p50_us << " / " << c.round_trip_p99_us << " / " << c.round_trip_max_us << " (" << c.round_trips
+      << ")\n";
+  }
   s << "  telemetry records " << r.telemetry_written << ", dropped " << r.telemetry_dropped << "\n";
   if (const std::string loss = describe_telemetry_loss(r); !loss.empty()) s << "  TELEMETRY LOST: " << loss << "\n";
   for (const auto& [t0, t1] : r.fault_windows) s << "  fault window " << t0 << " .. " << t1 << " s kept\n";

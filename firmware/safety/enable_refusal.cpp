@@ -55,7 +55,9 @@ std::string describe_condition(FaultCode code, std::int8_t joint, double value, 
              format("%.1f deg, allowed [%.1f, %.1f] deg", deg(value), l ? deg(l->hard_min_rad) : 0.0,
                     l ? deg(l->hard_max_rad) : 0.0);
       break;
-    case FaultCode::kBusError: what = "errors on the bus"; break;
+    case FaultCode::kBusError: what = "the CAN transport failed (send or receive error)"; break;
+    case FaultCode::kBusOff: what = "the CAN interface is bus-off"; break;
+    case FaultCode::kNoDriveOnBus: what = "no drive acknowledges on the CAN bus (cable, drive power)"; break;
     case FaultCode::kJointSensorMismatch:
       what = "the " + j + "'s joint sensor and motor encoder disagree by " + format("%.2f deg", deg(value)) +
              " (gear slip, motor encoder or joint sensor failure)";

@@ -21,6 +21,8 @@ const char* fault_name(FaultCode code) noexcept {
     case FaultCode::kDriveEnableTimeout: return "drive-enable-timeout";
     case FaultCode::kBusError: return "bus-error";
     case FaultCode::kWindingTemperature: return "winding-temperature";
+    case FaultCode::kBusOff: return "bus-off";
+    case FaultCode::kNoDriveOnBus: return "no-drive-on-bus";
     case FaultCode::kOverruns: return "overruns";
     case FaultCode::kNonFiniteOutput: return "non-finite-output";
     case FaultCode::kEstop: return "estop";
@@ -40,6 +42,14 @@ FaultReaction fault_reaction(FaultCode code) noexcept {
     // current, far less than the thermal time constant, and does not drop the limb.
     case FaultCode::kWindingTemperature:
       return FaultReaction::kControlledStop;
+    // Bus-off, no drive on the bus, a failed transport: no command reaches the drives, so a
+    // controlled stop cannot be carried out whatever is chosen here. What holds the leg is
+    // the drives' own command timeout (5 ms) into dynamic braking (PROTOCOL.md "Bridge off
+    // means dynamic braking"); commanding disable states the same intent, so that nothing
+    // re-enables when the bus comes back.
+    case FaultCode::kBusError:
+    case FaultCode::kBusOff:
+    case FaultCode::kNoDriveOnBus:
     default:
       return FaultReaction::kImmediateDisable;
   }

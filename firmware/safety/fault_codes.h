@@ -27,8 +27,10 @@ enum class FaultCode : std::uint16_t {
   // Drives and bus
   kDriveFault = 30,       // drive reported a fault bit
   kDriveEnableTimeout = 31,
-  kBusError = 32,         // transport reported errors (bus-off, error-passive...)
+  kBusError = 32,         // the transport failed: a send or receive error (interface down...)
   kWindingTemperature = 33,  // estimated winding temperature (from measured current) at its limit
+  kBusOff = 34,           // the controller's CAN interface went bus-off: no frame reaches a drive
+  kNoDriveOnBus = 35,     // frames unacknowledged (CAN no-ACK) while no drive answers
   // Execution
   kOverruns = 40,         // N consecutive cycle overruns
   kNonFiniteOutput = 41,  // controller produced NaN/Inf: zero voltage instead
@@ -49,7 +51,8 @@ inline constexpr FaultCode kAllFaultCodes[] = {
     FaultCode::kOvercurrent,    FaultCode::kEncoderJump,        FaultCode::kEncoderFrozen,
     FaultCode::kStaleFeedback,  FaultCode::kJointSensorMismatch, FaultCode::kJointSensorLost,
     FaultCode::kDriveFault,     FaultCode::kDriveEnableTimeout, FaultCode::kBusError,
-    FaultCode::kWindingTemperature, FaultCode::kOverruns,       FaultCode::kNonFiniteOutput,
+    FaultCode::kWindingTemperature, FaultCode::kBusOff,         FaultCode::kNoDriveOnBus,
+    FaultCode::kOverruns,       FaultCode::kNonFiniteOutput,
     FaultCode::kEstop,
 };
 
@@ -78,6 +81,8 @@ constexpr std::uint32_t fault_bit(FaultCode code) noexcept {
     case FaultCode::kDriveEnableTimeout: return 1u << 17;
     case FaultCode::kBusError: return 1u << 18;
     case FaultCode::kWindingTemperature: return 1u << 19;
+    case FaultCode::kBusOff: return 1u << 20;
+    case FaultCode::kNoDriveOnBus: return 1u << 21;
     case FaultCode::kOverruns: return 1u << 24;
     case FaultCode::kNonFiniteOutput: return 1u << 25;
     case FaultCode::kEstop: return 1u << 28;

@@ -24,8 +24,8 @@ constexpr std::uint32_t bits_of(std::initializer_list<FC> codes) noexcept {
 constexpr std::uint32_t kAlways = bits_of({FC::kEstop, FC::kNonFiniteOutput, FC::kOverruns});
 constexpr std::uint32_t kPowered =
     bits_of({FC::kStaleFeedback, FC::kOvercurrent, FC::kEncoderJump, FC::kHardLimit,
-             FC::kHardLimitPredicted, FC::kOverspeed, FC::kBusError, FC::kJointSensorMismatch,
-             FC::kJointSensorLost, FC::kWindingTemperature});
+             FC::kHardLimitPredicted, FC::kOverspeed, FC::kBusError, FC::kBusOff, FC::kNoDriveOnBus,
+             FC::kJointSensorMismatch, FC::kJointSensorLost, FC::kWindingTemperature});
 constexpr std::uint32_t kArmed = bits_of({FC::kDriveFault, FC::kVelocityLimit, FC::kSoftLimit,
                                           FC::kEncoderFrozen, FC::kTrackingError});
 // Raisable while DISABLED too: a drive that reports a fault, or a current reading beyond
@@ -33,20 +33,22 @@ constexpr std::uint32_t kArmed = bits_of({FC::kDriveFault, FC::kVelocityLimit, F
 // enable's rising edge would clear the drive's sticky fault bits unrecorded).
 // So is a joint sensor that disagrees with its motor encoder or is lost once referenced:
 // the angle the enable would start from is in doubt.
+// A bus that is off or empty is on record before an enable could try it.
 constexpr std::uint32_t kAtRest = bits_of({FC::kDriveFault, FC::kOvercurrent, FC::kJointSensorMismatch,
-                                           FC::kJointSensorLost});
+                                           FC::kJointSensorLost, FC::kBusOff, FC::kNoDriveOnBus});
 // Conditions that refuse reset() while present. Not the drive fault bits: the drives keep
 // them until disabled and re-enabled, so they are checked again by the enable sequence.
 constexpr std::uint32_t kResetBlocking =
     bits_of({FC::kEstop, FC::kNonFiniteOutput, FC::kOverruns, FC::kStaleFeedback,
              FC::kOvercurrent, FC::kHardLimit, FC::kOverspeed, FC::kVelocityLimit,
-             FC::kJointSensorMismatch, FC::kJointSensorLost, FC::kWindingTemperature});
+             FC::kJointSensorMismatch, FC::kJointSensorLost, FC::kWindingTemperature, FC::kBusOff,
+             FC::kNoDriveOnBus});
 
 // When several faults appear in one cycle, the root cause is recorded first: an encoder
 // jump also makes the estimated position breach a limit, not the other way round.
 constexpr FC kRaiseOrder[] = {
-    FC::kEstop,        FC::kNonFiniteOutput, FC::kOverruns,  FC::kDriveFault,
-    FC::kBusError,     FC::kStaleFeedback,   FC::kEncoderJump, FC::kEncoderFrozen,
+    FC::kEstop,        FC::kNonFiniteOutput, FC::kOverruns,  FC::kBusOff, FC::kNoDriveOnBus,
+    FC::kBusError,     FC::kDriveFault,      FC::kStaleFeedback,   FC::kEncoderJump, FC::kEncoderFrozen,
     FC::kJointSensorLost, FC::kJointSensorMismatch,
     FC::kOvercurrent,  FC::kWindingTemperature, FC::kHardLimit,       FC::kHardLimitPredicted, FC::kOverspeed,
     FC::kVelocityLimit, FC::kSoftLimit,      FC::kTrackingError,
@@ -106,7 +108,6 @@ bool Supervisor::configure(const SafetyLimits& limits, const JointGeometry& geom
       limits.stale_timeout_ns <= 0 || limits.enable_timeout_ns <= 0 ||
       !positive(limits.stop_time_s) ||
       !(std::isfinite(limits.overspeed_factor) && limits.overspeed_factor >= 1.0) ||
-      limits.bus_error_budget < 1 ||
       !(std::isfinite(limits.advisory_fraction) && limits.advisory_fraction > 0.0 &&
         limits.advisory_fraction <= 1.0) ||
       !(std::isfinite(limits.soft_limit_approach_rad) && limits.soft_limit_approach_rad >= 0.0) ||
@@ -311,17 +312,13 @@ void Supervisor::observe(const SupervisorInput& in) noexcept {
     present(FC::kOverruns, kRobotSlot, -static_cast<double>(in.overruns_in_window));
   }
   if (fb != nullptr) {
+    // Per class (hal/socketcan/README.md "Error frames"): advisories are counted and shown,
+    // never faults by number; the conditions the backend reports as link faults are.
     counters_.link_errors += fb->link_errors;
-    if (fb->link_errors > 0) {
-      advisories_ |= advisory::kLinkErrors;
-      const std::uint32_t room = UINT32_MAX - bus_bucket_;
-      bus_bucket_ += fb->link_errors < room ? fb->link_errors : room;
-    } else if (bus_bucket_ > 0) {
-      --bus_bucket_;
-    }
-    if (bus_bucket_ >= limits_.bus_error_budget) {
-      present(FC::kBusError, kRobotSlot, static_cast<double>(bus_bucket_));
-    }
+    if (fb->link_errors > 0) advisories_ |= advisory::kLinkErrors;
+    if ((fb->link_faults & hal::link_fault::kBusOff) != 0) present(FC::kBusOff, kRobotSlot, 1.0);
+    if ((fb->link_faults & hal::link_fault::kNoAck) != 0) present(FC::kNoDriveOnBus, kRobotSlot, 1.0);
+    if ((fb->link_faults & hal::link_fault::kTransport) != 0) present(FC::kBusError, kRobotSlot, 1.0);
   }
 
   // The controller saw a non-finite input and zeroed its output: still a fault, the cause

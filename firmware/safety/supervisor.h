@@ -57,9 +57,6 @@ struct SafetyLimits {
   hal::TimeNs enable_timeout_ns = 200'000'000;
   double stop_time_s = 0.3;              // a controlled stop must finish within this
   double overspeed_factor = 1.5;         // |qd| above factor * velocity_max: immediate disable
-  // Transport errors are a leaky bucket: each reported error adds one, each clean cycle
-  // removes one; a full bucket is a bus fault. Absorbs a stray error frame, not a dead bus.
-  std::uint32_t bus_error_budget = 10;
   double advisory_fraction = 0.8;        // "near the limit" advisories above this fraction
   double soft_limit_approach_rad = 0.05;  // advisory band inside the soft limits
   // Winding temperature estimate per motor (winding_thermal.h), from the measured current and
@@ -123,7 +120,7 @@ inline constexpr std::uint32_t kVelocityNearLimit = 1u << 1;
 inline constexpr std::uint32_t kCurrentNearLimit = 1u << 2;
 inline constexpr std::uint32_t kTrackingErrorNear = 1u << 3;
 inline constexpr std::uint32_t kOverrun = 1u << 4;            // this cycle overran
-inline constexpr std::uint32_t kLinkErrors = 1u << 5;         // transport errors this cycle
+inline constexpr std::uint32_t kLinkErrors = 1u << 5;         // bus advisories this cycle (Feedback::link_errors)
 inline constexpr std::uint32_t kDriveFaultBits = 1u << 6;     // a drive shows fault bits
 inline constexpr std::uint32_t kEnabling = 1u << 7;           // enable sequence in progress
 }  // namespace advisory
@@ -244,7 +241,6 @@ class Supervisor {
   Vec3 applied_V_ = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
   hal::TimeNs prev_now_ns_ = 0;
   bool have_prev_now_ = false;
-  std::uint32_t bus_bucket_ = 0;
 
   // This cycle's conditions (present_) and those already recorded while continuously present
   // (recorded_): a condition is recorded on its rising edge only, so the log is not flooded.

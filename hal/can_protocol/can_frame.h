@@ -15,6 +15,7 @@ struct CanFrame {
   bool extended = false;  // 29-bit identifier: never used by this protocol
   bool remote = false;    // RTR: never used by this protocol (CiA 301 discourages RTR)
   bool error = false;     // a controller error frame, not a bus message
+  bool fd = false;        // a CAN FD frame: never used by this protocol
 };
 
 }  // namespace llrr::hal

@@ -112,7 +112,7 @@ bool DriveProtocol::classify(std::uint32_t id, FrameType& out) const noexcept {
 
 DecodeResult DriveProtocol::check(const CanFrame& in, FrameKind kind, std::uint8_t len,
                                   FrameType& type) const noexcept {
-  if (in.extended || in.remote || in.error) return DecodeResult::kUnsupported;
+  if (in.extended || in.remote || in.error || in.fd) return DecodeResult::kUnsupported;
   if (!classify(in.id, type)) return DecodeResult::kUnknownId;
   if (type.kind != kind) return DecodeResult::kWrongKind;
   if (in.len != len) return DecodeResult::kBadLength;
@@ -312,7 +312,7 @@ DecodeResult DriveProtocol::decode_sync(const CanFrame& in) const noexcept {
 }
 
 DecodeResult DriveProtocol::decode(const CanFrame& in, DecodedFrame& out) const noexcept {
-  if (in.extended || in.remote || in.error) return DecodeResult::kUnsupported;
+  if (in.extended || in.remote || in.error || in.fd) return DecodeResult::kUnsupported;
   FrameType type;
   if (!classify(in.id, type)) return DecodeResult::kUnknownId;
   out.type = type;

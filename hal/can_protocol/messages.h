@@ -17,7 +17,7 @@ enum class DecodeResult : std::uint8_t {
   kOutOfRange = 3,      // a field holds a value outside its documented range
   kReservedBits = 4,    // a reserved bit or byte is not zero
   kInconsistent = 5,    // fields contradict each other (fault flag vs fault bits, EMCY joint)
-  kUnsupported = 6,     // extended, remote or error frame: never part of this protocol
+  kUnsupported = 6,     // extended, remote, CAN FD or error frame: never part of this protocol
   kWrongKind = 7,       // a valid frame, but not the kind the caller asked to decode
 };
 inline constexpr std::size_t kDecodeResultCount = 8;

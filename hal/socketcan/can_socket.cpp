@@ -24,7 +24,42 @@ void CanSocket::close() noexcept {
   }
 }
 
+CanErrorInfo classify_error_frame(const can_frame& f) noexcept {
+  CanErrorInfo e;
+  const canid_t c = f.can_id & CAN_ERR_MASK;
+  e.bus_off = (c & CAN_ERR_BUSOFF) != 0;
+  e.no_ack = (c & CAN_ERR_ACK) != 0;
+  e.lost_arbitration = (c & CAN_ERR_LOSTARB) != 0;
+  e.restarted = (c & CAN_ERR_RESTARTED) != 0;
+  e.protocol = (c & CAN_ERR_PROT) != 0;
+  e.transceiver = (c & CAN_ERR_TRX) != 0;
+  e.tx_timeout = (c & CAN_ERR_TX_TIMEOUT) != 0;
+  if ((c & CAN_ERR_CRTL) != 0) {
+    const std::uint8_t d1 = f.len > 1 ? f.data[1] : 0;
+    e.warning = (d1 & (CAN_ERR_CRTL_RX_WARNING | CAN_ERR_CRTL_TX_WARNING)) != 0;
+    e.passive = (d1 & (CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_TX_PASSIVE)) != 0;
+    e.back_to_active = (d1 & CAN_ERR_CRTL_ACTIVE) != 0;
+    e.controller_other = !e.warning && !e.passive && !e.back_to_active;
+  }
+  const canid_t classes = CAN_ERR_BUSOFF | CAN_ERR_ACK | CAN_ERR_LOSTARB | CAN_ERR_RESTARTED | CAN_ERR_PROT |
+                          CAN_ERR_TRX | CAN_ERR_TX_TIMEOUT | CAN_ERR_CRTL;
+  e.bus_error_only = (c & CAN_ERR_BUSERROR) != 0 && (c & classes) == 0;
+  if ((c & CAN_ERR_CNT) != 0 && f.len >= 8) {
+    e.has_counters = true;
+    e.tx_error_count = f.data[6];
+    e.rx_error_count = f.data[7];
+  }
+  return e;
+}
+
 bool CanSocket::open(const std::string& iface, std::span<const std::uint32_t> rx_ids, int rcvbuf_bytes) {
+  CanSocketOptions o;
+  o.rcvbuf_bytes = rcvbuf_bytes;
+  return open(iface, rx_ids, o);
+}
+
+bool CanSocket::open(const std::string& iface, std::span<const std::uint32_t> rx_ids, const CanSocketOptions& options) {
+  const int rcvbuf_bytes = options.rcvbuf_bytes;
   close();
   last_drop_count_ = 0;
   auto fail = [this, &iface](const std::string& what) {
@@ -40,8 +75,16 @@ bool CanSocket::open(const std::string& iface, std::span<const std::uint32_t> rx
   if (fd_ < 0) return fail("socket(PF_CAN, SOCK_RAW, CAN_RAW) failed (kernel without CAN support?)");
 
   std::vector<can_filter> filters;
-  filters.reserve(rx_ids.size());
-  for (std::uint32_t id : rx_ids) filters.push_back(can_filter{id & CAN_SFF_MASK, CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG});
+  filters.reserve(rx_ids.size() + 2);
+  // Foreign formats: the id filter ignores RTR (so an RTR on our ids passes) and two more
+  // filters pass every 29-bit and every RTR frame, for the caller to count and reject.
+  const canid_t id_mask = options.accept_foreign_formats ? (CAN_SFF_MASK | CAN_EFF_FLAG)
+                                                         : (CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG);
+  for (std::uint32_t id : rx_ids) filters.push_back(can_filter{id & CAN_SFF_MASK, id_mask});
+  if (options.accept_foreign_formats && !rx_ids.empty()) {
+    filters.push_back(can_filter{CAN_EFF_FLAG, CAN_EFF_FLAG});
+    filters.push_back(can_filter{CAN_RTR_FLAG, CAN_RTR_FLAG});
+  }
   if (!filters.empty() &&
       ::setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FILTER, filters.data(),
                    static_cast<socklen_t>(filters.size() * sizeof(can_filter))) < 0) {
@@ -56,7 +99,16 @@ bool CanSocket::open(const std::string& iface, std::span<const std::uint32_t> rx
   if (::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &rcvbuf_bytes, sizeof(rcvbuf_bytes)) < 0) {
     return fail("setting SO_RCVBUF failed");
   }
+  if (options.sndbuf_bytes > 0 &&
+      ::setsockopt(fd_, SOL_SOCKET, SO_SNDBUF, &options.sndbuf_bytes, sizeof(options.sndbuf_bytes)) < 0) {
+    return fail("setting SO_SNDBUF failed");
+  }
   const int on = 1;
+  // FD frames reach only sockets that asked for them: without this they would vanish
+  // uncounted. Sending stays classic (a 16-byte write on an FD socket is a CAN 2.0 frame).
+  if (options.accept_foreign_formats && ::setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &on, sizeof(on)) < 0) {
+    return fail("enabling CAN FD frames (CAN_RAW_FD_FRAMES) failed");
+  }
   if (::setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof(on)) < 0) {
     return fail("enabling SO_TIMESTAMPNS failed");
   }
@@ -99,7 +151,7 @@ CanIo CanSocket::send(const RawCanFrame& frame) noexcept {
 
 CanIo CanSocket::receive(RawCanFrame& frame) noexcept {
   if (fd_ < 0) return CanIo::kError;
-  can_frame f{};
+  canfd_frame f{};
   iovec iov{&f, sizeof(f)};
   alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec)) + CMSG_SPACE(sizeof(std::uint32_t))];
   msghdr msg{};
@@ -113,7 +165,8 @@ CanIo CanSocket::receive(RawCanFrame& frame) noexcept {
     ++stats_.rx_errors;
     return CanIo::kError;
   }
-  if (n != static_cast<ssize_t>(sizeof(f)) || (msg.msg_flags & (MSG_TRUNC | MSG_CTRUNC)) != 0) {
+  const bool is_fd = n == static_cast<ssize_t>(CANFD_MTU);
+  if ((n != static_cast<ssize_t>(CAN_MTU) && !is_fd) || (msg.msg_flags & (MSG_TRUNC | MSG_CTRUNC)) != 0) {
     ++stats_.rx_errors;
     return CanIo::kError;
   }
@@ -136,10 +189,19 @@ CanIo CanSocket::receive(RawCanFrame& frame) noexcept {
   frame.extended = (f.can_id & CAN_EFF_FLAG) != 0;
   frame.remote = (f.can_id & CAN_RTR_FLAG) != 0;
   frame.id = frame.error ? (f.can_id & CAN_ERR_MASK) : frame.extended ? (f.can_id & CAN_EFF_MASK) : (f.can_id & CAN_SFF_MASK);
+  frame.fd = is_fd;
   frame.len = f.len > 8 ? 8 : f.len;
   std::memcpy(frame.data, f.data, frame.len);
   ++stats_.rx_frames;
-  if (frame.error) ++stats_.error_frames;
+  if (is_fd) ++stats_.rx_fd;
+  if (frame.error) {
+    ++stats_.error_frames;
+    can_frame c{};
+    c.can_id = f.can_id;
+    c.len = frame.len;
+    std::memcpy(c.data, f.data, frame.len);
+    frame.err = classify_error_frame(c);
+  }
   return CanIo::kDone;
 }
 

@@ -51,7 +51,7 @@ void FeedbackTracker::on_feedback(const FeedbackMessage& m, TimeNs rx_time_ns) n
   ++stats_.fresh;
 }
 
-void FeedbackTracker::on_joint_sensor(const JointSensorMessage& m) noexcept {
+void FeedbackTracker::on_joint_sensor(const JointSensorMessage& m, TimeNs rx_time_ns) noexcept {
   const auto idx = static_cast<std::size_t>(m.joint);
   if (idx >= kJointCount) return;
   Joint& j = joints_[idx];
@@ -71,6 +71,7 @@ void FeedbackTracker::on_joint_sensor(const JointSensorMessage& m) noexcept {
   j.joint_sensor_answered = m.sequence;
   j.joint_sensor_arrived = true;
   j.joint_sensor_pending = true;
+  j.joint_sensor_rx_ns = rx_time_ns;
   ++stats_.joint_sensor_fresh;
 }
 
@@ -102,7 +103,12 @@ bool FeedbackTracker::all_answered() const noexcept {
   return true;
 }
 
-int FeedbackTracker::close_read(TimeNs now_ns, Feedback& out) noexcept {
+int FeedbackTracker::close_read(TimeNs now_ns, Feedback& out, TimeNs rx_clock_now_ns) noexcept {
+  auto arrival = [&](TimeNs rx_ns) {
+    if (rx_ns <= 0 || rx_clock_now_ns <= 0) return now_ns;
+    const TimeNs age = rx_clock_now_ns - rx_ns;
+    return age > 0 ? now_ns - age : now_ns;
+  };
   int fresh = 0;
   bool sto = false;
   for (std::size_t i = 0; i < kJointCount; ++i) {
@@ -111,7 +117,7 @@ int FeedbackTracker::close_read(TimeNs now_ns, Feedback& out) noexcept {
     sto = sto || (j.have_sample && (j.sample.status & status::kSafeTorqueOff) != 0);
     if (j.joint_sensor_pending) {
       j.joint_sensor_pending = false;
-      j.sample.joint_sensor_time_ns = now_ns;
+      j.sample.joint_sensor_time_ns = arrival(j.joint_sensor_rx_ns);
       j.sample.joint_sensor_fresh = true;
     } else {
       j.sample.joint_sensor_fresh = false;
@@ -120,8 +126,8 @@ int FeedbackTracker::close_read(TimeNs now_ns, Feedback& out) noexcept {
     if (j.fresh_pending) {
       j.fresh_pending = false;
       j.misses = 0;
-      j.sample.sample_time_ns = now_ns;
-      f.sample_time_ns = now_ns;
+      j.sample.sample_time_ns = arrival(j.answer_rx_ns);
+      f.sample_time_ns = j.sample.sample_time_ns;
       f.fresh = true;
       ++fresh;
     } else {

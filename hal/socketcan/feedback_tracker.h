@@ -44,7 +44,7 @@ class FeedbackTracker {
   // Frame handlers (already decoded and valid). `rx_time_ns` is the kernel receive time.
   void on_feedback(const FeedbackMessage& m, TimeNs rx_time_ns) noexcept;
   void on_emcy(const EmcyMessage& m) noexcept;
-  void on_joint_sensor(const JointSensorMessage& m) noexcept;
+  void on_joint_sensor(const JointSensorMessage& m, TimeNs rx_time_ns = 0) noexcept;
   void on_heartbeat(const HeartbeatMessage& m) noexcept;
 
   // Every drive has answered the latest command, and each joint-sensor frame its sequence
@@ -52,13 +52,17 @@ class FeedbackTracker {
   bool all_answered() const noexcept;
   bool answered(std::size_t joint) const noexcept { return joints_[joint].answered; }
 
-  // Closes one read(): fills `out.joints` (fresh where answered since the previous close,
-  // sample_time_ns = `now_ns` for those; the last sample otherwise; the joint sensor the
-  // same way with its own freshness and time), counts misses and marks a drive lost
+  // Closes one read(): fills `out.joints` (fresh where answered since the previous close;
+  // the last sample otherwise; the joint sensor the same way with its own freshness and
+  // time), counts misses and marks a drive lost
   // (status 0: neither ready nor enabled) after timeout_cycles misses. `out.estop_pressed`
   // is set when the latest accepted feedback of any drive reports kSafeTorqueOff.
   // Returns how many joints were fresh.
-  int close_read(TimeNs now_ns, Feedback& out) noexcept;
+  // A fresh sample's time is its frame's arrival moved onto the loop's clock:
+  // now_ns - (rx_clock_now_ns - rx_time_ns), at most now_ns; `now_ns` itself when the frame
+  // had no receive time or rx_clock_now_ns is 0 (rx_clock_now_ns: the receive stamps'
+  // clock, read at this close).
+  int close_read(TimeNs now_ns, Feedback& out, TimeNs rx_clock_now_ns = 0) noexcept;
 
   // Kernel receive time of joint's accepted answer to the latest command (0 if none).
   TimeNs answer_rx_time_ns(std::size_t joint) const noexcept { return joints_[joint].answer_rx_ns; }
@@ -81,6 +85,7 @@ class FeedbackTracker {
     bool joint_sensor_arrived = false;  // ... and its joint-sensor sample has arrived
     bool joint_sensor_pending = false;  // accepted since the last close_read
     TimeNs answer_rx_ns = 0;
+    TimeNs joint_sensor_rx_ns = 0;
     int misses = 0;
     std::uint16_t emcy_faults = 0;
     bool heard = false;          // any heartbeat since reset

@@ -16,6 +16,7 @@ inline CanFrame to_can_frame(const RawCanFrame& r) noexcept {
   f.extended = r.extended;
   f.remote = r.remote;
   f.error = r.error;
+  f.fd = r.fd;
   return f;
 }
 
@@ -27,6 +28,7 @@ inline RawCanFrame to_raw_frame(const CanFrame& f) noexcept {
   r.extended = f.extended;
   r.remote = f.remote;
   r.error = f.error;
+  r.fd = f.fd;
   return r;
 }
 

@@ -69,7 +69,11 @@ bool SocketcanHardware::start() {
     ids[4 * j + 2] = config_.can.drives[j].heartbeat_id;
     ids[4 * j + 3] = config_.can.drives[j].joint_sensor_id;
   }
-  if (!socket_.open(config_.iface, ids, config_.rcvbuf_bytes)) return fail(socket_.error());
+  CanSocketOptions so;
+  so.rcvbuf_bytes = config_.rcvbuf_bytes;
+  so.sndbuf_bytes = config_.sndbuf_bytes;
+  so.accept_foreign_formats = true;
+  if (!socket_.open(config_.iface, ids, so)) return fail(socket_.error());
   tracker_.reset();
   stats_ = {};
   decode_stats_ = {};
@@ -78,6 +82,11 @@ bool SocketcanHardware::start() {
   seen_error_frames_ = 0;
   seen_overflows_ = 0;
   rx_failed_ = false;
+  tx_failed_ = false;
+  bus_off_ = false;
+  ack_error_seen_ = false;
+  silent_reads_ = 0;
+  bus_ = {};
   last_cmd_ = Command{};
   outstanding_ = false;
   // Start where the drives cannot mistake us for the previous session's last command.
@@ -119,7 +128,7 @@ bool SocketcanHardware::start() {
   }
   tracker_.require_operational(true);
   // 3. One disabled zero-duty command: every drive answers, ready and fault-free.
-  if (!send_command(Command{}, config_.start_timeout_ns)) return fail("cannot send the first command");
+  if (send_command(Command{}) != CanIo::kDone) return fail("cannot send the first command");
   if (!wait_until([this] { return tracker_.all_answered(); }, config_.start_timeout_ns)) {
     const auto j = static_cast<std::size_t>(first_missing([this](std::size_t k) { return tracker_.answered(k); }));
     return fail(drive_name(j) + ": OPERATIONAL but no feedback to the first command within " +
@@ -133,8 +142,10 @@ bool SocketcanHardware::start() {
       return fail(drive_name(j) + ": not healthy" + bits + "; clear its faults before a session");
     }
   }
+  if (bus_off_) return fail("the interface is bus-off; restart it (ip link set " + config_.iface + " type can restart)");
   // Anything counted during the handshake (a stray error frame) is not the loop's business.
   pending_link_errors_ = 0;
+  tx_failed_ = false;
   started_ = true;
   error_.clear();
   return true;
@@ -144,16 +155,19 @@ bool SocketcanHardware::send_nmt(NmtCommand c) noexcept {
   CanFrame f;
   if (protocol_.encode_nmt(NmtMessage{c, 0}, f) != EncodeResult::kOk) return false;
   const RawCanFrame raw = to_raw_frame(f);
+  // Not real-time (start/stop): a full TX path is retried after a 1 ms sleep, never by
+  // polling for POLLOUT, which does not signal room in the interface's queue.
   const TimeNs until = mono_ns() + config_.start_timeout_ns;
   for (;;) {
     const CanIo r = socket_.send(raw);
     if (r == CanIo::kDone) return true;
     if (r == CanIo::kError || mono_ns() >= until) return false;
-    socket_.wait_writable(until - mono_ns());
+    const timespec ms{0, 1'000'000};
+    ::clock_nanosleep(CLOCK_MONOTONIC, 0, &ms, nullptr);
   }
 }
 
-bool SocketcanHardware::send_command(const Command& cmd, TimeNs budget_ns) noexcept {
+CanIo SocketcanHardware::send_command(const Command& cmd) noexcept {
   Command safe = cmd;
   for (JointCommand& j : safe.joints) {
     if (!std::isfinite(j.duty)) {
@@ -176,27 +190,79 @@ bool SocketcanHardware::send_command(const Command& cmd, TimeNs budget_ns) noexc
   outstanding_ = true;
   ++stats_.commands;
   const RawCanFrame raw = to_raw_frame(f);
-  const TimeNs until = mono_ns() + (budget_ns > 0 ? budget_ns : 0);
-  for (;;) {
-    last_tx_realtime_ns_ = realtime_ns();
-    const CanIo r = socket_.send(raw);
-    if (r == CanIo::kDone) return true;
-    if (r == CanIo::kError || mono_ns() >= until) break;
-    ++stats_.tx_retries;
-    socket_.wait_writable(until - mono_ns());
-  }
-  ++stats_.tx_failures;
+  last_tx_realtime_ns_ = realtime_ns();
+  // One attempt: the cycle never waits for TX room (see write()).
+  const CanIo r = socket_.send(raw);
+  if (r == CanIo::kDone) return r;
+  // No round trip for a command that never went out.
+  last_tx_realtime_ns_ = 0;
   ++pending_link_errors_;
-  return false;
+  if (r == CanIo::kWouldBlock) {
+    ++stats_.tx_drops;
+  } else {
+    ++stats_.tx_failures;
+    tx_failed_ = true;
+  }
+  return r;
+}
+
+void SocketcanHardware::set_bus_state(CanBusState st) noexcept {
+  if (st == bus_.state) return;
+  bus_.state = st;
+  ++bus_.state_changes;
+  if (static_cast<int>(st) > static_cast<int>(bus_.worst)) bus_.worst = st;
+}
+
+// The per-class rules (README.md "Error frames"): only bus-off and no-ACK can become faults.
+void SocketcanHardware::on_error_frame(const CanErrorInfo& e) noexcept {
+  if (e.has_counters) {
+    bus_.max_tec = std::max(bus_.max_tec, e.tx_error_count);
+    bus_.max_rec = std::max(bus_.max_rec, e.rx_error_count);
+  }
+  if (e.lost_arbitration) ++bus_.lost_arbitration;  // normal arbitration: not an error
+  if (e.warning) ++bus_.warning;
+  if (e.passive) ++bus_.passive;
+  if (e.protocol) ++bus_.protocol;
+  if (e.controller_other) ++bus_.controller;
+  if (e.transceiver) ++bus_.transceiver;
+  if (e.tx_timeout) ++bus_.tx_timeout;
+  if (e.bus_error_only) ++bus_.other;
+  if (e.no_ack) {
+    ++bus_.no_ack;
+    ack_error_seen_ = true;
+  }
+  if (e.restarted) {
+    ++bus_.restarted;
+    bus_off_ = false;
+    set_bus_state(CanBusState::kActive);
+  }
+  if (e.back_to_active && !bus_off_) set_bus_state(CanBusState::kActive);
+  if (e.warning && !bus_off_) set_bus_state(CanBusState::kWarning);
+  if (e.passive && !bus_off_) set_bus_state(CanBusState::kPassive);
+  if (e.bus_off) {
+    ++bus_.bus_off;
+    bus_off_ = true;
+    set_bus_state(CanBusState::kBusOff);
+  }
+  // Advisories: everything but lost arbitration (normal) and the two fault classes, which
+  // reach the supervisor as link_faults instead.
+  if (e.warning || e.passive || e.protocol || e.controller_other || e.transceiver || e.tx_timeout ||
+      e.bus_error_only) {
+    ++pending_link_errors_;
+  }
 }
 
 void SocketcanHardware::handle(const RawCanFrame& raw) noexcept {
   if (raw.error) {
     ++stats_.error_frames;
-    ++pending_link_errors_;
+    on_error_frame(raw.err);
     return;
   }
-  const CanFrame f = to_can_frame(raw);
+  if (raw.extended) ++rx_extended_;
+  if (raw.remote) ++rx_remote_;
+  CanFrame f = to_can_frame(raw);
+  // An FD frame is never part of the protocol: the codec rejects it as kUnsupported.
+  if (raw.fd) f.fd = true;
   DecodedFrame d;
   if (protocol_.decode(f, d, decode_stats_) != DecodeResult::kOk) {
     ++stats_.malformed;
@@ -207,7 +273,7 @@ void SocketcanHardware::handle(const RawCanFrame& raw) noexcept {
     case FrameKind::kFeedback: tracker_.on_feedback(d.feedback, raw.rx_time_ns); break;
     case FrameKind::kEmcy: tracker_.on_emcy(d.emcy); break;
     case FrameKind::kHeartbeat: tracker_.on_heartbeat(d.heartbeat); break;
-    case FrameKind::kJointSensor: tracker_.on_joint_sensor(d.joint_sensor); break;
+    case FrameKind::kJointSensor: tracker_.on_joint_sensor(d.joint_sensor, raw.rx_time_ns); break;
     default: ++stats_.unexpected; break;  // the filters let only the four kinds above through
   }
 }
@@ -246,7 +312,7 @@ IoStatus SocketcanHardware::read(TimeNs now, Feedback& out) noexcept {
   }
   if (!outstanding_) {
     ++stats_.polls;
-    (void)send_command(last_cmd_, config_.feedback_wait_ns);
+    (void)send_command(last_cmd_);
   }
   collect(mono_ns() + config_.feedback_wait_ns, kMaxFramesPerRead);
   outstanding_ = false;
@@ -259,7 +325,25 @@ IoStatus SocketcanHardware::read(TimeNs now, Feedback& out) noexcept {
   }
   if (all && last_rx > 0 && last_tx_realtime_ns_ > 0) round_trip_.add(last_rx - last_tx_realtime_ns_);
 
-  const int fresh = tracker_.close_read(now, out);
+  // Arrival times onto the loop's clock: the frame's age on CLOCK_REALTIME (kernel stamp to
+  // now) subtracted from `now`. A wall-clock step backwards makes ages 0 (no worse than
+  // stamping at the read); a step forwards makes samples look old (stale: fail-safe).
+  const int fresh = tracker_.close_read(now, out, realtime_ns());
+  bool any_answer = false;
+  for (std::size_t j = 0; j < kJointCount; ++j) any_answer = any_answer || out.joints[j].fresh;
+  // No-ACK: the drives' ACK is what every frame we send needs; no ACK and no answer for as
+  // many reads as the feedback timeout means no drive is on the bus.
+  if (any_answer) {
+    silent_reads_ = 0;
+    ack_error_seen_ = false;
+  } else if (silent_reads_ < config_.can.feedback_timeout_cycles) {
+    ++silent_reads_;
+  }
+  out.link_faults = 0;
+  if (bus_off_) out.link_faults |= link_fault::kBusOff;
+  if (ack_error_seen_ && silent_reads_ >= config_.can.feedback_timeout_cycles) out.link_faults |= link_fault::kNoAck;
+  if (tx_failed_ || rx_failed_) out.link_faults |= link_fault::kTransport;
+  tx_failed_ = false;
   // Frames the kernel dropped for us are lost answers or lost EMCYs: a link problem.
   const CanSocketStats& ss = socket_.stats();
   if (ss.rx_overflows != seen_overflows_) {
@@ -278,9 +362,53 @@ IoStatus SocketcanHardware::read(TimeNs now, Feedback& out) noexcept {
 }
 
 IoStatus SocketcanHardware::write(TimeNs now, TimeNs deadline, const Command& cmd) noexcept {
+  (void)now;
+  (void)deadline;  // nothing waits: a send either queues at once or the frame is dropped
   if (!started_) return IoStatus::kError;
-  const auto budget = static_cast<TimeNs>(config_.tx_retry_budget * static_cast<double>(deadline - now));
-  return send_command(cmd, budget) ? IoStatus::kOk : IoStatus::kError;
+  switch (send_command(cmd)) {
+    case CanIo::kDone: return IoStatus::kOk;
+    case CanIo::kWouldBlock: return IoStatus::kNoData;
+    case CanIo::kError: break;
+  }
+  return IoStatus::kError;
+}
+
+bool SocketcanHardware::can_report(CanBusReport& out) const noexcept {
+  out = CanBusReport{};
+  for (std::size_t i = 0; i < out.decode.size() && i < decode_stats_.by_result.size(); ++i) {
+    out.decode[i] = decode_stats_.by_result[i];
+  }
+  const CanSocketStats& ss = socket_.stats();
+  out.rx_extended = rx_extended_;
+  out.rx_remote = rx_remote_;
+  out.rx_fd = ss.rx_fd;
+  out.error_frames = stats_.error_frames;
+  out.err_bus_off = bus_.bus_off;
+  out.err_no_ack = bus_.no_ack;
+  out.err_lost_arbitration = bus_.lost_arbitration;
+  out.err_warning = bus_.warning;
+  out.err_passive = bus_.passive;
+  out.err_protocol = bus_.protocol;
+  out.err_controller = bus_.controller;
+  out.err_transceiver = bus_.transceiver;
+  out.err_tx_timeout = bus_.tx_timeout;
+  out.err_restarted = bus_.restarted;
+  out.err_other = bus_.other;
+  out.max_tx_error_count = bus_.max_tec;
+  out.max_rx_error_count = bus_.max_rec;
+  out.bus_state_changes = bus_.state_changes;
+  out.bus_state = bus_.state;
+  out.worst_bus_state = bus_.worst;
+  out.rx_overflows = ss.rx_overflows;
+  out.tx_frames = ss.tx_frames;
+  out.tx_drops = stats_.tx_drops;
+  out.tx_retries = 0;
+  out.tx_errors = stats_.tx_failures;
+  out.round_trips = round_trip_.count();
+  out.round_trip_p50_us = 1e-3 * static_cast<double>(round_trip_.percentile_ns(0.50));
+  out.round_trip_p99_us = 1e-3 * static_cast<double>(round_trip_.percentile_ns(0.99));
+  out.round_trip_max_us = 1e-3 * static_cast<double>(round_trip_.max_ns());
+  return true;
 }
 
 void SocketcanHardware::stop() {
@@ -293,10 +421,10 @@ void SocketcanHardware::stop() {
     // the drives confirm; each step waits for its answers, bounded.
     Command zero = last_cmd_;
     for (JointCommand& j : zero.joints) j.duty = 0.0f;
-    (void)send_command(zero, config_.feedback_wait_ns);
+    (void)send_command(zero);
     collect(mono_ns() + config_.feedback_wait_ns, kMaxFramesPerRead);
     for (int i = 0; i < kStopCommands; ++i) {
-      (void)send_command(Command{}, config_.feedback_wait_ns);
+      (void)send_command(Command{});
       collect(mono_ns() + config_.feedback_wait_ns, kMaxFramesPerRead);
       bool any_enabled = false;
       for (std::size_t j = 0; j < kJointCount; ++j) {

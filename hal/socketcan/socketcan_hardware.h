@@ -13,7 +13,7 @@
 // answer commands.
 //
 // Faults surface through hal::Feedback, for the supervisor to judge:
-//   - no fresh answer: fresh = false (sample_time_ns stays at the last fresh read);
+//   - no fresh answer: fresh = false (sample_time_ns stays at the last fresh sample);
 //     after can.yaml feedback_timeout_cycles such reads in a row the drive is "lost":
 //     status loses kReady and kEnabled (a silent drive follows nothing we can prove);
 //   - a heartbeat outside OPERATIONAL while running: the same status treatment;
@@ -21,18 +21,23 @@
 //     drive's own error-reset EMCY;
 //   - Feedback::estop_pressed: the latest accepted feedback of any drive reports
 //     status::kSafeTorqueOff (its STO input is open: the e-stop);
-//   - error frames, kernel RX overflows, malformed frames and failed sends are counted
-//     in Feedback::link_errors (the supervisor's bus-error bucket);
+//   - error frames by class (README.md "Error frames"): bus-off sets link_fault::kBusOff
+//     until the interface restarts; no-ACK while no drive answers for
+//     feedback_timeout_cycles reads sets link_fault::kNoAck; a send or receive error other
+//     than a full queue sets link_fault::kTransport; error-warning/passive, protocol and
+//     controller errors, RX overflows, dropped commands and rejected frames are advisories
+//     counted in Feedback::link_errors; lost arbitration is counted only;
 //   - stale (older sequence) and duplicate answers are ignored and counted in stats().
-// sample_time_ns of a fresh sample is the `now` of the read() that took it (the loop's
-// clock, which the supervisor compares with); kernel receive timestamps (CLOCK_REALTIME)
-// only feed the round-trip statistics. The joint sensor arrives in its own frame on the
-// can.yaml schedule: joint_sensor_fresh and joint_sensor_time_ns follow the same rules
-// (fresh only when sampled at the latest command), and read() waits for a due one as it
-// waits for the feedback.
+// sample_time_ns of a fresh sample is its frame's kernel arrival time moved onto the loop's
+// clock: now - (CLOCK_REALTIME at the read - the frame's SO_TIMESTAMPNS stamp), never
+// later than now. The joint sensor arrives in its own frame on the can.yaml schedule:
+// joint_sensor_fresh and joint_sensor_time_ns follow the same rules (fresh only when
+// sampled at the latest command), and read() waits for a due one as it waits for the
+// feedback.
 #include <cstdint>
 #include <string>
 
+#include "hal/can_bus_report.h"
 #include "hal/can_protocol/drive_protocol.h"
 #include "hal/robot_hardware.h"
 #include "hal/socketcan/can_socket.h"
@@ -43,16 +48,26 @@
 namespace llrr::hal {
 
 struct SocketcanStats {
-  std::uint64_t commands = 0;        // command frames sent (polls and shutdown included)
+  std::uint64_t commands = 0;        // command frames sent or dropped (polls and shutdown included)
   std::uint64_t polls = 0;           // read() re-sent the last command (nothing outstanding)
-  std::uint64_t tx_retries = 0;      // send attempts after a full TX queue
-  std::uint64_t tx_failures = 0;     // commands not sent by their deadline, or send errors
+  std::uint64_t tx_drops = 0;        // commands dropped: TX path full (EAGAIN/ENOBUFS), never retried
+  std::uint64_t tx_failures = 0;     // send errors other than a full TX path
   std::uint64_t malformed = 0;       // frames the codec rejected (DecodeStats has reasons)
   std::uint64_t unexpected = 0;      // valid protocol frames the controller never expects
   std::uint64_t error_frames = 0;
   std::uint64_t rx_overflows = 0;
   std::uint64_t late_reads = 0;      // read() whose wait ended with an answer missing
   std::uint64_t drain_capped = 0;    // read() stopped draining at its frame cap
+};
+
+// Error frames by class and the bus state they report (CanBusReport's error fields).
+struct BusErrorStats {
+  std::uint64_t bus_off = 0, no_ack = 0, lost_arbitration = 0, warning = 0, passive = 0, protocol = 0,
+                controller = 0, transceiver = 0, tx_timeout = 0, restarted = 0, other = 0;
+  std::uint8_t max_tec = 0, max_rec = 0;
+  std::uint64_t state_changes = 0;
+  CanBusState state = CanBusState::kActive;
+  CanBusState worst = CanBusState::kActive;
 };
 
 class SocketcanHardware final : public RobotHardware {
@@ -76,10 +91,12 @@ class SocketcanHardware final : public RobotHardware {
   // (and the joint-sensor frames they make due), draining at most 64 frames. kOk when at least one joint is fresh, kNoData when none,
   // kError when the socket failed (not started, or a receive error).
   IoStatus read(TimeNs now, Feedback& out) noexcept override;
-  // Real-time. Sends the command (sequence + 1); a full TX queue is retried until
-  // now + tx_retry_budget x (deadline - now) (wall clock), then counted as a link error.
-  // Duty is clamped to [-1, 1]; a non-finite duty sends that joint disabled at zero. kOk
-  // when sent, kError otherwise.
+  // Real-time, never waits. Sends the command (sequence + 1) with one non-blocking send.
+  // A full TX path (EAGAIN from the small socket buffer, ENOBUFS from the interface's
+  // queue) drops it for this cycle: counted (tx_drops, an advisory), not retried, since
+  // the next cycle sends a newer command anyway and its answers' absence is what the
+  // feedback timeout judges. Duty is clamped to [-1, 1]; a non-finite duty sends that
+  // joint disabled at zero. kOk when sent, kNoData when dropped, kError on a send error.
   IoStatus write(TimeNs now, TimeNs deadline, const Command& cmd) noexcept override;
   const char* name() const noexcept override { return "socketcan"; }
   const char* error() const noexcept override { return error_.c_str(); }
@@ -93,11 +110,15 @@ class SocketcanHardware final : public RobotHardware {
   // kernel receive timestamp), for every command all three drives answered.
   const LatencyHistogram& round_trip() const noexcept { return round_trip_; }
   const SocketcanConfig& config() const noexcept { return config_; }
+  const BusErrorStats& bus_errors() const noexcept { return bus_; }
+  bool can_report(CanBusReport& out) const noexcept override;
   // Sequence of the last command sent (answers carrying it are fresh).
   std::uint8_t last_sequence() const noexcept { return sequence_; }
 
  private:
-  bool send_command(const Command& cmd, TimeNs budget_ns) noexcept;
+  CanIo send_command(const Command& cmd) noexcept;
+  void on_error_frame(const CanErrorInfo& e) noexcept;
+  void set_bus_state(CanBusState s) noexcept;
   // Takes frames until every drive answered the latest command or `until_mono_ns` passes.
   void collect(TimeNs until_mono_ns, int max_frames) noexcept;
   void handle(const RawCanFrame& f) noexcept;
@@ -118,6 +139,13 @@ class SocketcanHardware final : public RobotHardware {
   std::uint64_t seen_error_frames_ = 0;
   std::uint64_t seen_overflows_ = 0;
   bool rx_failed_ = false;
+  bool tx_failed_ = false;
+  bool bus_off_ = false;
+  bool ack_error_seen_ = false;  // a no-ACK error since the last read with an answer
+  int silent_reads_ = 0;         // reads in a row in which no drive answered
+  BusErrorStats bus_{};
+  std::uint64_t rx_extended_ = 0;
+  std::uint64_t rx_remote_ = 0;
   SocketcanStats stats_{};
   DecodeStats decode_stats_{};
   LatencyHistogram round_trip_{};

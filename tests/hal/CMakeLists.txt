@@ -5,3 +5,5 @@ llrr_add_test(NAME test_runtime SOURCES test_runtime.cpp LIBS llrr_firmware_app 
 llrr_add_test(NAME test_hal_plant_world SOURCES test_plant_world.cpp LIBS llrr_hal_plant LABELS hal)
 llrr_add_test(NAME test_hal_plant_world_noalloc SOURCES test_plant_world_noalloc.cpp
               LIBS llrr_hal_plant llrr_test_allocation_counter LABELS hal)
+llrr_add_test(NAME test_can_bus_classes SOURCES test_can_bus_classes.cpp
+              LIBS llrr_hal_socketcan llrr_firmware_app nlohmann_json::nlohmann_json LABELS hal socketcan)

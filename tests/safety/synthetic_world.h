@@ -65,6 +65,7 @@ struct SyntheticWorld {
   bool estop = false;
   bool estop_input = false;
   std::uint32_t link_errors = 0;
+  std::uint8_t link_faults = 0;  // hal::link_fault bits the backend would report
   int consecutive_overruns = 0;
   bool stop_finished = false;
 
@@ -133,6 +134,7 @@ struct SyntheticWorld {
     }
     fb.estop_pressed = estop;
     fb.link_errors = link_errors;
+    fb.link_faults = link_faults;
 
     SupervisorInput in;
     in.now_ns = now_ns;

@@ -577,19 +577,61 @@ TEST(SupervisorFault, NonFiniteOutputIsNeverPassed) {
   }
 }
 
-TEST(SupervisorFault, SporadicLinkErrorsAreAbsorbedADeadBusIsAFault) {
+TEST(SupervisorFault, BusAdvisoriesAreNeverFaultsByNumber) {
+  // Error-warning/passive, protocol errors, dropped commands: counted and shown as an
+  // advisory, however many; their effect (missing answers) is the feedback timeout's to judge.
   SyntheticWorld w;
   ASSERT_TRUE(w.run());
-  for (int i = 0; i < 1000; ++i) {
-    w.link_errors = (i % 5 == 0) ? 1u : 0u;  // one error frame every 5 ms
-    ASSERT_FALSE(w.step().new_fault) << i;
+  std::uint64_t sent = 0;
+  for (int i = 0; i < 2000; ++i) {
+    w.link_errors = 50;
+    sent += 50;
+    const SupervisorVerdict v = w.step();
+    ASSERT_FALSE(v.new_fault) << i;
+    ASSERT_NE(w.sup.advisories() & advisory::kLinkErrors, 0u) << i;
   }
-  w.link_errors = 2;
-  const int n = w.cycles_until_fault(100);
-  // Only clean cycles drain the bucket: 2 errors a cycle fill it in budget / 2 cycles.
-  ASSERT_GT(n, 0);
-  EXPECT_LE(n, static_cast<int>(w.limits.bus_error_budget) / 2 + 1);
-  expect_immediate_disable(w.verdict, FaultCode::kBusError);
+  EXPECT_EQ(w.sup.counters().link_errors, sent);
+  w.link_errors = 0;
+  w.step();
+  EXPECT_EQ(w.sup.advisories() & advisory::kLinkErrors, 0u) << "an advisory lasts the cycle that shows it";
+}
+
+TEST(SupervisorFault, EachLinkFaultIsItsOwnFaultAtOnce) {
+  const std::pair<std::uint8_t, FaultCode> cases[] = {
+      {hal::link_fault::kBusOff, FaultCode::kBusOff},
+      {hal::link_fault::kNoAck, FaultCode::kNoDriveOnBus},
+      {hal::link_fault::kTransport, FaultCode::kBusError},
+  };
+  for (const auto& [bit, code] : cases) {
+    SyntheticWorld w;
+    ASSERT_TRUE(w.run());
+    w.link_faults = bit;
+    EXPECT_EQ(w.cycles_until_fault(10), 1) << fault_name(code) << ": the cycle that reports it";
+    expect_immediate_disable(w.verdict, code);
+    EXPECT_EQ(w.sup.first_fault().joint, -1) << "a bus fault is robot-wide";
+  }
+}
+
+TEST(SupervisorFault, BusOffIsRecordedBeforeTheDriveTimeoutItCauses) {
+  // A bus-off makes every drive lost in the same read: the record names the bus.
+  SyntheticWorld w;
+  ASSERT_TRUE(w.run());
+  w.link_faults = hal::link_fault::kBusOff | hal::link_fault::kNoAck;
+  w.drive_faults[0] = hal::drive_fault::kCommandTimeout;
+  ASSERT_EQ(w.cycles_until_fault(10), 1);
+  EXPECT_EQ(w.sup.first_fault().code, FaultCode::kBusOff);
+}
+
+TEST(SupervisorFault, BusOffAtRestIsOnRecordAndBlocksReset) {
+  SyntheticWorld w;
+  w.link_faults = hal::link_fault::kBusOff;
+  const SupervisorVerdict v = w.step();
+  EXPECT_TRUE(v.new_fault);
+  EXPECT_EQ(w.sup.first_fault().code, FaultCode::kBusOff);
+  EXPECT_FALSE(w.sup.reset()) << "reset refused while the interface is bus-off";
+  w.link_faults = 0;
+  w.step();
+  EXPECT_TRUE(w.sup.reset()) << "once the interface restarted";
 }
 
 }  // namespace
