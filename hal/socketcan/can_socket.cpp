@@ -143,6 +143,7 @@ CanIo CanSocket::send(const RawCanFrame& frame) noexcept {
   }
   if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == ENOBUFS)) {
     ++stats_.tx_would_block;
+    ++(errno == ENOBUFS ? stats_.tx_queue_full : stats_.tx_sndbuf_full);
     return CanIo::kWouldBlock;
   }
   ++stats_.tx_errors;

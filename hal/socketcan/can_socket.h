@@ -52,6 +52,8 @@ struct CanSocketStats {
   std::uint64_t tx_frames = 0;
   std::uint64_t rx_frames = 0;
   std::uint64_t tx_would_block = 0;  // EAGAIN / ENOBUFS on send (socket buffer or qdisc full)
+  std::uint64_t tx_sndbuf_full = 0;  // ... of which EAGAIN: the socket's SO_SNDBUF is full
+  std::uint64_t tx_queue_full = 0;   // ... of which ENOBUFS: the interface's queue dropped it
   std::uint64_t tx_errors = 0;       // other send errors
   std::uint64_t rx_errors = 0;
   std::uint64_t rx_overflows = 0;    // frames the kernel dropped (SO_RXQ_OVFL)

@@ -13,7 +13,7 @@ CanFrame make(std::uint32_t id, std::vector<int> data) {
   CanFrame f;
   f.id = id;
   f.len = static_cast<std::uint8_t>(data.size());
-  for (std::size_t i = 0; i < data.size(); ++i) f.data[i] = static_cast<std::uint8_t>(data[i]);
+  for (std::size_t i = 0; i < data.size() && i < kCanMaxLen; ++i) f.data[i] = static_cast<std::uint8_t>(data[i]);
   return f;
 }
 

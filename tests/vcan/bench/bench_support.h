@@ -3,6 +3,8 @@
 // drive emulator in a thread, and a sniffer that records every frame with its kernel time.
 #include <gtest/gtest.h>
 
+#include <time.h>
+
 #include <atomic>
 #include <cstdlib>
 #include <string>
@@ -15,6 +17,13 @@
 #include "host_tools/drive_emu/emulator_runner.h"
 
 namespace llrr::bench {
+
+// CLOCK_REALTIME, the clock of the kernel's receive stamps.
+inline hal::TimeNs realtime_now_ns() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<hal::TimeNs>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
 
 inline std::string vcan_iface() {
   const char* env = std::getenv("LLRR_VCAN_IFACE");

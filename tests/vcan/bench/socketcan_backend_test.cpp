@@ -27,10 +27,15 @@ TEST(SocketcanBackend, StartsWhenAllThreeDrivesAreHealthyAndStopsThemCleanly) {
   hal::Feedback fb;
   EXPECT_EQ(hw.read(0, fb), hal::IoStatus::kOk);
   hal::Feedback fb2;
+  const hal::TimeNs t0 = bench::realtime_now_ns();
   EXPECT_EQ(hw.read(1'000'000, fb2), hal::IoStatus::kOk) << "a read without a write polls the drives";
+  const hal::TimeNs read_wall_ns = bench::realtime_now_ns() - t0;
   for (const auto& j : fb2.joints) {
     EXPECT_TRUE(j.fresh);
-    EXPECT_EQ(j.sample_time_ns, 1'000'000) << "a fresh sample carries the time of the read that took it";
+    // The poll went out inside this read, so each answer arrived during it: its time is the
+    // read's `now` minus its age, which is less than the read's own duration.
+    EXPECT_LT(j.sample_time_ns, 1'000'000) << "a fresh sample carries its frame's arrival time";
+    EXPECT_GE(j.sample_time_ns, 1'000'000 - read_wall_ns);
   }
   EXPECT_EQ(hw.stats().polls, 1u);
   for (const auto& j : fb.joints) {
@@ -221,14 +226,17 @@ TEST(SocketcanBackend, JointSensorFramesAndTheStoBitReachTheHal) {
   }
   ASSERT_EQ(seq % period, 1);
   const auto late_before = hw.stats().late_reads;
+  const hal::TimeNs t_sent = bench::realtime_now_ns();
   answer(seq, hal::status::kReady | hal::status::kMotorPower);
   sensor(1, seq, 12345);
   ASSERT_EQ(hw.read(2'000'000, fb), hal::IoStatus::kOk);
+  const hal::TimeNs since_sent_ns = bench::realtime_now_ns() - t_sent;
   EXPECT_EQ(hw.stats().late_reads, late_before) << "every awaited frame came";
   EXPECT_TRUE(fb.joints[1].joint_sensor_fresh);
   EXPECT_EQ(fb.joints[1].joint_sensor_raw, 12345);
   EXPECT_TRUE(fb.joints[1].joint_sensor_ok);
-  EXPECT_EQ(fb.joints[1].joint_sensor_time_ns, 2'000'000);
+  EXPECT_LT(fb.joints[1].joint_sensor_time_ns, 2'000'000) << "its frame's arrival, before the read";
+  EXPECT_GE(fb.joints[1].joint_sensor_time_ns, 2'000'000 - since_sent_ns);
   EXPECT_FALSE(fb.joints[0].joint_sensor_fresh);
   EXPECT_FALSE(fb.estop_pressed);
 

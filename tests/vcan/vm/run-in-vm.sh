@@ -136,8 +136,9 @@ kver=${kernel##*/vmlinuz-}
 moddir=/lib/modules/$kver
 [[ -f "$moddir/modules.dep" ]] || fail "$moddir/modules.dep missing: reinstall Debian package linux-image-$kver"
 
-# Modules for 9p over virtio and for CAN; built-in ones simply do not appear in modules.dep.
-wanted=(virtio_pci 9pnet_virtio 9p can can_raw vcan)
+# Modules for 9p over virtio, for CAN, and tbf (can_bus_test fills a TX path with it); built-in
+# ones simply do not appear in modules.dep.
+wanted=(virtio_pci 9pnet_virtio 9p can can_raw vcan sch_tbf)
 declare -A seen=()
 order=()
 modpath() { # module name -> path relative to $moddir, or empty if built in
