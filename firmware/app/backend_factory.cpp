@@ -66,7 +66,7 @@ JointGeometry joint_geometry(const BoardConfig& board) {
   return g;
 }
 
-Backend make_backend(const BoardConfig& board) {
+Backend make_backend(const BoardConfig& board, bool loop_on_wall_clock) {
   Backend b;
   if (board.backend.type == "plant") {
     auto plant = std::make_unique<hal::PlantHardware>(plant_hardware_config(board));
@@ -78,7 +78,9 @@ Backend make_backend(const BoardConfig& board) {
 #if defined(LLRR_HAVE_SOCKETCAN)
     // The section was kept unread by the board loader; the backend's own visitor checks it.
     sim::yaml::ConfigReader section = *board.backend.socketcan;
-    b.hardware = std::make_unique<hal::SocketcanHardware>(hal::load_socketcan_config(section, board.loop.rate_hz));
+    hal::SocketcanConfig sc = hal::load_socketcan_config(section, board.loop.rate_hz);
+    sc.arrival_times = loop_on_wall_clock;
+    b.hardware = std::make_unique<hal::SocketcanHardware>(sc);
     return b;
 #else
     throw BackendError(board.file + ": backend.type: socketcan: backend not built into this binary "

@@ -41,6 +41,8 @@ JointGeometry joint_geometry(const BoardConfig& board);
 
 // backend.type plant -> PlantHardware; socketcan -> the SocketCAN backend when this binary
 // was built with it, else BackendError "backend not built". start() is not called.
-Backend make_backend(const BoardConfig& board);
+// `loop_on_wall_clock`: the session runs on the monotonic clock (--realtime), so received
+// frames' arrival times can be put on the loop's clock (the SocketCAN sample times).
+Backend make_backend(const BoardConfig& board, bool loop_on_wall_clock = false);
 
 }  // namespace llrr::firmware

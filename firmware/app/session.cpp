@@ -273,7 +273,7 @@ SessionResult run_session(const SessionOptions& o) {
   }
   Backend backend;
   try {
-    backend = make_backend(board);
+    backend = make_backend(board, r.realtime);
     if (o.wrap_backend) backend.hardware = o.wrap_backend(std::move(backend.hardware), board);
   } catch (const std::exception& e) {
     return refuse(e.what());

@@ -36,6 +36,11 @@ struct SocketcanConfig {
   // and counted) instead of queueing commands that would arrive late.
   int sndbuf_bytes = 4096;
   int rcvbuf_bytes = 1 << 20;
+  // A fresh sample's time is its frame's kernel arrival moved onto the loop's clock (true),
+  // or the `now` of the read (false). Not a board key: llrr-firmware sets it from the clock
+  // the session runs on (true only on the monotonic clock, where the loop's clock is wall
+  // time; in virtual time a wall-clock age means nothing to the virtual stale timeout).
+  bool arrival_times = true;
 };
 
 // The visitor: reads backend.socketcan (`r`; its file() is the board file, against which a

@@ -328,7 +328,7 @@ IoStatus SocketcanHardware::read(TimeNs now, Feedback& out) noexcept {
   // Arrival times onto the loop's clock: the frame's age on CLOCK_REALTIME (kernel stamp to
   // now) subtracted from `now`. A wall-clock step backwards makes ages 0 (no worse than
   // stamping at the read); a step forwards makes samples look old (stale: fail-safe).
-  const int fresh = tracker_.close_read(now, out, realtime_ns());
+  const int fresh = tracker_.close_read(now, out, config_.arrival_times ? realtime_ns() : 0);
   bool any_answer = false;
   for (std::size_t j = 0; j < kJointCount; ++j) any_answer = any_answer || out.joints[j].fresh;
   // No-ACK: the drives' ACK is what every frame we send needs; no ACK and no answer for as

@@ -30,7 +30,7 @@
 //   - stale (older sequence) and duplicate answers are ignored and counted in stats().
 // sample_time_ns of a fresh sample is its frame's kernel arrival time moved onto the loop's
 // clock: now - (CLOCK_REALTIME at the read - the frame's SO_TIMESTAMPNS stamp), never
-// later than now. The joint sensor arrives in its own frame on the can.yaml schedule:
+// later than now (config arrival_times; without it, and in virtual time, the read's now). The joint sensor arrives in its own frame on the can.yaml schedule:
 // joint_sensor_fresh and joint_sensor_time_ns follow the same rules (fresh only when
 // sampled at the latest command), and read() waits for a due one as it waits for the
 // feedback.

@@ -34,6 +34,12 @@ hal::TimeNs mono_ns() {
   return static_cast<hal::TimeNs>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
+hal::TimeNs cpu_ns() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<hal::TimeNs>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
 int sh(const std::string& cmd) {
   const std::string full = "PATH=/usr/sbin:/sbin:/usr/bin:/bin:$PATH " + cmd + " 2>&1";
   const int rc = std::system(full.c_str());
@@ -123,35 +129,43 @@ TEST_F(CanBus, FullTxQueueDropsTheCommandWithoutWaiting) {
   ASSERT_TRUE(hw.start()) << hw.error();
   ASSERT_EQ(sh(std::string("tc qdisc add dev ") + kIface + " root tbf rate 8kbit burst 32 limit 32"), 0);
   constexpr int kCycles = 400;
-  std::vector<hal::TimeNs> write_ns;
+  std::vector<hal::TimeNs> write_ns, write_cpu_ns;
   write_ns.reserve(kCycles);
+  write_cpu_ns.reserve(kCycles);
   hal::Feedback fb;
   hal::Command cmd;
   int dropped = 0;
   for (int k = 0; k < kCycles; ++k) {
+    const hal::TimeNs c0 = cpu_ns();
     const hal::TimeNs t0 = mono_ns();
     const hal::IoStatus st = hw.write(k * 1'000'000, (k + 1) * 1'000'000, cmd);
     write_ns.push_back(mono_ns() - t0);
+    write_cpu_ns.push_back(cpu_ns() - c0);
     ASSERT_NE(st, hal::IoStatus::kError) << "a full queue is not a transport error";
     if (st == hal::IoStatus::kNoData) ++dropped;
     (void)hw.read((k + 1) * 1'000'000, fb);
     EXPECT_EQ(fb.link_faults & hal::link_fault::kTransport, 0) << k;
   }
   std::sort(write_ns.begin(), write_ns.end());
+  std::sort(write_cpu_ns.begin(), write_cpu_ns.end());
+  const double cpu_max_us = 1e-3 * static_cast<double>(write_cpu_ns.back());
   const double p50_us = 1e-3 * static_cast<double>(write_ns[write_ns.size() / 2]);
   const double p99_us = 1e-3 * static_cast<double>(write_ns[write_ns.size() * 99 / 100]);
   const double max_us = 1e-3 * static_cast<double>(write_ns.back());
   const hal::CanSocketStats& ss = hw.socket_stats();
-  std::printf("MEASURED tx-full: %d cycles, %d dropped (ENOBUFS %llu, EAGAIN %llu); write() us p50 %.1f p99 %.1f max %.1f\n",
+  std::printf("MEASURED tx-full: %d cycles, %d dropped (ENOBUFS %llu, EAGAIN %llu); write() wall us p50 %.1f p99 %.1f max %.1f, thread CPU max %.1f us\n",
               kCycles, dropped, static_cast<unsigned long long>(ss.tx_queue_full),
-              static_cast<unsigned long long>(ss.tx_sndbuf_full), p50_us, p99_us, max_us);
+              static_cast<unsigned long long>(ss.tx_sndbuf_full), p50_us, p99_us, max_us, cpu_max_us);
   // 62 frames/s over well under 10 s of test: most of the 400 commands cannot have gone out.
   EXPECT_GT(dropped, kCycles / 2);
   EXPECT_EQ(hw.stats().tx_drops, static_cast<std::uint64_t>(dropped));
   EXPECT_EQ(ss.tx_would_block, static_cast<std::uint64_t>(dropped)) << "one attempt per command: no retries";
   EXPECT_EQ(hw.stats().tx_failures, 0u);
-  // One non-blocking send: bounded by a syscall, nowhere near a period, even under TCG.
-  EXPECT_LT(max_us, 5000.0);
+  // One non-blocking send: a syscall's CPU, nowhere near a 1 ms period even under TCG (a
+  // retry loop on a full queue would burn CPU until its budget). Wall time also counts the
+  // VM's other threads taking the single vCPU, so only its p99 is held to the period.
+  EXPECT_LT(cpu_max_us, 1000.0);
+  EXPECT_LT(p99_us, 1000.0);
   hal::CanBusReport rep;
   ASSERT_TRUE(hw.can_report(rep));
   EXPECT_EQ(rep.tx_drops, static_cast<std::uint64_t>(dropped));

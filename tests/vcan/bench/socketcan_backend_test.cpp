@@ -215,7 +215,8 @@ TEST(SocketcanBackend, JointSensorFramesAndTheStoBitReachTheHal) {
   // Commands until one makes the knee's joint sensor due.
   hal::Feedback fb;
   std::uint8_t seq = 0;
-  for (int k = 0; k < period; ++k) {
+  // period + 1: across the 255 -> 0 wrap the schedule has one interval a cycle longer.
+  for (int k = 0; k < period + 1; ++k) {
     ASSERT_EQ(hw.write(0, 1'000'000, hal::Command{}), hal::IoStatus::kOk);
     seq = hw.last_sequence();
     if (seq % period == 1) break;
