@@ -148,23 +148,25 @@ TEST_F(CanBus, FullTxQueueDropsTheCommandWithoutWaiting) {
   }
   std::sort(write_ns.begin(), write_ns.end());
   std::sort(write_cpu_ns.begin(), write_cpu_ns.end());
+  const double cpu_p99_us = 1e-3 * static_cast<double>(write_cpu_ns[write_cpu_ns.size() * 99 / 100]);
   const double cpu_max_us = 1e-3 * static_cast<double>(write_cpu_ns.back());
   const double p50_us = 1e-3 * static_cast<double>(write_ns[write_ns.size() / 2]);
   const double p99_us = 1e-3 * static_cast<double>(write_ns[write_ns.size() * 99 / 100]);
   const double max_us = 1e-3 * static_cast<double>(write_ns.back());
   const hal::CanSocketStats& ss = hw.socket_stats();
-  std::printf("MEASURED tx-full: %d cycles, %d dropped (ENOBUFS %llu, EAGAIN %llu); write() wall us p50 %.1f p99 %.1f max %.1f, thread CPU max %.1f us\n",
+  std::printf("MEASURED tx-full: %d cycles, %d dropped (ENOBUFS %llu, EAGAIN %llu); write() wall us p50 %.1f p99 %.1f max %.1f, thread CPU us p99 %.1f max %.1f\n",
               kCycles, dropped, static_cast<unsigned long long>(ss.tx_queue_full),
-              static_cast<unsigned long long>(ss.tx_sndbuf_full), p50_us, p99_us, max_us, cpu_max_us);
+              static_cast<unsigned long long>(ss.tx_sndbuf_full), p50_us, p99_us, max_us, cpu_p99_us, cpu_max_us);
   // 62 frames/s over well under 10 s of test: most of the 400 commands cannot have gone out.
   EXPECT_GT(dropped, kCycles / 2);
   EXPECT_EQ(hw.stats().tx_drops, static_cast<std::uint64_t>(dropped));
   EXPECT_EQ(ss.tx_would_block, static_cast<std::uint64_t>(dropped)) << "one attempt per command: no retries";
   EXPECT_EQ(hw.stats().tx_failures, 0u);
-  // One non-blocking send: a syscall's CPU, nowhere near a 1 ms period even under TCG (a
-  // retry loop on a full queue would burn CPU until its budget). Wall time also counts the
-  // VM's other threads taking the single vCPU, so only its p99 is held to the period.
-  EXPECT_LT(cpu_max_us, 1000.0);
+  // One non-blocking send per write (asserted above by the counts): a syscall, well inside a
+  // 1 ms period. Under TCG single samples stretch to ms whatever the code does (the guest
+  // charges host preemption of the vCPU to whichever thread ran), so the bound is held on
+  // the 99th percentile of both wall and CPU time; the maxima are printed.
+  EXPECT_LT(cpu_p99_us, 1000.0);
   EXPECT_LT(p99_us, 1000.0);
   hal::CanBusReport rep;
   ASSERT_TRUE(hw.can_report(rep));
