@@ -6,9 +6,9 @@
 # (boards/patients/reference.yaml by default), never the world's parameters.
 # Patient upright (treadmill-style gait training): the leg hangs from the hip, and a limb
 # released by a fault sinks towards hanging, away from the hard limits. With the reference
-# patient's leg the paper's drives carry cpm-knee, cpm-hip and cpm-ankle, and the gait cycle
-# at 70 % of its amplitude; the full-amplitude gait needs 29 V at the hip (22.8 V available)
-# and the feasibility check refuses it before anything moves.
+# patient's leg the paper's drives carry cpm-knee, cpm-ankle and the gait cycle at 70 % of its
+# amplitude (exercises/gait-70.yaml); cpm-hip (28.5 V at the hip, flexed 30 deg) and the
+# full-amplitude gait (29.1 V; 22.8 V available) are refused before anything moves.
 # supine.yaml is the lying variant (CPM only, robot alone: there the hip needs ~18 A of its
 # 20 A stall current just to hold the robot's straight leg horizontal, so no patient's leg).
 # Schema: firmware/README.md. Angles are MODEL angles (sim/ convention), degrees in this file.
