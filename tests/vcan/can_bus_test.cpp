@@ -113,12 +113,6 @@ class Node {
   bool ok_ = false;
 };
 
-void start_then_play_the_drives(hal::SocketcanHardware& hw) {
-  bench::EmulatorThread emu(bench::bench_emulator_config());
-  ASSERT_TRUE(hw.start()) << hw.error();
-  hal::Feedback fb;
-  ASSERT_EQ(hw.read(0, fb), hal::IoStatus::kOk);
-}
 
 // The TX path fills for real: tbf lets 1000 bytes/s through (62 frames/s) and queues at
 // most 2 frames, so ENOBUFS comes from the qdisc; write() must come back at once every
@@ -204,7 +198,7 @@ TEST_F(CanBus, SmallSendBufferRefusesBeforeCommandsGoStale) {
 
 TEST_F(CanBus, ErrorFramesFollowTheirClassRules) {
   hal::SocketcanHardware hw(config());
-  ASSERT_NO_FATAL_FAILURE(start_then_play_the_drives(hw));
+  ASSERT_NO_FATAL_FAILURE(bench::start_then_play_the_drives(hw));
   const hal::DriveProtocol p(hw.config().can);
   Node node;
   ASSERT_TRUE(node.ok());
@@ -271,7 +265,7 @@ TEST_F(CanBus, ErrorFramesFollowTheirClassRules) {
 
 TEST_F(CanBus, ForeignFormatsAreReceivedAndCounted) {
   hal::SocketcanHardware hw(config());
-  ASSERT_NO_FATAL_FAILURE(start_then_play_the_drives(hw));
+  ASSERT_NO_FATAL_FAILURE(bench::start_then_play_the_drives(hw));
   Node node;
   ASSERT_TRUE(node.ok());
   const std::uint32_t fb_id = hw.config().can.drives[0].feedback_id;

@@ -113,4 +113,13 @@ class Sniffer {
   std::thread thread_;
 };
 
+// Starts `hw` against the emulator and takes one read; then the emulator goes quiet (it stops
+// with this function) and the test plays the drives by hand.
+inline void start_then_play_the_drives(hal::SocketcanHardware& hw) {
+  EmulatorThread emu(bench_emulator_config());
+  ASSERT_TRUE(hw.start()) << hw.error();
+  hal::Feedback fb;
+  ASSERT_EQ(hw.read(0, fb), hal::IoStatus::kOk);
+}
+
 }  // namespace llrr::bench

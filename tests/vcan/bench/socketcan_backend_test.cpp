@@ -123,18 +123,10 @@ class RawTx {
   bool ok_ = false;
 };
 
-// Starts `hw` against the emulator and takes one read; then the emulator goes quiet and the
-// test plays the drives by hand.
-void start_then_play_the_drives(hal::SocketcanHardware& hw) {
-  bench::EmulatorThread emu(bench::bench_emulator_config());
-  ASSERT_TRUE(hw.start()) << hw.error();
-  hal::Feedback fb;
-  ASSERT_EQ(hw.read(0, fb), hal::IoStatus::kOk);
-}
 
 TEST(SocketcanBackend, ReadJudgesEveryFrame) {
   hal::SocketcanHardware hw(backend_config());
-  ASSERT_NO_FATAL_FAILURE(start_then_play_the_drives(hw));
+  ASSERT_NO_FATAL_FAILURE(bench::start_then_play_the_drives(hw));
   const hal::DriveProtocol p(hw.config().can);
   RawTx tx;
   ASSERT_TRUE(tx.ok());
@@ -186,7 +178,7 @@ TEST(SocketcanBackend, ReadJudgesEveryFrame) {
 // of any drive's feedback is the HAL's e-stop.
 TEST(SocketcanBackend, JointSensorFramesAndTheStoBitReachTheHal) {
   hal::SocketcanHardware hw(backend_config());
-  ASSERT_NO_FATAL_FAILURE(start_then_play_the_drives(hw));
+  ASSERT_NO_FATAL_FAILURE(bench::start_then_play_the_drives(hw));
   const hal::DriveProtocol p(hw.config().can);
   const int period = hw.config().can.joint_sensor_period_cycles;
   RawTx tx;
