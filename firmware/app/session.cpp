@@ -304,7 +304,7 @@ SessionResult run_session(const SessionOptions& o) {
     backend.hardware->stop();
     if (!referencing.moved) return refuse("not referenced (" + referencing.method + "): " + referencing.why);
     // Homing moved the joints before it failed: a fault, with what the limb really did.
-    if (backend.plant != nullptr) r.truth = plant_truth(*backend.plant);
+    if (backend.plant != nullptr) r.truth = plant_truth(*backend.plant, &board.limits);
     const bool stopped = referencing.failure == homing_failure_name(HomingFailure::kOperatorStop);
     r.end = stopped ? SessionEnd::kStopped : SessionEnd::kFault;
     r.reason = (stopped ? "stopped by a signal during homing: " : "homing failed: ") + referencing.why;
@@ -314,7 +314,7 @@ SessionResult run_session(const SessionOptions& o) {
   if (o.home && !exercise) {
     // --home alone: the joints are homed, nothing else is asked for.
     backend.hardware->stop();
-    if (backend.plant != nullptr) r.truth = plant_truth(*backend.plant);
+    if (backend.plant != nullptr) r.truth = plant_truth(*backend.plant, &board.limits);
     r.end = SessionEnd::kCompleted;
     if (!o.out_dir.empty()) write_session_files(o.out_dir, r, false);
     return r;
@@ -450,7 +450,7 @@ SessionResult run_session(const SessionOptions& o) {
   const hal::TimeNs end_ns = clock.now();
   backend.hardware->stop();
   if (hal::CanBusReport bus; backend.hardware->can_report(bus)) r.can = bus;
-  if (backend.plant != nullptr) r.truth = plant_truth(*backend.plant);
+  if (backend.plant != nullptr) r.truth = plant_truth(*backend.plant, &board.limits);
   telemetry->set_paused(false);
   telemetry->stop();
 

@@ -22,6 +22,9 @@ namespace files = llrr::sim::files;
 json joint_array(const std::array<double, 3>& v) { return json::array({v[0], v[1], v[2]}); }
 
 json optional_number(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+json optional_joint_array(const std::array<std::optional<double>, 3>& v) {
+  return json::array({optional_number(v[0]), optional_number(v[1]), optional_number(v[2])});
+}
 
 plot::Figure angle_figure() {
   plot::Figure f;
@@ -177,7 +180,11 @@ std::string summary_json(const SessionResult& r) {
                     {"max_q_deg", joint_array(t.max_q_deg)},
                     {"final_q_deg", joint_array(t.final_q_deg)},
                     {"end_stop_peak_torque_Nm", joint_array(t.end_stop_peak_torque_Nm)},
-                    {"peak_winding_temp_C", t.peak_winding_temp_C ? joint_array(*t.peak_winding_temp_C) : json(nullptr)}};
+                    {"peak_winding_temp_C", t.peak_winding_temp_C ? joint_array(*t.peak_winding_temp_C) : json(nullptr)},
+                    {"standstill", {{"reached", t.standstill_reached}, {"at_s", t.standstill_reached ? json(t.standstill_at_s) : json(nullptr)}}},
+                    {"moved_after_power_off_deg", optional_joint_array(t.moved_after_power_off_deg)},
+                    {"min_margin_to_hard_limit_deg",
+                     t.min_margin_to_hard_limit_deg ? joint_array(*t.min_margin_to_hard_limit_deg) : json(nullptr)}};
     }
   }
   j["timing"] = {{"period_p50_us", r.timing.period_p50_us},   {"period_p99_us", r.timing.period_p99_us},

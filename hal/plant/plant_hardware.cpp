@@ -75,6 +75,10 @@ bool PlantHardware::start() {
   }
   min_q_rad_ = s.q_rad;
   max_q_rad_ = s.q_rad;
+  last_motion_s_ = 0.0;
+  off_ref_q_rad_ = s.q_rad;
+  moved_off_rad_.setZero();
+  ever_on_ = {};
   plant_->reset(s, 0.0);
   plant_->set_voltage(sim::Vec3::Zero());
   tau_ext_Nm_.setZero();
@@ -118,6 +122,7 @@ void PlantHardware::integrate_to(double t_s) noexcept {
     plant_->step();
     min_q_rad_ = min_q_rad_.cwiseMin(plant_->state().q_rad);
     max_q_rad_ = max_q_rad_.cwiseMax(plant_->state().q_rad);
+    record_truth();
     if (config_.drive_trip_current_A > 0.0) {
       for (std::size_t j = 0; j < kJointCount; ++j) {
         if (drives_[j].enabled &&
@@ -126,6 +131,21 @@ void PlantHardware::integrate_to(double t_s) noexcept {
           drives_[j].enabled = false;
         }
       }
+    }
+  }
+}
+
+void PlantHardware::record_truth() noexcept {
+  const sim::PlantState& x = plant_->state();
+  if (x.qd_rad_s.cwiseAbs().maxCoeff() >= kStandstillSpeed_rad_s) last_motion_s_ = plant_->time_s();
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    const auto e = static_cast<Eigen::Index>(j);
+    if (drives_[j].enabled) {
+      ever_on_[j] = true;
+      off_ref_q_rad_[e] = x.q_rad[e];
+      moved_off_rad_[e] = 0.0;
+    } else {
+      moved_off_rad_[e] = std::max(moved_off_rad_[e], std::abs(x.q_rad[e] - off_ref_q_rad_[e]));
     }
   }
 }

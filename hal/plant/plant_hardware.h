@@ -121,6 +121,18 @@ class PlantHardware final : public RobotHardware {
   // Smallest / largest true angle of each joint since start(), over every plant step.
   const sim::Vec3& min_q_rad() const noexcept { return min_q_rad_; }
   const sim::Vec3& max_q_rad() const noexcept { return max_q_rad_; }
+  // Plant time (s since start()) of the last step in which any joint moved at
+  // |qd| >= kStandstillSpeed_rad_s; 0 if none ever did. A joint is at standstill for the
+  // fault matrix when this lies kStandstillHold_s before the end.
+  static constexpr double kStandstillSpeed_rad_s = 0.01;
+  static constexpr double kStandstillHold_s = 0.5;
+  double last_motion_s() const noexcept { return last_motion_s_; }
+  double time_s() const noexcept { return plant_->time_s(); }
+  // Largest true movement of each joint since its bridge last went off (rad; reset whenever
+  // the bridge is on again), and whether the bridge was ever on: what a limb did after the
+  // drives let go of it.
+  const sim::Vec3& moved_since_bridge_off_rad() const noexcept { return moved_off_rad_; }
+  bool bridge_ever_on(std::size_t joint) const noexcept { return ever_on_[joint]; }
   // Largest contact torque of each end stop since start(), N m; 0 = never touched (or none).
   const sim::Vec3& end_stop_peak_torque_Nm() const noexcept { return plant_->end_stop_peak_torque_Nm(); }
   // Winding temperature of each motor now and its peak since start(), degC: the world's
@@ -163,6 +175,7 @@ class PlantHardware final : public RobotHardware {
   };
 
   void integrate_to(double t_s) noexcept;
+  void record_truth() noexcept;  // after every plant step
   void update_drive_states(TimeNs now) noexcept;
   // Samples joint j's sensor when its next sample is due at `now`; fills the joint-sensor
   // fields of `f` (fresh only in the read that sampled).
@@ -176,6 +189,10 @@ class PlantHardware final : public RobotHardware {
   plant::NoiseSource joint_sensor_noise_;
   sim::Vec3 min_q_rad_ = sim::Vec3::Zero();
   sim::Vec3 max_q_rad_ = sim::Vec3::Zero();
+  double last_motion_s_ = 0.0;
+  sim::Vec3 off_ref_q_rad_ = sim::Vec3::Zero();
+  sim::Vec3 moved_off_rad_ = sim::Vec3::Zero();
+  std::array<bool, kJointCount> ever_on_{};
   std::array<double, kJointCount> applied_V_{};
   sim::Vec3 tau_ext_Nm_ = sim::Vec3::Zero();
   plant::NoiseSource noise_;

@@ -145,7 +145,8 @@ std::string gnuplot_script(const Figure& figure, const std::vector<std::string>&
       const Series& series = panel.series[s];
       const std::size_t col = column_index(header, series.column, figure, csv);
       gp << (s == 0 ? quoted(csv.string()) : std::string("''")) << " skip 1 using " << t_col << ":" << col
-         << " with lines lw 2 title " << quoted(series.label.empty() ? series.column : series.label)
+         << (series.points ? " with points pt 7 ps 0.6 title " : " with lines lw 2 title ")
+         << quoted(series.label.empty() ? series.column : series.label)
          << (s + 1 < panel.series.size() ? ", \\\n     " : "\n");
     }
   }

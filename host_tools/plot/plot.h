@@ -25,6 +25,7 @@ class PlotError : public std::runtime_error {
 struct Series {
   std::string column;  // CSV header name, e.g. "q1_rad"
   std::string label;   // legend text, e.g. "hip q1"
+  bool points = false; // markers instead of a line (scattered data, e.g. one value per run)
 };
 
 struct Panel {

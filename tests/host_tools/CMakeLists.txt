@@ -17,3 +17,8 @@ endif()
 
 # The number syntax every command line shares (cli/).
 llrr_add_test(NAME llrr_cli_number_tests SOURCES number_text_test.cpp LIBS llrr_cli LABELS host_tools)
+
+# llrr-faultcampaign: its draws and judge, and the tool run as users run it (a 200-session
+# campaign on the shipped board).
+llrr_add_test(NAME faultcampaign_plan_tests SOURCES faultcampaign_plan_test.cpp
+              LIBS llrr_faultcampaign llrr_firmware_app nlohmann_json::nlohmann_json LABELS host_tools safety)
