@@ -22,3 +22,8 @@ llrr_add_test(NAME llrr_cli_number_tests SOURCES number_text_test.cpp LIBS llrr_
 # campaign on the shipped board).
 llrr_add_test(NAME faultcampaign_plan_tests SOURCES faultcampaign_plan_test.cpp
               LIBS llrr_faultcampaign llrr_firmware_app nlohmann_json::nlohmann_json LABELS host_tools safety)
+
+# llrr-report: the page from summary.json, and the tool on a real session folder.
+llrr_add_test(NAME llrr_report_tests SOURCES report_test.cpp
+              LIBS llrr_report nlohmann_json::nlohmann_json llrr_test_run_command LABELS host_tools)
+add_dependencies(llrr_report_tests llrr-report llrr-firmware)
