@@ -1,16 +1,19 @@
 // llrr-firmware: runs one session of the controller against the backend of a board file.
 // Exit codes: exit_codes() below (also in --help and firmware/README.md).
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "sim/cli/checks.h"
 #include "firmware/app/fault_table.h"
 #include "firmware/app/injection.h"
+#include "firmware/app/report_tool.h"
 #include "firmware/app/session.h"
 #include "firmware/app/session_report.h"
 
@@ -106,7 +109,7 @@ int run(int argc, char** argv) {
       app.add_option("--guidance", guidance_percent,
                      "impedance controller only: assist level in percent (0 = transparent, 100 = full guidance)")
           ->check(llrr::cli::finite_in(0.0, 100.0));
-  app.add_flag("--no-plots", no_plots, "skip the PNG plots");
+  app.add_flag("--no-plots", no_plots, "do not run llrr-report on the session folder (PNG plots, report.html)");
   bool unused = false;
   app.add_flag("--list-faults", unused,
                "print every fault code with its stop category, scope, reaction and reset rule, and exit "
@@ -130,6 +133,11 @@ int run(int argc, char** argv) {
   o.stop_signals = &g_stop_signals;
   const SessionResult r = run_session(o);
   if (r.end != SessionEnd::kRefused) std::fputs(format_session_report(r).c_str(), stdout);
+  // Plots only of a telemetry.csv this session wrote (never of a stale one).
+  const std::string csv = (std::filesystem::path(o.out_dir) / "telemetry.csv").string();
+  if (o.plots && r.cycles > 0 && std::find(r.files.begin(), r.files.end(), csv) != r.files.end()) {
+    if (const std::string w = run_report_tool(o.out_dir); !w.empty()) std::fprintf(stderr, "llrr-firmware: warning: %s\n", w.c_str());
+  }
   if (r.end != SessionEnd::kCompleted) {
     std::fprintf(stderr, "llrr-firmware: session %s: %s\n", session_end_name(r.end), r.reason.c_str());
   }

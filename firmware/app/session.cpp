@@ -241,7 +241,7 @@ SessionResult run_session(const SessionOptions& o) {
   // From here on a refusal still leaves a summary.json behind when there is a directory.
   auto refuse = [&o, &r](const std::string& why) {
     SessionResult out = refused(r, why);
-    if (!o.out_dir.empty()) write_session_files(o.out_dir, out, false);
+    if (!o.out_dir.empty()) write_session_files(o.out_dir, out);
     return out;
   };
 
@@ -308,7 +308,7 @@ SessionResult run_session(const SessionOptions& o) {
     const bool stopped = referencing.failure == homing_failure_name(HomingFailure::kOperatorStop);
     r.end = stopped ? SessionEnd::kStopped : SessionEnd::kFault;
     r.reason = (stopped ? "stopped by a signal during homing: " : "homing failed: ") + referencing.why;
-    if (!o.out_dir.empty()) write_session_files(o.out_dir, r, false);
+    if (!o.out_dir.empty()) write_session_files(o.out_dir, r);
     return r;
   }
   if (o.home && !exercise) {
@@ -316,7 +316,7 @@ SessionResult run_session(const SessionOptions& o) {
     backend.hardware->stop();
     if (backend.plant != nullptr) r.truth = plant_truth(*backend.plant, &board.limits);
     r.end = SessionEnd::kCompleted;
-    if (!o.out_dir.empty()) write_session_files(o.out_dir, r, false);
+    if (!o.out_dir.empty()) write_session_files(o.out_dir, r);
     return r;
   }
   board.estimator.zero_offset_counts = referencing.zero_offset_counts;
@@ -534,7 +534,7 @@ SessionResult run_session(const SessionOptions& o) {
   } else if (!o.out_dir.empty()) {
     r.files.push_back((std::filesystem::path(o.out_dir) / "telemetry.csv").string());
   }
-  if (!o.out_dir.empty()) write_session_files(o.out_dir, r, o.plots);
+  if (!o.out_dir.empty()) write_session_files(o.out_dir, r);
   return r;
 }
 

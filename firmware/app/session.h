@@ -5,7 +5,7 @@
 //
 //   board file -> backend, estimator, controller, supervisor; exercise -> compiled from the
 //   measured pose (refused -> nothing is enabled, nothing moves); loop until the lifecycle
-//   ends; telemetry (in memory and/or DIR/telemetry.csv), summary.json and plots.
+//   ends; telemetry (in memory and/or DIR/telemetry.csv) and summary.json.
 #include <array>
 #include <atomic>
 #include <cstdint>
@@ -60,7 +60,7 @@ struct SessionOptions {
   // joint sensors, incremental encoders); with no exercise the session ends after homing.
   bool home = false;
   std::string out_dir;             // empty: no files at all
-  bool plots = true;               // PNGs into out_dir (needs gnuplot)
+  bool plots = true;               // llrr-firmware: run llrr-report on out_dir afterwards (PNGs, report.html)
   bool keep_telemetry = true;      // SessionResult::telemetry holds every record
   // For tests: edit the loaded board before anything is built (gains, limits, ring size...).
   std::function<void(BoardConfig&)> edit_board;

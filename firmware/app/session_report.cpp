@@ -9,14 +9,12 @@
 
 #include "firmware/app/session_records.h"
 #include "firmware/telemetry/telemetry_csv.h"
-#include "host_tools/plot/plot.h"
 #include "sim/files/atomic_file.h"
 
 namespace llrr::firmware {
 namespace {
 
 using nlohmann::json;
-namespace plot = llrr::tools::plot;
 namespace files = llrr::sim::files;
 
 json joint_array(const std::array<double, 3>& v) { return json::array({v[0], v[1], v[2]}); }
@@ -24,31 +22,6 @@ json joint_array(const std::array<double, 3>& v) { return json::array({v[0], v[1
 json optional_number(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 json optional_joint_array(const std::array<std::optional<double>, 3>& v) {
   return json::array({optional_number(v[0]), optional_number(v[1]), optional_number(v[2])});
-}
-
-plot::Figure angle_figure() {
-  plot::Figure f;
-  f.title = "reference vs measured joint angle (model angles)";
-  const char* names[] = {"hip", "knee", "ankle"};
-  for (int j = 1; j <= 3; ++j) {
-    const std::string n = std::to_string(j);
-    f.panels.push_back({std::string(names[j - 1]) + " angle (rad)",
-                        {{"q_ref" + n + "_rad", std::string(names[j - 1]) + " reference"},
-                         {"q" + n + "_rad", std::string(names[j - 1]) + " measured"}}});
-  }
-  return f;
-}
-
-plot::Figure three_series(const std::string& title, const std::string& y, const std::string& prefix,
-                          const std::string& suffix) {
-  plot::Figure f;
-  f.title = title;
-  plot::Panel p;
-  p.y_label = y;
-  const char* names[] = {"hip", "knee", "ankle"};
-  for (int j = 1; j <= 3; ++j) p.series.push_back({prefix + std::to_string(j) + suffix, names[j - 1]});
-  f.panels.push_back(p);
-  return f;
 }
 
 // The records around every fault: telemetry.csv's columns after a `window` number (1, 2...).
@@ -211,9 +184,8 @@ std::string summary_json(const SessionResult& r) {
   return j.dump(2) + "\n";
 }
 
-void write_session_files(const std::string& dir, SessionResult& r, bool plots) {
+void write_session_files(const std::string& dir, SessionResult& r) {
   const std::filesystem::path d(dir);
-  const std::filesystem::path csv = d / "telemetry.csv";
   if (!r.fault_window.empty()) {
     const std::filesystem::path fw = d / "fault_windows.csv";
     try {
@@ -222,27 +194,6 @@ void write_session_files(const std::string& dir, SessionResult& r, bool plots) {
     } catch (const files::FileError& e) {
       files::remove_stale(fw);
       note_write_failure(r, e.what());
-    }
-  }
-  // Only this session's telemetry.csv: after a failed write the file is not there (or stale).
-  const bool have_csv = std::find(r.files.begin(), r.files.end(), csv.string()) != r.files.end();
-  if (plots && have_csv && r.cycles > 0) {
-    const std::pair<const char*, plot::Figure> figures[] = {
-        {"angles.png", angle_figure()},
-        {"currents.png", three_series("measured motor currents", "current (A)", "i", "_A")},
-        {"voltages.png", three_series("commanded motor voltages", "voltage (V)", "u", "_V")},
-    };
-    for (const auto& [name, fig] : figures) {
-      try {
-        plot::render_png(fig, csv, d / name);
-        r.files.push_back((d / name).string());
-      } catch (const files::FileError& e) {
-        note_write_failure(r, e.what());
-      } catch (const std::exception& e) {
-        const std::string w = std::string("plot ") + name + " not written: " + e.what();
-        std::fprintf(stderr, "llrr-firmware: warning: %s\n", w.c_str());
-        r.warnings.push_back(w);
-      }
     }
   }
   const std::filesystem::path summary = d / "summary.json";

@@ -1,5 +1,6 @@
 #pragma once
-// What a session leaves behind: summary.json, the PNG plots, and the stdout report.
+// What a session leaves behind: summary.json, fault_windows.csv and the stdout report (the
+// plots come from the host tool llrr-report, host_tools/report/).
 // Not real-time.
 #include <string>
 
@@ -9,12 +10,10 @@ namespace llrr::firmware {
 
 // summary.json's text (schema: firmware/README.md).
 std::string summary_json(const SessionResult& r);
-// Writes, each atomically: DIR/fault_windows.csv (when there was a fault), when `plots` and
-// this session wrote DIR/telemetry.csv DIR/angles.png, currents.png, voltages.png (through
-// gnuplot), and last DIR/summary.json. Adds the files written to r.files. An output that
-// cannot be written is an error (note_write_failure: exit 3 unless refused or a fault);
-// gnuplot missing or failing on its script is a warning, never a failed session.
-void write_session_files(const std::string& dir, SessionResult& r, bool plots);
+// Writes, each atomically: DIR/fault_windows.csv (when there was a fault), and last
+// DIR/summary.json. Adds the files written to r.files. An output that cannot be written is an
+// error (note_write_failure: exit 3 unless refused or a fault).
+void write_session_files(const std::string& dir, SessionResult& r);
 // A few human-readable lines for stdout.
 std::string format_session_report(const SessionResult& r);
 
