@@ -169,6 +169,9 @@ ExerciseLimits exercise_limits(const BoardConfig& board, const Posture& posture)
     l.joint[j].max_rad = s.soft_max_rad;
     // Plan below the supervisor's velocity limit: tracking overshoot must not trip it.
     l.joint[j].max_velocity_rad_s = 0.8 * s.velocity_max_rad_s;
+    // The controllers cap the acceleration they feed forward at the board's cap: a plan must fit it.
+    const double a_cap = board.controller.caps.acceleration_max_rad_s2[j];
+    if (std::isfinite(a_cap)) l.joint[j].max_acceleration_rad_s2 = a_cap;
   }
   return l;
 }
@@ -178,6 +181,7 @@ DriveFeasibilityLimits drive_feasibility_limits(const BoardConfig& board) {
   DriveFeasibilityLimits l;
   l.supply_V = board.supply_V;
   for (std::size_t j = 0; j < 3; ++j) l.current_max_A[j] = board.limits.joints[j].current_max_A;
+  l.torque_max_Nm = board.controller.caps.torque_max_Nm;
   l.winding = board.limits.winding;
   return l;
 }

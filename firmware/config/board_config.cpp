@@ -17,9 +17,36 @@ using sim::yaml::ConfigError;
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr const char* kJointKeys[] = {"hip", "knee", "ankle"};
 
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+// Refuses `value` above `ceiling` (SafetyCeilings; the rationale is the README's table).
+void ceiling(ConfigReader& r, const char* key, double value, double ceiling, const char* unit, const char* why) {
+  if (value > ceiling * (1.0 + 1e-12)) {  // degrees went through radians
+    r.fail(key, num(value), std::string("above its ceiling of ").append(num(ceiling)).append(" ").append(unit)
+                                .append(": ").append(why));
+  }
+}
+
+// The same for a quantity derived from the key's value (a gap, a span): the error shows the
+// key's own value, then the quantity and its ceiling.
+void derived_ceiling(ConfigReader& r, const char* key, double key_value, const std::string& quantity, double value,
+                     double ceiling, const char* unit, const char* why) {
+  if (value > ceiling * (1.0 + 1e-12)) {  // degrees went through radians
+    r.fail(key, num(key_value), quantity + " is " + num(value) + " " + unit + ", above its ceiling of " + num(ceiling) +
+                                    " " + unit + ": " + why);
+  }
+}
+
 void visit_loop(ConfigReader r, LoopConfig& c, SafetyLimits& limits) {
   r.number("rate_hz", c.rate_hz, 50.0, 10000.0, "Hz");
   r.integer("max_consecutive_overruns", limits.max_consecutive_overruns, 1, 1000);
+  ceiling(r, "max_consecutive_overruns", static_cast<double>(limits.max_consecutive_overruns),
+          SafetyCeilings::kConsecutiveOverrunsWindow_s * c.rate_hz, "overruns (100 ms of cycles at rate_hz)",
+          "a stalled loop must be caught before the drives have run on its last command that long");
   r.integer("max_overruns_in_window", limits.max_overruns_in_window, 1, OverrunWindow::kMaxCycles);
   r.integer("overrun_window_cycles", limits.overrun_window_cycles, 1, OverrunWindow::kMaxCycles);
   if (limits.max_overruns_in_window > limits.overrun_window_cycles) {
@@ -143,6 +170,8 @@ void visit_joint_sensors(ConfigReader r, const BoardConfig& board, JointSensorBo
   c.backlash_rad = backlash_deg * kDeg;
   double tol_deg = c.tolerance_rad / kDeg;
   r.required_number("tolerance_deg", tol_deg, 0.001, 10.0, "deg");
+  ceiling(r, "tolerance_deg", tol_deg, SafetyCeilings::kJointSensorTolerance_deg, "deg",
+          "a gear slip or a dead motor encoder would go unseen while the joint moves that far");
   c.tolerance_rad = tol_deg * kDeg;
   for (std::size_t j = 0; j < 3; ++j) {
     const double floor_rad = joint_sensor_tolerance_floor_rad(c, j, board.encoders.counts_per_motor_rev,
@@ -156,6 +185,8 @@ void visit_joint_sensors(ConfigReader r, const BoardConfig& board, JointSensorBo
   }
   double lost_ms = c.lost_timeout_s * 1e3;
   r.number("lost_timeout_ms", lost_ms, 1.0, 1000.0, "ms");
+  ceiling(r, "lost_timeout_ms", lost_ms, SafetyCeilings::kJointSensorLostTimeout_ms, "ms",
+          "20 samples at 200 Hz: the cross-check is off meanwhile");
   c.lost_timeout_s = lost_ms * 1e-3;
   double ref_ms = c.reference_timeout_s * 1e3;
   r.number("reference_timeout_ms", ref_ms, 1.0, 10000.0, "ms");
@@ -163,7 +194,9 @@ void visit_joint_sensors(ConfigReader r, const BoardConfig& board, JointSensorBo
   r.finish();
 }
 
-void visit_joint_limits(ConfigReader r, JointSafetyLimits& l) {
+void visit_joint_limits(ConfigReader r, std::size_t j, BoardConfig& board) {
+  JointSafetyLimits& l = board.limits.joints[j];
+  using C = SafetyCeilings;
   auto deg = [&r](const char* key, double& rad, double min, double max, const char* unit) {
     double v = rad / kDeg;
     r.required_number(key, v, min, max, unit);
@@ -174,33 +207,84 @@ void visit_joint_limits(ConfigReader r, JointSafetyLimits& l) {
   deg("hard_min_deg", l.hard_min_rad, -180.0, 180.0, "deg");
   deg("hard_max_deg", l.hard_max_rad, -180.0, 180.0, "deg");
   deg("velocity_max_deg_s", l.velocity_max_rad_s, 1.0, 2000.0, "deg/s");
+  ceiling(r, "velocity_max_deg_s", l.velocity_max_rad_s / kDeg, C::kVelocityMax_deg_s, "deg/s",
+          "the patient profile's speed-cap ceiling; the overspeed disable sits 1.5 x above it");
   r.required_number("current_max_A", l.current_max_A, 0.1, 1000.0, "A");
+  const double stall_A = stall_current_A(board, j);
+  if (!(l.current_max_A < stall_A)) {
+    const sim::DriveParams& d = board.robot.drives[j];
+    r.fail("current_max_A", num(l.current_max_A),
+           std::string("not below the ").append(kJointKeys[j]).append(" drive's stall current of ").append(num(stall_A))
+               .append(" A (supply_V ").append(num(board.supply_V)).append(" V / resistance_Ohm ")
+               .append(num(d.resistance_Ohm)).append(" Ohm): a held or blocked joint could never trip it"));
+  }
   deg("tracking_error_max_deg", l.tracking_error_max_rad, 0.1, 90.0, "deg");
+  ceiling(r, "tracking_error_max_deg", l.tracking_error_max_rad / kDeg, C::kTrackingErrorMax_deg, "deg",
+          "beyond it the robot and the leg disagree by more than a CPM device's tolerance allows");
   double jump = l.encoder_jump_max_rad / kDeg;
   r.number("encoder_jump_max_deg", jump, 0.01, 90.0, "deg");
+  ceiling(r, "encoder_jump_max_deg", jump, C::kEncoderJumpMax_deg, "deg",
+          "a larger step per sample would pass into the limits unnoticed (at 250 deg/s a sample moves 0.25 deg)");
   l.encoder_jump_max_rad = jump * kDeg;
+  // Optional caps on what the controllers may ask (output_stage.h) and an exercise may need
+  // (validation, feasibility); absent: no cap.
+  double& torque_max_Nm = board.controller.caps.torque_max_Nm[j];
+  if (r.has("torque_max_Nm")) {
+    r.required_number("torque_max_Nm", torque_max_Nm, 0.1, 1000.0, "N m");
+    const sim::DriveParams& d = board.robot.drives[j];
+    const double at_current_max = l.current_max_A * d.gear_ratio * d.torque_constant_Nm_A;
+    if (torque_max_Nm > at_current_max) {
+      r.fail("torque_max_Nm", num(torque_max_Nm),
+             std::string("above its ceiling of ").append(num(at_current_max))
+                 .append(" N m, the torque at current_max_A (").append(num(l.current_max_A)).append(" A x Kg Km ")
+                 .append(num(d.gear_ratio * d.torque_constant_Nm_A))
+                 .append(" N m/A): the over-current fault would trip before the cap is reached"));
+    }
+  }
+  if (r.has("acceleration_max_deg_s2")) {
+    double a = 0.0;
+    r.required_number("acceleration_max_deg_s2", a, 1.0, 100000.0, "deg/s^2");
+    board.controller.caps.acceleration_max_rad_s2[j] = a * kDeg;
+  }
   // The ordering hard_min < soft_min < soft_max < hard_max is what makes a soft limit a
   // warning before the hard one; refuse a file that gets it wrong.
   if (!(l.hard_min_rad < l.soft_min_rad)) {
-    r.fail("soft_min_deg", std::to_string(l.soft_min_rad / kDeg), "must be above hard_min_deg");
+    r.fail("soft_min_deg", num(l.soft_min_rad / kDeg), "must be above hard_min_deg");
   }
   if (!(l.soft_min_rad < l.soft_max_rad)) {
-    r.fail("soft_max_deg", std::to_string(l.soft_max_rad / kDeg), "must be above soft_min_deg");
+    r.fail("soft_max_deg", num(l.soft_max_rad / kDeg), "must be above soft_min_deg");
   }
   if (!(l.soft_max_rad < l.hard_max_rad)) {
-    r.fail("hard_max_deg", std::to_string(l.hard_max_rad / kDeg), "must be above soft_max_deg");
+    r.fail("hard_max_deg", num(l.hard_max_rad / kDeg), "must be above soft_max_deg");
   }
+  const char* gap_why = "between the soft and the hard limit the joint runs on after a controlled stop begins; a "
+                        "wider band lets it go that far past the range before the immediate disable";
+  derived_ceiling(r, "hard_min_deg", l.hard_min_rad / kDeg, "its gap to soft_min_deg",
+                  (l.soft_min_rad - l.hard_min_rad) / kDeg, C::kSoftToHardGap_deg, "deg", gap_why);
+  derived_ceiling(r, "hard_max_deg", l.hard_max_rad / kDeg, "its gap to soft_max_deg",
+                  (l.hard_max_rad - l.soft_max_rad) / kDeg, C::kSoftToHardGap_deg, "deg", gap_why);
+  derived_ceiling(r, "hard_max_deg", l.hard_max_rad / kDeg, "the hard span hard_max_deg - hard_min_deg",
+                  (l.hard_max_rad - l.hard_min_rad) / kDeg, C::kHardSpan_deg, "deg",
+                  "no human joint's range of motion spans more (hip 165, knee 155, ankle 85 deg at the widest norms)");
   r.finish();
 }
 
-void visit_limits(ConfigReader r, SafetyLimits& l, double rate_hz) {
+void visit_limits(ConfigReader r, BoardConfig& board) {
+  SafetyLimits& l = board.limits;
+  const double rate_hz = board.loop.rate_hz;
+  using C = SafetyCeilings;
   for (std::size_t j = 0; j < 3; ++j) {
     ConfigReader jr = r.required_child(kJointKeys[j]);
-    visit_joint_limits(jr, l.joints[j]);
+    visit_joint_limits(jr, j, board);
   }
   r.integer("frozen_encoder_cycles", l.frozen_encoder_cycles, 2, 100000);
+  ceiling(r, "frozen_encoder_cycles", static_cast<double>(l.frozen_encoder_cycles), C::kFrozenEncoderWindow_s * rate_hz,
+          "cycles (100 ms at loop.rate_hz)",
+          "a dead encoder must be caught before the blind joint has moved far (25 deg at 250 deg/s in 100 ms)");
   double frozen_speed = l.frozen_min_ref_speed_rad_s / kDeg;
   r.number("frozen_min_ref_speed_deg_s", frozen_speed, 0.1, 1000.0, "deg/s");
+  ceiling(r, "frozen_min_ref_speed_deg_s", frozen_speed, C::kFrozenMinRefSpeed_deg_s, "deg/s",
+          "above it the heuristic would not look during a slow CPM sweep (the built-ins' mean is 30 deg/s)");
   l.frozen_min_ref_speed_rad_s = frozen_speed * kDeg;
   double stale_ms = static_cast<double>(l.stale_timeout_ns) * 1e-6;
   r.number("stale_timeout_ms", stale_ms, 0.1, 1000.0, "ms");
@@ -213,11 +297,17 @@ void visit_limits(ConfigReader r, SafetyLimits& l, double rate_hz) {
                   1e3 / rate_hz, rate_hz);
     r.fail("stale_timeout_ms", r.has("stale_timeout_ms") ? std::to_string(stale_ms) : "<default>", why);
   }
+  ceiling(r, "stale_timeout_ms", stale_ms, C::kStaleTimeout_ms, "ms",
+          "the loop runs blind meanwhile: at 250 deg/s a joint moves 5 deg, the tracking limit, in 20 ms");
   l.stale_timeout_ns = static_cast<hal::TimeNs>(std::llround(stale_ms * 1e6));
   double enable_ms = static_cast<double>(l.enable_timeout_ns) * 1e-6;
   r.number("enable_timeout_ms", enable_ms, 1.0, 10000.0, "ms");
+  ceiling(r, "enable_timeout_ms", enable_ms, C::kEnableTimeout_ms, "ms",
+          "drives enable in 10-100 ms; the limb sags unpowered meanwhile");
   l.enable_timeout_ns = static_cast<hal::TimeNs>(std::llround(enable_ms * 1e6));
   r.number("stop_time_s", l.stop_time_s, 0.01, 10.0, "s");
+  ceiling(r, "stop_time_s", l.stop_time_s, C::kStopTime_s, "s",
+          "a faulted robot stays powered this long; the soft stop itself lasts 0.25-0.3 s");
   r.finish();
 }
 
@@ -226,6 +316,8 @@ void visit_motor_thermal(ConfigReader r, WindingThermalSettings& w) {
   r.number("time_constant_s", w.time_constant_s, 1.0, 100000.0, "s");
   r.number("ambient_C", w.ambient_C, -20.0, 80.0, "degC");
   r.number("winding_limit_C", w.winding_limit_C, 60.0, 250.0, "degC");
+  ceiling(r, "winding_limit_C", w.winding_limit_C, SafetyCeilings::kWindingLimit_C, "degC",
+          "insulation class H, the highest of the usual classes (REFERENCES.md section 8)");
   r.number("margin_K", w.margin_K, 0.0, 100.0, "K");
   r.number("resistance_ref_C", w.resistance_ref_C, -20.0, 80.0, "degC");
   if (!(w.trip_C() > w.ambient_C)) {
@@ -271,7 +363,7 @@ void visit_board_config(ConfigReader& r, const std::string& base_dir, BoardConfi
     cs.finish();
   }
   visit_estimator(r.child("estimator"), c.estimator);
-  visit_limits(r.required_child("limits"), c.limits, c.loop.rate_hz);
+  visit_limits(r.required_child("limits"), c);
   visit_motor_thermal(r.child("motor_thermal"), c.limits.winding);
   if (r.has("homing")) {
     c.homing.emplace();
@@ -300,6 +392,10 @@ void visit_board_config(ConfigReader& r, const std::string& base_dir, BoardConfi
     c.estimator.gear_ratio[j] = c.robot.drives[j].gear_ratio;
     c.estimator.torque_constant_Nm_A[j] = c.robot.drives[j].torque_constant_Nm_A;
   }
+}
+
+double stall_current_A(const BoardConfig& board, std::size_t joint) noexcept {
+  return board.supply_V / board.robot.drives[joint].resistance_Ohm;
 }
 
 double joint_sensor_tolerance_floor_rad(const JointSensorBoardConfig& s, std::size_t joint,

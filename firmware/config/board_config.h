@@ -78,6 +78,28 @@ struct JointSensorBoardConfig {
 inline constexpr double kDefaultMaxSession_s = 4.0 * 3600.0;
 inline constexpr double kMaxSessionCeiling_s = 24.0 * 3600.0;
 
+// Ceilings on the safety parameters: a board whose value lies beyond one is refused, naming
+// file, key, value and ceiling. Each one's rationale is in firmware/README.md ("Ceilings on
+// the safety parameters"); the current and torque ceilings depend on the drive and are
+// computed (current_max_A below the stall current supply_V / R, torque_max_Nm at most the
+// torque of current_max_A).
+struct SafetyCeilings {
+  static constexpr double kVelocityMax_deg_s = 250.0;
+  static constexpr double kTrackingErrorMax_deg = 10.0;
+  static constexpr double kEncoderJumpMax_deg = 10.0;
+  static constexpr double kSoftToHardGap_deg = 15.0;    // each side, soft limit to hard limit
+  static constexpr double kHardSpan_deg = 180.0;        // hard_max - hard_min
+  static constexpr double kFrozenEncoderWindow_s = 0.1;  // frozen_encoder_cycles / rate_hz
+  static constexpr double kFrozenMinRefSpeed_deg_s = 20.0;
+  static constexpr double kStaleTimeout_ms = 20.0;
+  static constexpr double kEnableTimeout_ms = 1000.0;
+  static constexpr double kStopTime_s = 1.0;
+  static constexpr double kConsecutiveOverrunsWindow_s = 0.1;  // max_consecutive_overruns / rate_hz
+  static constexpr double kJointSensorTolerance_deg = 5.0;
+  static constexpr double kJointSensorLostTimeout_ms = 100.0;
+  static constexpr double kWindingLimit_C = 180.0;
+};
+
 struct BoardConfig {
   std::string file;        // path as given
   std::string board;       // board name
@@ -113,5 +135,9 @@ void visit_board_config(sim::yaml::ConfigReader& r, const std::string& base_dir,
 // referencing sample's quantisation and the compared sample's).
 double joint_sensor_tolerance_floor_rad(const JointSensorBoardConfig& s, std::size_t joint,
                                         std::int64_t counts_per_motor_rev, double gear_ratio) noexcept;
+
+// The stall current of joint j's drive at the board's supply: supply_V / R. A current limit at
+// or above it can only trip in a braking transient, never while the joint is held or blocked.
+double stall_current_A(const BoardConfig& board, std::size_t joint) noexcept;
 
 }  // namespace llrr::firmware

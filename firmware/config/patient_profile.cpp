@@ -42,6 +42,16 @@ void visit_joint(ConfigReader r, std::size_t j, PatientProfile& p) {
   r.required_number("velocity_max_deg_s", v, PatientBounds::kVelocityCapMin_deg_s,
                     PatientBounds::kVelocityCapMax_deg_s, "deg/s");
   p.velocity_max_rad_s[j] = v * kDeg;
+  if (r.has("torque_max_Nm")) {
+    r.required_number("torque_max_Nm", p.torque_max_Nm[j], PatientBounds::kTorqueCapMin_Nm,
+                      PatientBounds::kTorqueCapMax_Nm, "N m");
+  }
+  if (r.has("acceleration_max_deg_s2")) {
+    double a = 0.0;
+    r.required_number("acceleration_max_deg_s2", a, PatientBounds::kAccelerationCapMin_deg_s2,
+                      PatientBounds::kAccelerationCapMax_deg_s2, "deg/s^2");
+    p.acceleration_max_rad_s2[j] = a * kDeg;
+  }
   r.finish();
 }
 
@@ -106,6 +116,7 @@ std::optional<std::string> apply_patient_limits(const PatientProfile& p, BoardCo
   const Vec3 lo = posture->to_model_rad(Vec3(p.rom_rad[0].min_rad, p.rom_rad[1].min_rad, p.rom_rad[2].min_rad));
   const Vec3 hi = posture->to_model_rad(Vec3(p.rom_rad[0].max_rad, p.rom_rad[1].max_rad, p.rom_rad[2].max_rad));
   SafetyLimits limits = board.limits;
+  OutputCaps caps = board.controller.caps;
   for (std::size_t j = 0; j < 3; ++j) {
     const auto e = static_cast<Eigen::Index>(j);
     // The posture's map may flip a joint (knee flexion is a negative model angle).
@@ -137,8 +148,11 @@ std::optional<std::string> apply_patient_limits(const PatientProfile& p, BoardCo
     l.soft_min_rad = smin;
     l.soft_max_rad = smax;
     l.velocity_max_rad_s = std::min(l.velocity_max_rad_s, p.velocity_max_rad_s[j]);
+    caps.torque_max_Nm[j] = std::min(caps.torque_max_Nm[j], p.torque_max_Nm[j]);
+    caps.acceleration_max_rad_s2[j] = std::min(caps.acceleration_max_rad_s2[j], p.acceleration_max_rad_s2[j]);
   }
   board.limits = limits;
+  board.controller.caps = caps;
   return std::nullopt;
 }
 

@@ -29,6 +29,10 @@ struct PatientProfile {
   std::string side = "right";  // left | right: the leg in the robot
   std::array<JointRange, 3> rom_rad{};           // anatomical
   std::array<double, 3> velocity_max_rad_s{};    // speed caps
+  // Optional caps the therapist sets (infinity: the board's): they lower the board's
+  // limits.<joint>.torque_max_Nm / acceleration_max_deg_s2, never raise them.
+  std::array<double, 3> torque_max_Nm{OutputCaps::kNone, OutputCaps::kNone, OutputCaps::kNone};
+  std::array<double, 3> acceleration_max_rad_s2{OutputCaps::kNone, OutputCaps::kNone, OutputCaps::kNone};
 };
 
 // Plausibility bounds of the file's values (firmware/README.md gives their sources).
@@ -36,6 +40,8 @@ struct PatientBounds {
   static constexpr double kHeightMin_m = 1.2, kHeightMax_m = 2.2;
   static constexpr double kMassMin_kg = 30.0, kMassMax_kg = 200.0;
   static constexpr double kVelocityCapMin_deg_s = 1.0, kVelocityCapMax_deg_s = 250.0;
+  static constexpr double kTorqueCapMin_Nm = 0.1, kTorqueCapMax_Nm = 1000.0;
+  static constexpr double kAccelerationCapMin_deg_s2 = 1.0, kAccelerationCapMax_deg_s2 = 100000.0;
 };
 
 // Non-real-time. Throws sim::yaml::ConfigError (FILE:LINE:COL: key = value: reason).
@@ -53,7 +59,8 @@ const char* reference_patient_yaml();  // the built-in text (tests compare it wi
 sim::RobotParams controller_model(const BoardConfig& board, const PatientProfile* patient);
 
 // Tightens the board's soft limits to the profile's range of motion (mapped to model angles
-// through the board's posture) and its velocity limits to the speed caps. Returns the
+// through the board's posture), its velocity limits to the speed caps and its torque and
+// acceleration caps to the profile's (the lower of the two; never raised). Returns the
 // refusal (naming the joint, the value and the hard limits) when the range lies outside the
 // board's hard limits or leaves no room inside its soft limits; the board is then unchanged.
 std::optional<std::string> apply_patient_limits(const PatientProfile& patient, BoardConfig& board);

@@ -11,9 +11,9 @@ Vec3 vec(const std::array<double, 3>& a) { return Vec3(a[0], a[1], a[2]); }
 }  // namespace
 
 ComputedTorqueController::ComputedTorqueController(const ComputedTorqueConfig& config, double supply_V,
-                                                   const llrr::sim::RobotParams& params) noexcept
+                                                   const llrr::sim::RobotParams& params, const OutputCaps& caps) noexcept
     : config_(config),
-      supply_V_(supply_V),
+      stage_(supply_V, caps, DriveModel::from(params)),
       model_(params),
       drive_(DriveModel::from(params)),
       kp_(vec(config.kp_1_s2)),
@@ -30,9 +30,10 @@ void ComputedTorqueController::reset(const JointState& /*state*/) noexcept {
   have_prev_ = false;
 }
 
-ControlOutput ComputedTorqueController::update(const JointState& state, const Reference& ref,
+ControlOutput ComputedTorqueController::update(const JointState& state, const Reference& ref_in,
                                                double dt_s) noexcept {
-  if (!all_finite(state, ref, dt_s)) return non_finite_output();
+  if (!all_finite(state, ref_in, dt_s)) return non_finite_output();
+  const Reference ref = stage_.capped(ref_in);
 
   llrr::sim::RigidTerms terms;
   model_.compute(state.q_rad, state.qd_rad_s, terms);
@@ -54,7 +55,7 @@ ControlOutput ComputedTorqueController::update(const JointState& state, const Re
   }
   if (config_.current_loop) u += current_loop_.correction_V(i_des, state.current_A);
 
-  ControlOutput out = saturate(u, supply_V_);
+  ControlOutput out = stage_.apply(u, state, dt_s);
   if (out.non_finite) return non_finite_output();
 
   if (config_.current_loop) current_loop_.integrate(i_des, state.current_A, out, u, dt_s);

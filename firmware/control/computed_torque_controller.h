@@ -7,6 +7,7 @@
 #include "firmware/control/current_loop.h"
 #include "firmware/control/drive_model.h"
 #include "firmware/control/joint_controller.h"
+#include "firmware/control/output_stage.h"
 #include "sim/dynamics/rigid_model.h"
 #include "sim/params/robot_params.h"
 
@@ -14,8 +15,8 @@ namespace llrr::firmware {
 
 class ComputedTorqueController final : public JointController {
  public:
-  ComputedTorqueController(const ComputedTorqueConfig& config, double supply_V,
-                           const llrr::sim::RobotParams& params) noexcept;
+  ComputedTorqueController(const ComputedTorqueConfig& config, double supply_V, const llrr::sim::RobotParams& params,
+                           const OutputCaps& caps = {}) noexcept;
 
   const char* name() const noexcept override { return "computed-torque"; }
   void reset(const JointState& state) noexcept override;
@@ -29,7 +30,7 @@ class ComputedTorqueController final : public JointController {
 
  private:
   ComputedTorqueConfig config_;
-  double supply_V_;
+  OutputStage stage_;
   llrr::sim::RigidModel model_;
   DriveModel drive_;
   Vec3 kp_, kd_, ki_, i_limit_;

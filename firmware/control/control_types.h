@@ -31,8 +31,9 @@ struct Reference {
 // Voltages are in the model's sign convention (positive drives +q); whoever writes the duty
 // multiplies by the drive's mounting direction, as the estimator does on the way in.
 struct ControlOutput {
-  Vec3 voltage_V = Vec3::Zero();   // motor terminal voltages, saturated to +-supply
+  Vec3 voltage_V = Vec3::Zero();   // motor terminal voltages, within +-supply and the torque caps
   std::array<bool, 3> saturated{}; // the saturation (and so anti-windup) was active
+  std::array<bool, 3> torque_capped{};  // of which: the joint's torque cap (output_stage.h)
   // An input (state, reference or dt) was NaN/Inf: voltages are 0 and no internal state was
   // updated. The supervisor must turn this into FaultCode::kNonFiniteOutput.
   bool non_finite = false;

@@ -5,6 +5,7 @@
 
 #include "firmware/control/computed_torque_config.h"
 #include "firmware/control/impedance_config.h"
+#include "firmware/control/output_stage.h"
 #include "firmware/control/pid_config.h"
 
 namespace llrr::sim::yaml {
@@ -16,6 +17,9 @@ namespace llrr::firmware {
 struct ControllerConfig {
   std::string type = "computed-torque";  // pid | computed-torque | impedance
   double supply_V = 24.0;                // output clamp +-supply_V, every controller
+  // Per-joint torque and acceleration caps, every controller (output_stage.h). Not read from
+  // the controller: section: the board loader fills them from limits.<joint>.
+  OutputCaps caps;
   PidConfig pid;
   ComputedTorqueConfig computed_torque;
   ImpedanceConfig impedance;

@@ -10,11 +10,14 @@ namespace llrr::firmware {
 
 std::unique_ptr<JointController> make_controller(const std::string& name, const ControllerConfig& config,
                                                  const llrr::sim::RobotParams& params) {
-  if (name == "pid") return std::make_unique<PidController>(config.pid, config.supply_V);
-  if (name == "computed-torque") {
-    return std::make_unique<ComputedTorqueController>(config.computed_torque, config.supply_V, params);
+  // The one output stage every controller goes through: supply, torque and acceleration caps.
+  if (name == "pid") {
+    return std::make_unique<PidController>(config.pid, OutputStage(config.supply_V, config.caps, DriveModel::from(params)));
   }
-  if (name == "impedance") return std::make_unique<ImpedanceController>(config.impedance, config.supply_V, params);
+  if (name == "computed-torque") {
+    return std::make_unique<ComputedTorqueController>(config.computed_torque, config.supply_V, params, config.caps);
+  }
+  if (name == "impedance") return std::make_unique<ImpedanceController>(config.impedance, config.supply_V, params, config.caps);
   throw std::invalid_argument("unknown controller \"" + name + "\": expected pid, computed-torque or impedance");
 }
 

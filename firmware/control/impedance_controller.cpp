@@ -9,9 +9,9 @@ Vec3 vec(const std::array<double, 3>& a) { return Vec3(a[0], a[1], a[2]); }
 }  // namespace
 
 ImpedanceController::ImpedanceController(const ImpedanceConfig& config, double supply_V,
-                                         const llrr::sim::RobotParams& params) noexcept
+                                         const llrr::sim::RobotParams& params, const OutputCaps& caps) noexcept
     : config_(config),
-      supply_V_(supply_V),
+      stage_(supply_V, caps, DriveModel::from(params)),
       model_(params),
       drive_(DriveModel::from(params)),
       k_(vec(config.stiffness_Nm_rad)),
@@ -20,8 +20,9 @@ ImpedanceController::ImpedanceController(const ImpedanceConfig& config, double s
 
 void ImpedanceController::reset(const JointState& /*state*/) noexcept { tau_Nm_.setZero(); }
 
-ControlOutput ImpedanceController::update(const JointState& state, const Reference& ref, double dt_s) noexcept {
-  if (!all_finite(state, ref, dt_s)) return non_finite_output();
+ControlOutput ImpedanceController::update(const JointState& state, const Reference& ref_in, double dt_s) noexcept {
+  if (!all_finite(state, ref_in, dt_s)) return non_finite_output();
+  const Reference ref = stage_.capped(ref_in);
   const double g = guidance_.step(dt_s) / 100.0;
 
   Vec3 tau = friction_compensation_Nm(config_.coulomb_compensation * drive_.coulomb_Nm,
@@ -40,7 +41,7 @@ ControlOutput ImpedanceController::update(const JointState& state, const Referen
 
   const Vec3 u = drive_.resistance_Ohm.cwiseProduct(drive_.current_for_torque(tau)) +
                  config_.back_emf_compensation * drive_.back_emf_V(state.qd_rad_s);
-  ControlOutput out = saturate(u, supply_V_);
+  ControlOutput out = stage_.apply(u, state, dt_s);
   if (out.non_finite) return non_finite_output();
   tau_Nm_ = tau;
   return out;

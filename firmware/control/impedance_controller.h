@@ -9,6 +9,7 @@
 #include "firmware/control/guidance_ramp.h"
 #include "firmware/control/impedance_config.h"
 #include "firmware/control/joint_controller.h"
+#include "firmware/control/output_stage.h"
 #include "sim/dynamics/rigid_model.h"
 #include "sim/params/robot_params.h"
 
@@ -16,7 +17,8 @@ namespace llrr::firmware {
 
 class ImpedanceController final : public JointController {
  public:
-  ImpedanceController(const ImpedanceConfig& config, double supply_V, const llrr::sim::RobotParams& params) noexcept;
+  ImpedanceController(const ImpedanceConfig& config, double supply_V, const llrr::sim::RobotParams& params,
+                      const OutputCaps& caps = {}) noexcept;
 
   const char* name() const noexcept override { return "impedance"; }
   // Real-time. Keeps the guidance level: resetting a controller must not change how stiff
@@ -36,7 +38,7 @@ class ImpedanceController final : public JointController {
 
  private:
   ImpedanceConfig config_;
-  double supply_V_;
+  OutputStage stage_;
   llrr::sim::RigidModel model_;
   DriveModel drive_;
   Vec3 k_, d_;

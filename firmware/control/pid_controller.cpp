@@ -11,8 +11,11 @@ Vec3 vec(const std::array<double, 3>& a) { return Vec3(a[0], a[1], a[2]); }
 }  // namespace
 
 PidController::PidController(const PidConfig& config, double supply_V) noexcept
+    : PidController(config, OutputStage(supply_V)) {}
+
+PidController::PidController(const PidConfig& config, const OutputStage& stage) noexcept
     : config_(config),
-      supply_V_(supply_V),
+      stage_(stage),
       kp_(vec(config.kp_V_rad)),
       ki_(vec(config.ki_V_rad_s)),
       kd_(vec(config.kd_V_s_rad)),
@@ -29,8 +32,9 @@ void PidController::reset(const JointState& state) noexcept {
                       : Vec3(Vec3::Zero());
 }
 
-ControlOutput PidController::update(const JointState& state, const Reference& ref, double dt_s) noexcept {
-  if (!all_finite(state, ref, dt_s)) return non_finite_output();
+ControlOutput PidController::update(const JointState& state, const Reference& ref_in, double dt_s) noexcept {
+  if (!all_finite(state, ref_in, dt_s)) return non_finite_output();
+  const Reference ref = stage_.capped(ref_in);
 
   const Vec3 e = ref.q_rad - state.q_rad;
   const Vec3 d_raw = config_.derivative == PidConfig::Derivative::kOnError
@@ -45,7 +49,7 @@ ControlOutput PidController::update(const JointState& state, const Reference& re
 
   const Vec3 u = kp_.cwiseProduct(e) + integrator_V_ + d_filtered_V_ + kv_.cwiseProduct(ref.qd_rad_s) +
                  ka_.cwiseProduct(ref.qdd_rad_s2);
-  ControlOutput out = saturate(u, supply_V_);
+  ControlOutput out = stage_.apply(u, state, dt_s);
   if (out.non_finite) return non_finite_output();
 
   // Integrate after saturating so the back-calculation sees this cycle's excess.

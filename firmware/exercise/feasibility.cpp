@@ -28,6 +28,7 @@ std::string format(const char* fmt, Args... args) {
 struct Demand {
   Vec3 voltage_V = Vec3::Zero();
   Vec3 current_A = Vec3::Zero();
+  Vec3 torque_Nm = Vec3::Zero();  // at the joint, friction included
 };
 
 // Inverse dynamics of links + drives, sample by sample along one continuous stretch of
@@ -55,7 +56,8 @@ class InverseDrive {
     }
     const Vec3 i_smooth_A = drive_.current_for_torque(smooth_Nm);
     Demand d;
-    d.current_A = drive_.current_for_torque(smooth_Nm + coulomb_Nm);
+    d.torque_Nm = smooth_Nm + coulomb_Nm;
+    d.current_A = drive_.current_for_torque(d.torque_Nm);
     d.voltage_V = drive_.voltage_for(d.current_A, m.vel);
     if (have_prev_ && t_s > prev_t_s_) {
       d.voltage_V += drive_.inductance_H.cwiseProduct(i_smooth_A - prev_i_smooth_A_) / (t_s - prev_t_s_);
@@ -110,7 +112,7 @@ std::uint64_t walk(const ExercisePlayer& player, const llrr::sim::RobotParams& r
   return visited;
 }
 
-enum class Kind { kNonFinite, kVoltage, kCurrent };
+enum class Kind { kNonFinite, kTorque, kVoltage, kCurrent };
 
 struct Failure {
   std::size_t joint = 0;
@@ -121,6 +123,7 @@ struct Failure {
   Sample3 at{};
   double voltage_V = 0.0;
   double current_A = 0.0;
+  double torque_Nm = 0.0;
 };
 
 std::string phase(const ExercisePlayer& player, double t_s, double stop_t0_s) {
@@ -242,9 +245,14 @@ std::optional<std::string> check_drive_feasibility(const ExercisePlayer& player,
       const double u = std::abs(d.voltage_V[e]);
       const double i = std::abs(d.current_A[e]);
       const double i_max_A = limits.current_margin * limits.current_max_A[j];
+      const double tau = std::abs(d.torque_Nm[e]);
       Failure f{j, Kind::kNonFinite, std::numeric_limits<double>::infinity(), t_s, stop_t0_s, m,
-                d.voltage_V[e], d.current_A[e]};
+                d.voltage_V[e], d.current_A[e], d.torque_Nm[e]};
       if (!std::isfinite(u) || !std::isfinite(i)) {
+        record(f);
+      } else if (!(tau <= limits.torque_max_Nm[j])) {
+        f.kind = Kind::kTorque;
+        f.ratio = tau / limits.torque_max_Nm[j];
         record(f);
       } else if (!(u <= u_max_V)) {
         f.kind = Kind::kVoltage;
@@ -287,6 +295,11 @@ std::optional<std::string> check_drive_feasibility(const ExercisePlayer& player,
   switch (f.kind) {
     case Kind::kNonFinite:
       return head + "the required drive voltage or current is not finite" + where;
+    case Kind::kTorque:
+      return head + format("it needs %.2f N m, above its torque cap of %g N m (limits.%s.torque_max_Nm, or the "
+                           "patient profile's)",
+                           std::abs(f.torque_Nm), limits.torque_max_Nm[f.joint], joint) +
+             where + "; a slower or smaller exercise needs less";
     case Kind::kVoltage:
       return head + format("it needs %.1f V (limit %.0f %% of the %g V supply = %.1f V) and %.1f A", std::abs(f.voltage_V),
                            100.0 * limits.voltage_margin, limits.supply_V, u_max_V, std::abs(f.current_A)) +

@@ -48,6 +48,11 @@ struct DriveFeasibilityLimits {
   double voltage_margin = 0.95;
   std::array<double, 3> current_max_A{};  // per joint (the board's limits.<joint>.current_max_A)
   double current_margin = 0.9;  // fraction of current_max_A the demand may use
+  // Per joint: the board's limits.<joint>.torque_max_Nm (joint side; infinity: no cap), which
+  // the controllers' output stage enforces: a plan needing more could not be followed.
+  std::array<double, 3> torque_max_Nm{std::numeric_limits<double>::infinity(),
+                                      std::numeric_limits<double>::infinity(),
+                                      std::numeric_limits<double>::infinity()};
   // The board's motor_thermal: the winding estimate the supervisor trips on (fault 33).
   std::optional<WindingThermalSettings> winding;
 };
@@ -85,6 +90,9 @@ struct FeasibilityOptions {
 // the first joint that fails and its worst point, e.g.
 //   exercise 'gait' is beyond the hip drive in the supine posture: it needs 36.8 V (limit 95 %
 //   of the 24 V supply = 22.8 V) and 24.4 A at t = 1.416 s during the exercise (model q = ...)
+// or, for a torque cap (checked before the voltage and the current),
+//   exercise 'cpm-knee' is beyond the hip drive in the supine posture: it needs 28.70 N m, above
+//   its torque cap of 27.4 N m (limits.hip.torque_max_Nm, or the patient profile's) at t = ...
 // or, when the voltage and current fit but the heat does not,
 //   exercise 'cpm-knee' would overheat the hip motor in the supine posture: its winding
 //   estimate reaches the 145 C trip at t = 4.2 s during the exercise (...)

@@ -97,9 +97,10 @@ class Checker {
                              lim.max_velocity_rad_s * kRadToDeg, lim.max_velocity_rad_s, speed_hint().c_str());
       case Kind::kAcceleration:
         return head + format("%s acceleration %.0f °/s² (model q%zu %.2f rad/s²) at t = %.3f s %s exceeds the "
-                             "acceleration limit %.0f °/s² (%.2f rad/s²)",
+                             "acceleration cap %.0f °/s² (%.2f rad/s²: limits.%s.acceleration_max_deg_s2, or the "
+                             "patient profile's; the controllers feed forward no more)",
                              kJointNames[j], std::abs(m.acc[j]) * kRadToDeg, qn, m.acc[j], v.t_s, phase,
-                             lim.max_acceleration_rad_s2 * kRadToDeg, lim.max_acceleration_rad_s2);
+                             lim.max_acceleration_rad_s2 * kRadToDeg, lim.max_acceleration_rad_s2, kJointNames[j]);
     }
     return head + "does not fit the limits";
   }

@@ -87,40 +87,33 @@ TEST(Acceptance, GaitComputedTorqueTracksWithinOneDegreeRms) {
   expect_telemetry_agrees(r);
 }
 
-// The supine variant, for the record. The hip holds the robot's straight horizontal leg at
-// ~19 A: its winding would pass the trip in about 4 s (the whole cpm-knee is refused for that:
-// test_feasibility), so the session is cut to 3 s. It completes without a fault, but as the
-// world's winding warms its resistance rises (0.39 %/K), the hip needs more than the supply
-// and the leg sags: the CPM targets are not met lying (firmware/control/README.md).
-TEST(Acceptance, CpmKneeComputedTorqueSupineForTheRecord) {
+// The supine variant, for the record. The hip holds the robot's straight horizontal leg with
+// 28.7 N m (18.9 A of the drive's 20 A stall current): beyond its 27.4 N m torque cap and the
+// 90 % of its 19.5 A current limit (which must sit below the stall current to trip at all),
+// so even a session cut to 3 s is refused before anything moves (test_feasibility).
+TEST(Acceptance, CpmKneeComputedTorqueSupineIsRefusedAtTheHip) {
   const SessionResult r = run(kSupine, "cpm-knee", "computed-torque", 3.0);
-  ASSERT_EQ(r.end, SessionEnd::kCompleted) << r.reason;
-  EXPECT_TRUE(r.faults.empty());
-  EXPECT_GT(static_cast<double>(r.tracking_samples), 2.0 * r.rate_hz);
+  ASSERT_EQ(r.end, SessionEnd::kRefused) << r.reason;
+  EXPECT_NE(r.reason.find("beyond the hip drive in the supine posture: it needs 28.70 N m, above its torque cap"), std::string::npos) << r.reason;
+  EXPECT_EQ(r.tracking_samples, 0u);
 }
 
-// The PID-only figures, for the report. On the supine board PID cannot hold the straight leg:
-// with no gravity model the hip's integrator winds up while the leg drops, and the hip current
-// passes its limit (the static hold alone needs most of it) before the exercise begins. That
-// is an over-current fault on the hip, an immediate disable, exit 2.
+// The PID-only figures, for the report. The supine board refuses it as it refuses every
+// controller (the check is the model's, not the controller's): the hip cannot hold the leg.
 TEST(Acceptance, PidFiguresForTheRecord) {
   const SessionResult supine = run(kSupine, "cpm-knee", "pid", 3.0);
-  EXPECT_EQ(supine.end, SessionEnd::kFault) << supine.reason;
-  EXPECT_EQ(supine.exit_code(), 2);
-  ASSERT_FALSE(supine.faults.empty());
-  EXPECT_EQ(supine.faults.front().code, FaultCode::kOvercurrent);
-  EXPECT_EQ(supine.faults.front().joint, 0);
-  const double hip_limit_A = load_board_config(kSupine).limits.joints[0].current_max_A;
-  EXPECT_GT(std::fabs(supine.faults.front().value), hip_limit_A);
-  EXPECT_EQ(supine.tracking_samples, 0u) << "the fault came while holding, before the exercise ran";
+  EXPECT_EQ(supine.end, SessionEnd::kRefused) << supine.reason;
+  EXPECT_EQ(supine.exit_code(), 1);
   const SessionResult standing = run(kBoard, "cpm-knee", "pid");
   ASSERT_EQ(standing.end, SessionEnd::kCompleted) << standing.reason;
   // Without a gravity model PID cannot carry the patient's thigh through the gait: the hip's
-  // integrator winds up on the swing and its current passes the limit.
+  // integrator winds up on the swing, its output stage holds the current at the torque cap
+  // (under the over-current limit) and the thigh falls behind: a tracking-error stop.
   const SessionResult gait = run(kBoard, kGait70, "pid");
   EXPECT_EQ(gait.end, SessionEnd::kFault) << gait.reason;
   ASSERT_FALSE(gait.faults.empty());
-  EXPECT_EQ(gait.faults.front().code, FaultCode::kOvercurrent);
+  EXPECT_EQ(gait.faults.front().code, FaultCode::kTrackingError);
+  EXPECT_LT(gait.peak_current_A[0], load_board_config(kBoard).limits.joints[0].current_max_A);
   EXPECT_EQ(gait.faults.front().joint, 0);
   expect_telemetry_agrees(gait);
 }

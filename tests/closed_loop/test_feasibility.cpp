@@ -1,6 +1,7 @@
 // llrr-firmware refuses an exercise the drives cannot perform (firmware/exercise/feasibility.h)
-// end to end: gait on the supine board needs more than the 24 V supply at the hip, so it is
-// refused before any drive is enabled, through the same path as a kinematic refusal.
+// end to end: on the supine board holding the straight leg needs more than the hip's torque
+// cap, so every exercise is refused before any drive is enabled, through the same path as a
+// kinematic refusal.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -45,7 +46,7 @@ TEST(FeasibilityRefusal, GaitOnTheSupineBoardIsRefusedBeforeAnythingMoves) {
   const CliRun r = run_cli("--board " + kSupine + " --exercise gait --out " + out + " --no-plots");
   EXPECT_EQ(r.exit_code, 1) << r.stderr_text;
   for (const char* needle : {"session refused", "exercise refused", "exercise 'gait' is beyond the hip drive",
-                             "supine posture", " V (limit 95 % of the 24 V supply = 22.8 V)"}) {
+                             "supine posture", "above its torque cap of 27.4 N m (limits.hip.torque_max_Nm"}) {
     EXPECT_NE(r.stderr_text.find(needle), std::string::npos) << needle << "\n" << r.stderr_text;
   }
   EXPECT_FALSE(std::filesystem::exists(out + "/telemetry.csv"));
@@ -55,30 +56,21 @@ TEST(FeasibilityRefusal, GaitOnTheSupineBoardIsRefusedBeforeAnythingMoves) {
   EXPECT_EQ(j["final_state"], "disabled");
 }
 
-// Lying, the hip holds the robot's straight leg at ~19 A: its winding estimate would pass the
-// trip within the whole cpm-knee, so that is refused before anything moves, naming the heat.
-TEST(FeasibilityRefusal, CpmKneeOnTheSupineBoardWouldOverheatTheHip) {
-  const std::string out = temp_dir("cpm_knee_supine_heat");
-  const CliRun r = run_cli("--board " + kSupine + " --exercise cpm-knee --out " + out + " --no-plots");
+// Lying, the hip holds the robot's straight leg with 28.7 N m (18.9 A): beyond its 27.4 N m cap,
+// so even cpm-knee cut to 3 s is refused before anything moves, naming the torque. (With the
+// former 22 A current limit, above the 20 A stall current, it ran 3 s.)
+TEST(FeasibilityRefusal, CpmKneeOnTheSupineBoardIsBeyondTheHipsTorqueCap) {
+  const std::string out = temp_dir("cpm_knee_supine");
+  const CliRun r = run_cli("--board " + kSupine + " --exercise cpm-knee --duration 3 --out " + out + " --no-plots");
   EXPECT_EQ(r.exit_code, 1) << r.stderr_text;
-  EXPECT_NE(r.stderr_text.find("exercise 'cpm-knee' would overheat the hip motor in the supine posture: "),
+  EXPECT_NE(r.stderr_text.find("exercise 'cpm-knee' is beyond the hip drive in the supine posture: it needs "
+                               "28.70 N m, above its torque cap"),
             std::string::npos)
       << r.stderr_text;
-  EXPECT_NE(r.stderr_text.find("reaches the 145 C trip"), std::string::npos) << r.stderr_text;
+  EXPECT_FALSE(std::filesystem::exists(out + "/telemetry.csv"));
   const nlohmann::json j = summary(out);
   EXPECT_EQ(j["end"], "refused");
   EXPECT_EQ(j["cycles"].get<long>(), 0);
-}
-
-// The check does not refuse what the drives can do: cut to the 3 s that fit, it runs.
-TEST(FeasibilityRefusal, CpmKneeOnTheSupineBoardStillRuns) {
-  const std::string out = temp_dir("cpm_knee_supine");
-  const CliRun r = run_cli("--board " + kSupine + " --exercise cpm-knee --duration 3 --out " + out + " --no-plots");
-  EXPECT_EQ(r.exit_code, 0) << r.stderr_text;
-  EXPECT_TRUE(std::filesystem::exists(out + "/telemetry.csv"));
-  const nlohmann::json j = summary(out);
-  EXPECT_EQ(j["end"], "completed");
-  EXPECT_GT(j["cycles"].get<long>(), 0);
 }
 
 }  // namespace

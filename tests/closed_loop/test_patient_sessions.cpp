@@ -84,14 +84,17 @@ TEST(PatientSession, ACommissioningBoardTakesNoPatient) {
   SessionOptions o;
   o.board_path = kSrc + "/boards/sim/supine.yaml";  // the robot alone, lying
   o.exercise = "cpm-knee";
-  o.duration_s = 2.0;  // what the hip winding allows lying (test_feasibility)
+  o.duration_s = 2.0;
   o.patient_path = kSrc + "/boards/patients/reference.yaml";
   const SessionResult r = run_session(o);
   EXPECT_EQ(r.end, SessionEnd::kRefused);
   EXPECT_NE(r.reason.find("commissioning"), std::string::npos) << r.reason;
   o.patient_path.clear();
+  // Without a patient it gets as far as the drives' check, which refuses lying at the hip
+  // (test_feasibility): the robot alone was the model, no patient in it.
   const SessionResult plain = run_session(o);
-  EXPECT_EQ(plain.end, SessionEnd::kCompleted) << plain.reason;
+  EXPECT_EQ(plain.end, SessionEnd::kRefused) << plain.reason;
+  EXPECT_NE(plain.reason.find("above its torque cap"), std::string::npos) << plain.reason;
   EXPECT_FALSE(plain.patient.has_value());
 }
 

@@ -79,10 +79,11 @@ TEST(PatientEffort, ACatchBeyondTheDriveEndsInALatchedFaultInsideTheHardLimits) 
   ASSERT_FALSE(w.result.faults.empty());
   const SessionFault& f = w.result.faults.front();
   EXPECT_EQ(f.joint, 1) << fault_name(f.code);
-  // The knee's current passes its limit while the drive fights the catch, before the error
-  // reaches the tracking limit: an over-current fault, immediate disable.
-  EXPECT_EQ(f.code, FaultCode::kOvercurrent) << fault_name(f.code);
-  EXPECT_GT(std::fabs(f.value), knee_current_limit_A());
+  // The drive fights the catch up to the knee's torque cap (its output stage holds the current
+  // there, under the over-current limit) and the catch pulls the knee off the reference: the
+  // tracking error reaches its limit, a controlled stop from the measured state.
+  EXPECT_EQ(f.code, FaultCode::kTrackingError) << fault_name(f.code);
+  EXPECT_LT(w.result.peak_current_A[1], knee_current_limit_A());
   EXPECT_EQ(w.result.final_state, SafetyState::kFault);
   expect_true_angles_within_hard_limits(w.result);
 }
@@ -112,20 +113,18 @@ TEST(PatientEffort, APatientResistingWithinTheDrivesReserveCompletesWithMoreKnee
   expect_true_angles_within_hard_limits(w.result);
 }
 
-TEST(PatientEffort, APatientResistingBeyondTheDrivesReserveEndsInAnOvercurrentFault) {
+TEST(PatientEffort, APatientResistingBeyondTheDrivesReserveEndsInATrackingErrorStop) {
   const WorldRun w = run_in_world(world_file("nominal"), "cpm-knee", "computed-torque", 0.0, {"knee:8@0"});
   print_run("resisting knee:8", w);
   ASSERT_EQ(w.result.end, SessionEnd::kFault) << w.result.reason;
   ASSERT_FALSE(w.result.faults.empty());
   const SessionFault& f = w.result.faults.front();
-  EXPECT_EQ(f.code, FaultCode::kOvercurrent) << fault_name(f.code);
+  // The knee's output stage holds its current at the torque cap (under the 15 A limit): the
+  // patient wins, the knee falls behind and the tracking error stops the session (a
+  // controlled stop, not the over-current's immediate disable).
+  EXPECT_EQ(f.code, FaultCode::kTrackingError) << fault_name(f.code);
   EXPECT_EQ(f.joint, 1);
-  EXPECT_GT(std::fabs(f.value), knee_current_limit_A());
-  // Immediate disable: no duty from the fault's cycle on.
-  for (const TelemetryRecord& t : w.result.telemetry) {
-    if (t.t_s + 1e-9 < f.t_s) continue;
-    for (std::size_t j = 0; j < 3; ++j) EXPECT_EQ(t.duty[j], 0.0f) << "t = " << t.t_s;
-  }
+  EXPECT_LT(w.result.peak_current_A[1], knee_current_limit_A());
   expect_true_angles_within_hard_limits(w.result);
 }
 

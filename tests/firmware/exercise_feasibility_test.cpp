@@ -203,9 +203,18 @@ TEST(DriveFeasibility, BuiltInsFitTheStandingRobotAlone) {
   }
 }
 
-TEST(DriveFeasibility, CpmKneeFitsTheSupineBoard) {
-  const BoardRun r = on_board(kBoardSupine, "cpm-knee");
+// Lying, the hip holds the straight leg with 18.9 A, 94.5 % of its drive's 20 A stall current:
+// above 90 % of any current limit that sits below the stall current (the board's 19.5 A), so
+// the supine board refuses it. With the former 22 A limit (above the stall current, so it
+// could never trip on a held joint) it fitted, the voltage being the tighter margin.
+TEST(DriveFeasibility, CpmKneeIsBeyondTheHipCurrentOnTheSupineBoard) {
+  BoardRun r = on_board(kBoardSupine, "cpm-knee");
   print_demand("supine cpm-knee", r);
+  const auto refused = check_drive_feasibility(*r.player, r.board.robot, r.limits, r.board.posture);
+  ASSERT_TRUE(refused.has_value());
+  EXPECT_THAT(*refused, AllOf(HasSubstr("beyond the hip drive in the supine posture: it needs 18.9 A"),
+                              HasSubstr("(limit 90 % of the hip current limit 19.5 A = 17.6 A)")));
+  r.limits.current_max_A[0] = 22.0;
   EXPECT_EQ(check_drive_feasibility(*r.player, r.board.robot, r.limits, r.board.posture), std::nullopt);
   // Its worst point is holding the straight leg with the foot perpendicular (q = (0, 0, 90 deg)):
   // G1 = g (m1 a1 + m2 (l1 + a2) + m3 (l1 + l2)), at rest (Fc counted against the drive).
@@ -230,7 +239,8 @@ TEST(DriveFeasibility, CpmKneeFitsTheSupineBoard) {
 TEST(DriveFeasibility, SoftStopsAreReportedButNotRefusedOn) {
   // Braking the knee from mid-sweep loads the hip through the coupling inertia M12: beyond
   // the 24 V supply for a moment, yet the plan itself fits (see feasibility.h for why).
-  const BoardRun r = on_board(kBoardSupine, "cpm-knee");
+  BoardRun r = on_board(kBoardSupine, "cpm-knee");
+  r.limits.current_max_A[0] = 22.0;  // the former limit: the voltage alone decides (see above)
   const auto with_stops = drive_demand(*r.player, r.board.robot, true);
   EXPECT_GT(with_stops[0].voltage_V.value, r.board.supply_V);
   EXPECT_GE(with_stops[0].voltage_V.stop_t0_s, 0.0);
@@ -238,7 +248,8 @@ TEST(DriveFeasibility, SoftStopsAreReportedButNotRefusedOn) {
 }
 
 TEST(DriveFeasibility, GaitIsBeyondTheHipOnTheSupineBoard) {
-  const BoardRun r = on_board(kBoardSupine, "gait");
+  BoardRun r = on_board(kBoardSupine, "gait");
+  r.limits.current_max_A[0] = 22.0;  // the former limit: the voltage alone decides (see above)
   print_demand("supine gait", r);
   const auto msg = check_drive_feasibility(*r.player, r.board.robot, r.limits, r.board.posture);
   ASSERT_TRUE(msg.has_value());

@@ -91,7 +91,7 @@ TEST(ExerciseRefusal, AccelerationLimit) {
   ExerciseLimits limits = default_exercise_limits(kSupine);
   limits.joint[1].max_acceleration_rad_s2 = 50.0 * kDeg;  // 60 deg in 2 s peaks at 86.6 deg/s^2
   const std::string msg = refusal(load_exercise_string(kCpm, "acc.yaml"), limits);
-  EXPECT_THAT(msg, AllOf(HasSubstr("knee acceleration"), HasSubstr("exceeds the acceleration limit 50 °/s²")));
+  EXPECT_THAT(msg, AllOf(HasSubstr("knee acceleration"), HasSubstr("exceeds the acceleration cap 50 °/s²")));
 }
 
 TEST(ExerciseRefusal, SoftStartFromAPoseOutsideTheLimits) {

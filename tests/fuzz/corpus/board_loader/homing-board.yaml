@@ -45,7 +45,7 @@ estimator:
 
 limits:
   hip:   {soft_min_deg: -100, soft_max_deg: 0,   hard_min_deg: -105, hard_max_deg: 5,
-          velocity_max_deg_s: 250, current_max_A: 22, tracking_error_max_deg: 5}
+          velocity_max_deg_s: 250, current_max_A: 19, tracking_error_max_deg: 5}
   knee:  {soft_min_deg: -120, soft_max_deg: 2,   hard_min_deg: -125, hard_max_deg: 7,
           velocity_max_deg_s: 250, current_max_A: 15, tracking_error_max_deg: 5}
   ankle: {soft_min_deg: 60,   soft_max_deg: 120, hard_min_deg: 55,   hard_max_deg: 125,

@@ -1,0 +1,135 @@
+// The board loader's ceilings on the safety parameters (firmware/README.md, "Ceilings on the
+// safety parameters"): the shipped sim board, edited one key at a time to just past its
+// ceiling, is refused naming file, key, value and ceiling; edited to the ceiling itself it
+// loads. The ceilings are written out here from the README's table, not read from the code.
+#include <gtest/gtest.h>
+#include <gmock/gmock.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include "firmware/config/board_config.h"
+#include "sim/yaml/config_reader.h"
+
+namespace llrr::firmware {
+namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+
+const std::string kSrc = LLRR_SOURCE_DIR;
+
+std::string read_all(const std::string& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// boards/sim/board.yaml with its robot named by absolute path, so the copy loads anywhere.
+std::string sim_board_text() {
+  std::string t = read_all(kSrc + "/boards/sim/board.yaml");
+  const std::string from = "robot: robot.yaml";
+  const auto at = t.find(from);
+  EXPECT_NE(at, std::string::npos);
+  t.replace(at, from.size(), "robot: " + kSrc + "/boards/sim/robot.yaml");
+  return t;
+}
+
+std::string edited(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "not in the board: " << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+// Loads `text` from a file; returns the error ("" when it loads).
+std::string load_error(const std::string& text, const std::string& name) {
+  const auto p = std::filesystem::path(::testing::TempDir()) / ("llrr_ceiling_" + name + ".yaml");
+  std::ofstream(p) << text;
+  try {
+    (void)load_board_config(p.string());
+    return "";
+  } catch (const sim::yaml::ConfigError& e) {
+    return std::string(e.what()) + " [file " + p.string() + "]";
+  }
+}
+
+struct Case {
+  const char* name;
+  const char* from;      // text of the shipped board
+  const char* over;      // just past the ceiling
+  const char* at;        // at the ceiling (loads); nullptr: no such value to try
+  const char* key;       // the key path the error names, with the value
+  const char* ceiling;   // the ceiling as the error states it
+};
+
+// Joints: hip current_max_A 19, knee 15, ankle 10 make each joint's line unique.
+const Case kCases[] = {
+    {"velocity", "velocity_max_deg_s: 250, current_max_A: 19", "velocity_max_deg_s: 251, current_max_A: 19",
+     "velocity_max_deg_s: 250, current_max_A: 19", "limits.hip.velocity_max_deg_s = 251", "ceiling of 250 deg/s"},
+    {"current_stall", "current_max_A: 19,", "current_max_A: 20,", "current_max_A: 19.99,",
+     "limits.hip.current_max_A = 20", "stall current of 20 A (supply_V 24 V / resistance_Ohm 1.2 Ohm)"},
+    {"tracking", "current_max_A: 15, tracking_error_max_deg: 5", "current_max_A: 15, tracking_error_max_deg: 10.5",
+     "current_max_A: 15, tracking_error_max_deg: 10", "limits.knee.tracking_error_max_deg = 10.5", "ceiling of 10 deg"},
+    {"encoder_jump", "current_max_A: 10, tracking_error_max_deg: 5",
+     "current_max_A: 10, tracking_error_max_deg: 5, encoder_jump_max_deg: 11",
+     "current_max_A: 10, tracking_error_max_deg: 5, encoder_jump_max_deg: 10", "limits.ankle.encoder_jump_max_deg = 11",
+     "ceiling of 10 deg"},
+    {"torque_cap", "torque_max_Nm: 21.6", "torque_max_Nm: 23", "torque_max_Nm: 22.8", "limits.knee.torque_max_Nm = 23",
+     "ceiling of 22.8 N m, the torque at current_max_A (15 A x Kg Km 1.52 N m/A)"},
+    {"soft_hard_gap_min", "hard_min_deg: -105", "hard_min_deg: -115.5", "hard_min_deg: -115",
+     "limits.hip.hard_min_deg = -115.5", "its gap to soft_min_deg is 15.5 deg, above its ceiling of 15 deg"},
+    {"soft_hard_gap_max", "hard_max_deg: 125", "hard_max_deg: 136", "hard_max_deg: 135",
+     "limits.ankle.hard_max_deg = 136", "its gap to soft_max_deg is 16 deg, above its ceiling of 15 deg"},
+    {"hard_span", "soft_min_deg: -120, soft_max_deg: 2,   hard_min_deg: -125",
+     "soft_min_deg: -165, soft_max_deg: 2,   hard_min_deg: -174", "soft_min_deg: -165, soft_max_deg: 2,   hard_min_deg: -173",
+     "limits.knee.hard_max_deg = 7", "hard span hard_max_deg - hard_min_deg is 181 deg, above its ceiling of 180 deg"},
+    {"frozen_cycles", "frozen_encoder_cycles: 20", "frozen_encoder_cycles: 101", "frozen_encoder_cycles: 100",
+     "limits.frozen_encoder_cycles = 101", "ceiling of 100 cycles"},
+    {"frozen_speed", "frozen_min_ref_speed_deg_s: 5", "frozen_min_ref_speed_deg_s: 21", "frozen_min_ref_speed_deg_s: 20",
+     "limits.frozen_min_ref_speed_deg_s = 21", "ceiling of 20 deg/s"},
+    {"stale", "stale_timeout_ms: 3", "stale_timeout_ms: 20.5", "stale_timeout_ms: 20", "limits.stale_timeout_ms = 20.5",
+     "ceiling of 20 ms"},
+    {"enable", "enable_timeout_ms: 200", "enable_timeout_ms: 1001", "enable_timeout_ms: 1000",
+     "limits.enable_timeout_ms = 1001", "ceiling of 1000 ms"},
+    {"stop_time", "stop_time_s: 0.3", "stop_time_s: 1.5", "stop_time_s: 1", "limits.stop_time_s = 1.5",
+     "ceiling of 1 s"},
+    {"overruns", "max_consecutive_overruns: 5", "max_consecutive_overruns: 101", "max_consecutive_overruns: 100",
+     "loop.max_consecutive_overruns = 101", "ceiling of 100 overruns"},
+    {"sensor_tolerance", "tolerance_deg: 1.0", "tolerance_deg: 5.5", "tolerance_deg: 5",
+     "joint_sensors.tolerance_deg = 5.5", "ceiling of 5 deg"},
+    {"sensor_lost", "lost_timeout_ms: 20", "lost_timeout_ms: 101", "lost_timeout_ms: 100",
+     "joint_sensors.lost_timeout_ms = 101", "ceiling of 100 ms"},
+    {"winding", "winding_limit_C: 155", "winding_limit_C: 181", "winding_limit_C: 180",
+     "motor_thermal.winding_limit_C = 181", "ceiling of 180 degC"},
+};
+
+TEST(BoardCeilings, ShippedSimBoardsLoad) {
+  for (const char* b : {"/boards/sim/board.yaml", "/boards/sim/supine.yaml", "/boards/vcan-bench/board.yaml",
+                        "/boards/llrr-controller/board.yaml", "/tests/closed_loop/homing/board.yaml"}) {
+    EXPECT_NO_THROW((void)load_board_config(kSrc + b)) << b;
+  }
+}
+
+TEST(BoardCeilings, EachKeyPastItsCeilingIsRefusedNamingFileKeyValueAndCeiling) {
+  const std::string base = sim_board_text();
+  ASSERT_EQ(load_error(base, "base"), "");
+  for (const Case& c : kCases) {
+    const std::string err = load_error(edited(base, c.from, c.over), c.name);
+    const std::string file = std::string("llrr_ceiling_") + c.name + ".yaml:";
+    EXPECT_THAT(err, AllOf(HasSubstr(file), HasSubstr(c.key), HasSubstr(c.ceiling))) << c.name;
+    if (c.at != nullptr) {
+      EXPECT_EQ(load_error(edited(base, c.from, c.at), std::string(c.name) + "_at"), "") << c.name;
+    }
+  }
+}
+
+// The stall current follows the supply: at 12 V the hip's is 10 A, and its 19 A limit is refused.
+TEST(BoardCeilings, StallCurrentFollowsTheSupply) {
+  const std::string err = load_error(edited(sim_board_text(), "supply_V: 24", "supply_V: 12"), "supply12");
+  EXPECT_THAT(err, AllOf(HasSubstr("limits.hip.current_max_A = 19"), HasSubstr("stall current of 10 A")));
+}
+
+}  // namespace
+}  // namespace llrr::firmware
