@@ -19,6 +19,25 @@ inline const char* can_bus_state_name(CanBusState s) noexcept {
   return "unknown";
 }
 
+// What the backend's stop() achieved (summary.json `can.shutdown`): stop() cannot fail the
+// session any more, but it must not give up silently either.
+struct CanShutdownReport {
+  bool ran = false;                   // the backend was started, so stop() ran its sequence
+  int disable_commands = 0;           // disabled zero-duty commands sent (at most 3)
+  std::uint8_t unconfirmed_mask = 0;  // bit j: joint j's last answer missing or still enabled
+  bool nmt_stop_sent = false;
+};
+
+// One drive's identity, read by SDO at start-up (object 1018h sub 1..4, CiA 301).
+struct DriveIdentity {
+  bool read = false;  // all four sub-indices answered
+  std::uint8_t node_id = 0;
+  std::uint32_t vendor_id = 0;
+  std::uint32_t product_code = 0;
+  std::uint32_t revision = 0;
+  std::uint32_t serial = 0;
+};
+
 struct CanBusReport {
   // Frames the codec rejected, by DecodeResult (index 0 = accepted). Frames in a format the
   // protocol never uses (29-bit, RTR, CAN FD) are kUnsupported; their formats also below.
@@ -54,6 +73,8 @@ struct CanBusReport {
   double round_trip_p50_us = 0.0;
   double round_trip_p99_us = 0.0;
   double round_trip_max_us = 0.0;
+  CanShutdownReport shutdown{};
+  std::array<DriveIdentity, 3> drives{};  // hip, knee, ankle
 };
 
 }  // namespace llrr::hal

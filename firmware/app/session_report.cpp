@@ -40,6 +40,18 @@ void write_fault_windows_csv(const std::filesystem::path& path, const SessionRes
 }
 
 // The profile as used: its file and values (anatomical degrees, as in the file).
+// What the backend's stop() achieved: joints that did not confirm disabled, by name.
+json shutdown_json(const hal::CanShutdownReport& s) {
+  if (!s.ran) return nullptr;
+  json unconfirmed = json::array();
+  for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+    if ((s.unconfirmed_mask >> j) & 1u) unconfirmed.push_back(hal::kJointNames[j]);
+  }
+  return json{{"disable_commands", s.disable_commands},
+              {"unconfirmed", unconfirmed},
+              {"nmt_stop_sent", s.nmt_stop_sent}};
+}
+
 // summary.json's `can` block (schema: firmware/README.md); keys are stable, indices are
 // hal::DecodeResult's stable numbers.
 json can_json(const hal::CanBusReport& c) {
@@ -77,7 +89,8 @@ json can_json(const hal::CanBusReport& c) {
       {"round_trip", {{"count", c.round_trips},
                       {"p50_us", c.round_trip_p50_us},
                       {"p99_us", c.round_trip_p99_us},
-                      {"max_us", c.round_trip_max_us}}}};
+                      {"max_us", c.round_trip_max_us}}},
+      {"shutdown", shutdown_json(c.shutdown)}};
 }
 
 json patient_json(const std::optional<PatientProfile>& p) {
@@ -235,6 +248,14 @@ std::string format_session_report(const SessionResult& r) {
       << ", fd " << c.rx_fd << "), " << c.rx_overflows << " overflows; round trip us p50/p99/max "
       << c.round_trip_p50_us << " / " << c.round_trip_p99_us << " / " << c.round_trip_max_us << " (" << c.round_trips
       << ")\n";
+    if (c.shutdown.ran && (c.shutdown.unconfirmed_mask != 0 || !c.shutdown.nmt_stop_sent)) {
+      s << "  can: SHUTDOWN UNCONFIRMED:";
+      for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+        if ((c.shutdown.unconfirmed_mask >> j) & 1u) s << " " << hal::kJointNames[j] << " not confirmed disabled;";
+      }
+      s << (c.shutdown.nmt_stop_sent ? " NMT stop sent" : " NMT stop NOT sent") << " after "
+        << c.shutdown.disable_commands << " disabled commands\n";
+    }
   }
   s << "  telemetry records " << r.telemetry_written << ", dropped " << r.telemetry_dropped << "\n";
   if (const std::string loss = describe_telemetry_loss(r); !loss.empty()) s << "  TELEMETRY LOST: " << loss << "\n";

@@ -33,6 +33,21 @@ inline constexpr std::uint16_t kAllDriveFaults =
 inline constexpr std::uint16_t kAllStatusBits =
     status::kReady | status::kEnabled | status::kFault | status::kSafeTorqueOff | status::kMotorPower;
 
+// The DBC's name of one drive_fault bit without its "fault_" prefix (llrr.dbc, PROTOCOL.md
+// FEEDBACK byte 6): what start-up refusals and tools print. "unknown" for anything else.
+constexpr const char* drive_fault_name(std::uint16_t bit) noexcept {
+  switch (bit) {
+    case drive_fault::kOvercurrent: return "overcurrent";
+    case drive_fault::kOvertemperature: return "overtemperature";
+    case drive_fault::kUndervoltage: return "undervoltage";
+    case drive_fault::kOvervoltage: return "overvoltage";
+    case drive_fault::kEncoder: return "encoder";
+    case drive_fault::kCommandTimeout: return "command_timeout";
+    case drive_fault::kInternal: return "internal";
+    default: return "unknown";
+  }
+}
+
 // The EMCY code a drive sends when `new_fault` (one drive_fault bit) latches.
 constexpr std::uint16_t emcy_code_for(std::uint16_t new_fault) noexcept {
   switch (new_fault) {

@@ -93,6 +93,7 @@ void FeedbackTracker::on_heartbeat(const HeartbeatMessage& m) noexcept {
     ++stats_.not_operational;
   }
   j.heard = true;
+  if (m.state == NmtState::kBootUp) j.booted = true;
   j.nmt = m.state;
 }
 

@@ -68,6 +68,9 @@ class FeedbackTracker {
   TimeNs answer_rx_time_ns(std::size_t joint) const noexcept { return joints_[joint].answer_rx_ns; }
   bool lost(std::size_t joint) const noexcept { return joints_[joint].misses >= timeout_cycles_; }
   bool heard(std::size_t joint) const noexcept { return joints_[joint].heard; }
+  // A boot-up message (heartbeat state 0x00) came since reset(): the drive (re)initialised
+  // its communication and is PRE-OPERATIONAL (CiA 301 sends boot-up on that transition).
+  bool booted(std::size_t joint) const noexcept { return joints_[joint].booted; }
   NmtState nmt_state(std::size_t joint) const noexcept { return joints_[joint].nmt; }
   const JointFeedback& last(std::size_t joint) const noexcept { return joints_[joint].sample; }
   const TrackerStats& stats() const noexcept { return stats_; }
@@ -89,6 +92,7 @@ class FeedbackTracker {
     int misses = 0;
     std::uint16_t emcy_faults = 0;
     bool heard = false;          // any heartbeat since reset
+    bool booted = false;         // a boot-up message since reset
     NmtState nmt = NmtState::kBootUp;
   };
 

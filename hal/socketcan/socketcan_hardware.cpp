@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "hal/can_protocol/emcy_codes.h"
 #include "hal/can_protocol/sequence.h"
 #include "hal/socketcan/frame_convert.h"
 
@@ -88,7 +89,10 @@ bool SocketcanHardware::start() {
   silent_reads_ = 0;
   bus_ = {};
   last_cmd_ = Command{};
+  any_enabled_ = false;
   outstanding_ = false;
+  shutdown_ = CanShutdownReport{};
+  identity_ = {};
   // Start where the drives cannot mistake us for the previous session's last command.
   sequence_ = static_cast<std::uint8_t>(mono_ns() & 0xFF);
 
@@ -111,14 +115,28 @@ bool SocketcanHardware::start() {
   };
   const int timeout_ms = static_cast<int>(config_.start_timeout_ns / 1'000'000);
 
-  // 1. Every drive alive: any heartbeat but boot-up (which announces PRE-OPERATIONAL next).
-  auto alive = [this](std::size_t j) { return tracker_.heard(j) && tracker_.nmt_state(j) != NmtState::kBootUp; };
-  if (!wait_until([&] { return first_missing(alive) < 0; }, config_.start_timeout_ns)) {
-    const auto j = static_cast<std::size_t>(first_missing(alive));
-    return fail(drive_name(j) + ": no heartbeat within " + std::to_string(timeout_ms) + " ms" +
-                (tracker_.heard(j) ? " (only its boot-up message)" : "") + "; is it powered and on this bus?");
+  // 1. NMT reset communication to every node, then each drive's boot-up message. Whatever a
+  //    drive was doing (OPERATIONAL and enabled for a controller that crashed, STOPPED after
+  //    a clean end, just powered), it starts again from PRE-OPERATIONAL with its command
+  //    watchdog's latched timeout cleared; its application (hardware faults, counters) keeps
+  //    its state, so a latched hardware fault still shows below. Frames queued before the
+  //    reset are taken first and forgotten, so only a boot-up sent after it counts.
+  {
+    RawCanFrame f;
+    while (socket_.receive(f) == CanIo::kDone) handle(f);
   }
-  // 2. NMT start, then every drive must report OPERATIONAL.
+  tracker_.reset();
+  if (!send_nmt(NmtCommand::kResetCommunication)) return fail("cannot send NMT reset communication");
+  auto booted = [this](std::size_t j) { return tracker_.booted(j); };
+  if (!wait_until([&] { return first_missing(booted) < 0; }, config_.start_timeout_ns)) {
+    const auto j = static_cast<std::size_t>(first_missing(booted));
+    return fail(drive_name(j) + ": no boot-up message within " + std::to_string(timeout_ms) +
+                " ms of NMT reset communication" + (tracker_.heard(j) ? " (only other heartbeats)" : "") +
+                "; is it powered and on this bus?");
+  }
+  // 2. NMT start, then every drive must report OPERATIONAL. The boot-up message already says
+  //    PRE-OPERATIONAL (CiA 301 sends it on entering that state), so no "enter
+  //    pre-operational" is needed in between.
   if (!send_nmt(NmtCommand::kStart)) return fail("cannot send NMT start");
   auto operational = [this](std::size_t j) { return tracker_.nmt_state(j) == NmtState::kOperational; };
   if (!wait_until([&] { return first_missing(operational) < 0; }, config_.start_timeout_ns)) {
@@ -136,10 +154,21 @@ bool SocketcanHardware::start() {
   }
   for (std::size_t j = 0; j < kJointCount; ++j) {
     const JointFeedback& s = tracker_.last(j);
-    if ((s.status & status::kReady) == 0 || s.faults != 0) {
+    if (s.faults != 0) {
+      std::string names;
+      for (std::uint16_t bit = 1; bit != 0 && bit <= kAllDriveFaults; bit = static_cast<std::uint16_t>(bit << 1)) {
+        if ((s.faults & bit) != 0) names += (names.empty() ? "" : ", ") + std::string(drive_fault_name(bit));
+      }
+      char bits[64];
+      std::snprintf(bits, sizeof bits, " (faults 0x%02X, status 0x%02X)", s.faults, s.status);
+      return fail(drive_name(j) + ": latched fault " + names + bits +
+                  " after NMT reset communication, which clears only the command timeout; clear the drive's "
+                  "fault at the drive before a session");
+    }
+    if ((s.status & status::kReady) == 0) {
       char bits[64];
       std::snprintf(bits, sizeof bits, " (status 0x%02X, faults 0x%02X)", s.status, s.faults);
-      return fail(drive_name(j) + ": not healthy" + bits + "; clear its faults before a session");
+      return fail(drive_name(j) + ": not ready" + bits + "; is its motor power on and its STO input closed?");
     }
   }
   if (bus_off_) return fail("the interface is bus-off; restart it (ip link set " + config_.iface + " type can restart)");
@@ -169,21 +198,32 @@ bool SocketcanHardware::send_nmt(NmtCommand c) noexcept {
 
 CanIo SocketcanHardware::send_command(const Command& cmd) noexcept {
   Command safe = cmd;
+  bool substituted = false;
   for (JointCommand& j : safe.joints) {
+    // The codec refuses what it cannot encode rather than clamp it; the controller already
+    // saturates, so a duty outside [-1, 1] here is rounding at most, and a non-finite one is
+    // a bug upstream: that joint goes out disabled at zero, counted (an advisory).
     if (!std::isfinite(j.duty)) {
       j.duty = 0.0f;
       j.enable = false;
+      substituted = true;
     }
     j.duty = std::clamp(j.duty, -1.0f, 1.0f);
   }
+  if (substituted) {
+    ++stats_.unencodable;
+    ++pending_link_errors_;
+  }
   sequence_ = next_sequence(sequence_);
   CanFrame f;
-  // Cannot fail after the clamp above; a zero command is the fallback all the same.
+  // Cannot fail after the substitution above; a zero command is the fallback all the same.
   if (protocol_.encode_command(safe, sequence_, f) != EncodeResult::kOk) {
     safe = Command{};
     (void)protocol_.encode_command(safe, sequence_, f);
   }
   last_cmd_ = safe;
+  any_enabled_ = false;
+  for (const JointCommand& j : safe.joints) any_enabled_ = any_enabled_ || j.enable;
   // Answers to this sequence are fresh from now on, sent or not: a command lost here must
   // show up as missing feedback, never as the previous answers being current.
   tracker_.command_sent(sequence_);
@@ -311,8 +351,18 @@ IoStatus SocketcanHardware::read(TimeNs now, Feedback& out) noexcept {
     return IoStatus::kError;
   }
   if (!outstanding_) {
-    ++stats_.polls;
-    (void)send_command(last_cmd_);
+    // Nothing outstanding: the drives only answer commands. While every drive is commanded
+    // disabled (start-up, referencing, after a release) a poll is a disabled zero-duty
+    // command with the next sequence: it cannot keep a bridge on, so the drives' watchdog
+    // loses nothing. Once the last command enabled a drive, a read without a write sends
+    // nothing and finds nothing fresh (a miss towards feedback_timeout_cycles): re-sending
+    // that command would feed the watchdog with a command the controller no longer gave.
+    if (!any_enabled_) {
+      ++stats_.polls;
+      (void)send_command(Command{});
+    } else {
+      ++stats_.skipped_polls;
+    }
   }
   collect(mono_ns() + config_.feedback_wait_ns, kMaxFramesPerRead);
   outstanding_ = false;
@@ -408,12 +458,16 @@ bool SocketcanHardware::can_report(CanBusReport& out) const noexcept {
   out.round_trip_p50_us = 1e-3 * static_cast<double>(round_trip_.percentile_ns(0.50));
   out.round_trip_p99_us = 1e-3 * static_cast<double>(round_trip_.percentile_ns(0.99));
   out.round_trip_max_us = 1e-3 * static_cast<double>(round_trip_.max_ns());
+  out.shutdown = shutdown_;
+  out.drives = identity_;
   return true;
 }
 
 void SocketcanHardware::stop() {
   if (!socket_.is_open()) return;
   if (started_) {
+    shutdown_ = CanShutdownReport{};
+    shutdown_.ran = true;
     // The loop's last write has no read after it: take its answers first, so the shutdown
     // commands go out one at a time like every other (bounded, as in read()).
     if (outstanding_) collect(mono_ns() + config_.feedback_wait_ns, kMaxFramesPerRead);
@@ -423,16 +477,33 @@ void SocketcanHardware::stop() {
     for (JointCommand& j : zero.joints) j.duty = 0.0f;
     (void)send_command(zero);
     collect(mono_ns() + config_.feedback_wait_ns, kMaxFramesPerRead);
+    std::uint8_t unconfirmed = 0;
     for (int i = 0; i < kStopCommands; ++i) {
       (void)send_command(Command{});
+      ++shutdown_.disable_commands;
       collect(mono_ns() + config_.feedback_wait_ns, kMaxFramesPerRead);
-      bool any_enabled = false;
+      unconfirmed = 0;
       for (std::size_t j = 0; j < kJointCount; ++j) {
-        any_enabled = any_enabled || !tracker_.answered(j) || (tracker_.last(j).status & status::kEnabled) != 0;
+        if (!tracker_.answered(j) || (tracker_.last(j).status & status::kEnabled) != 0) {
+          unconfirmed = static_cast<std::uint8_t>(unconfirmed | (1u << j));
+        }
       }
-      if (!any_enabled) break;
+      if (unconfirmed == 0) break;
     }
-    (void)send_nmt(NmtCommand::kStop);
+    shutdown_.unconfirmed_mask = unconfirmed;
+    shutdown_.nmt_stop_sent = send_nmt(NmtCommand::kStop);
+    // NMT stop turns every bridge off whatever the answers said; what stays unconfirmed is
+    // reported (error(), can_report().shutdown), never waited for longer.
+    if (unconfirmed != 0 || !shutdown_.nmt_stop_sent) {
+      std::string who;
+      for (std::size_t j = 0; j < kJointCount; ++j) {
+        if ((unconfirmed >> j) & 1u) who += (who.empty() ? "" : ", ") + drive_name(j);
+      }
+      error_ = "socketcan " + config_.iface + ": stop: " +
+               (who.empty() ? std::string() : who + " did not confirm disabled after " +
+                                                   std::to_string(shutdown_.disable_commands) + " disabled commands; ") +
+               (shutdown_.nmt_stop_sent ? "NMT stop sent" : "NMT stop could not be sent");
+    }
   }
   outstanding_ = false;
   started_ = false;

@@ -8,9 +8,10 @@
 //   read(k+1): the answers to command k, waiting at most    feedback frame each, carrying k.
 //              feedback_wait for any still missing.
 // so a sample is one period old when the controller uses it, as with the plant backend.
-// read() with no command outstanding (before the loop's first write) re-sends the last
-// command (disabled, zero duty, before any write) to get a fresh sample: the drives only
-// answer commands.
+// read() with no command outstanding polls the drives (they only answer commands) with a
+// disabled zero-duty command while the last command enabled no drive, and sends nothing once
+// one was enabled: re-sending an enabling command would feed the drives' watchdog with a
+// command the controller did not give again.
 //
 // Faults surface through hal::Feedback, for the supervisor to judge:
 //   - no fresh answer: fresh = false (sample_time_ns stays at the last fresh sample);
@@ -34,6 +35,7 @@
 // joint_sensor_fresh and joint_sensor_time_ns follow the same rules (fresh only when
 // sampled at the latest command), and read() waits for a due one as it waits for the
 // feedback.
+#include <array>
 #include <cstdint>
 #include <string>
 
@@ -49,7 +51,9 @@ namespace llrr::hal {
 
 struct SocketcanStats {
   std::uint64_t commands = 0;        // command frames sent or dropped (polls and shutdown included)
-  std::uint64_t polls = 0;           // read() re-sent the last command (nothing outstanding)
+  std::uint64_t polls = 0;           // read() sent a disabled zero-duty poll (nothing outstanding, nothing enabled)
+  std::uint64_t skipped_polls = 0;   // read() with nothing outstanding after an enabling command: nothing sent
+  std::uint64_t unencodable = 0;     // commands with a non-finite duty: that joint sent disabled at zero
   std::uint64_t tx_drops = 0;        // commands dropped: TX path full (EAGAIN/ENOBUFS), never retried
   std::uint64_t tx_failures = 0;     // send errors other than a full TX path
   std::uint64_t malformed = 0;       // frames the codec rejected (DecodeStats has reasons)
@@ -77,17 +81,20 @@ class SocketcanHardware final : public RobotHardware {
   ~SocketcanHardware() override;
 
   // Non-real-time, blocks up to 3 x start_timeout: opens the socket (filters for the drives'
-  // feedback, joint-sensor, EMCY and heartbeat ids; error frames; receive timestamps), waits for a
-  // heartbeat of every drive, sends NMT start, waits for all three to report OPERATIONAL,
-  // then exchanges one disabled zero-duty command and requires every drive to answer ready
-  // and fault-free. false with error() naming the drive (joint, node, id) that failed.
+  // feedback, joint-sensor, EMCY and heartbeat ids; error frames; receive timestamps), sends
+  // NMT reset communication to all nodes and waits for every drive's boot-up message, sends
+  // NMT start, waits for all three to report OPERATIONAL, then exchanges one disabled
+  // zero-duty command and requires every drive to answer ready and fault-free. false with
+  // error() naming the drive (joint, node, id) that failed and, for a fault, the fault.
   bool start() override;
   // Non-real-time, idempotent, blocks up to ~5 x feedback_wait: the answers to a command
   // still outstanding, then zero duty (enables as last commanded), then disabled commands
   // until all drives report disabled (at most 3), then NMT stop to every node, then closes
-  // the socket.
+  // the socket. The result is in shutdown(); error() names drives that did not confirm.
   void stop() override;
-  // Real-time. Waits at most feedback_wait (wall clock) for the answers to the last command
+  // Real-time. With no command outstanding, first polls (disabled zero duty) or, after an
+  // enabling command, sends nothing (see above).
+  // Waits at most feedback_wait (wall clock) for the answers to the last command
   // (and the joint-sensor frames they make due), draining at most 64 frames. kOk when at least one joint is fresh, kNoData when none,
   // kError when the socket failed (not started, or a receive error).
   IoStatus read(TimeNs now, Feedback& out) noexcept override;
@@ -96,7 +103,7 @@ class SocketcanHardware final : public RobotHardware {
   // queue) drops it for this cycle: counted (tx_drops, an advisory), not retried, since
   // the next cycle sends a newer command anyway and its answers' absence is what the
   // feedback timeout judges. Duty is clamped to [-1, 1]; a non-finite duty sends that
-  // joint disabled at zero. kOk when sent, kNoData when dropped, kError on a send error.
+  // joint disabled at zero (counted: stats().unencodable, an advisory). kOk when sent, kNoData when dropped, kError on a send error.
   IoStatus write(TimeNs now, TimeNs deadline, const Command& cmd) noexcept override;
   const char* name() const noexcept override { return "socketcan"; }
   const char* error() const noexcept override { return error_.c_str(); }
@@ -111,6 +118,9 @@ class SocketcanHardware final : public RobotHardware {
   const LatencyHistogram& round_trip() const noexcept { return round_trip_; }
   const SocketcanConfig& config() const noexcept { return config_; }
   const BusErrorStats& bus_errors() const noexcept { return bus_; }
+  // What the last stop() achieved (also can_report().shutdown; error() names the drives that
+  // did not confirm).
+  const CanShutdownReport& shutdown() const noexcept { return shutdown_; }
   bool can_report(CanBusReport& out) const noexcept override;
   // Sequence of the last command sent (answers carrying it are fresh).
   std::uint8_t last_sequence() const noexcept { return sequence_; }
@@ -131,6 +141,9 @@ class SocketcanHardware final : public RobotHardware {
   CanSocket socket_;
   FeedbackTracker tracker_;
   Command last_cmd_{};
+  bool any_enabled_ = false;  // the last command sent enabled some drive
+  CanShutdownReport shutdown_{};
+  std::array<DriveIdentity, kJointCount> identity_{};
   std::uint8_t sequence_ = 0;
   bool outstanding_ = false;  // a command went out that no read() has closed yet
   bool started_ = false;

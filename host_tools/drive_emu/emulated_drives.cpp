@@ -35,6 +35,14 @@ EmulatedDrives::EmulatedDrives(const EmulatorConfig& config)
     drives_[static_cast<std::size_t>(config_.faults.silence[i].joint)].silent = true;
     injections_.push_back({config_.faults.silence[i].spec, config_.faults.silence[i].joint, 0, 0.0});
   }
+  // A drive powered up with a latched hardware fault (--boot-fault): it keeps it through
+  // every NMT reset, as a real drive keeps an application fault.
+  for (const BootFault& b : config_.faults.boot_faults) {
+    const auto j = static_cast<std::size_t>(b.joint);
+    boot_faults_[j] = static_cast<std::uint16_t>(boot_faults_[j] | b.bits);
+    plant_->set_drive_fault(j, b.bits);
+    injections_.push_back({b.spec, b.joint, 0, 0.0});
+  }
   // Fixes the plant's time origin at 0 and gives the first sample (drives disabled).
   plant_->read(0, last_fb_);
 }
@@ -93,12 +101,38 @@ void EmulatedDrives::on_nmt(const hal::NmtMessage& m, hal::TimeNs now_ns, std::v
       case hal::NmtCommand::kEnterPreOperational: set_state(j, hal::NmtState::kPreOperational, now_ns, out); break;
       case hal::NmtCommand::kResetNode:
       case hal::NmtCommand::kResetCommunication:
-        drives_[j].nmt = hal::NmtState::kBootUp;
-        heartbeat(j, now_ns, out);
-        set_state(j, hal::NmtState::kPreOperational, now_ns, out);
+        // The emulator resets communication for both (a real reset node also restarts the
+        // drive's application, counters from power-up included, which is not modelled).
+        reset_communication(j, now_ns, out);
         break;
     }
   }
+}
+
+void EmulatedDrives::reset_communication(std::size_t j, hal::TimeNs now_ns, std::vector<hal::CanFrame>& out) {
+  ++stats_.resets;
+  // Initialisation: the bridge is released, as on leaving OPERATIONAL by any transition.
+  drives_[j].nmt = hal::NmtState::kBootUp;
+  drives_[j].enable_requested = false;
+  last_cmd_.joints[j] = hal::JointCommand{};
+  plant_->write(plant_t_ns_, plant_t_ns_ + period_ns_, last_cmd_);
+  // The command watchdog is communication: its latched timeout goes with the reset. The
+  // plant's one fault-clearing path is the drive's own (an enable raised after a release
+  // clears the sticky bits): raised and released at the same plant instant, so nothing is
+  // enabled, then every other fault bit (the application's: hardware) latched again.
+  if ((last_fb_.joints[j].faults & hal::drive_fault::kCommandTimeout) != 0) {
+    const auto keep = static_cast<std::uint16_t>(last_fb_.joints[j].faults & ~hal::drive_fault::kCommandTimeout);
+    hal::Command c = last_cmd_;
+    c.joints[j] = hal::JointCommand{0.0f, true};
+    plant_->write(plant_t_ns_, plant_t_ns_ + period_ns_, c);
+    plant_->write(plant_t_ns_, plant_t_ns_ + period_ns_, last_cmd_);
+    if (keep != 0) plant_->set_drive_fault(j, keep);
+    plant_->read(plant_t_ns_, last_fb_);
+  }
+  drives_[j].faults = last_fb_.joints[j].faults;
+  // CiA 301: the boot-up message, then PRE-OPERATIONAL (announced by its heartbeat).
+  heartbeat(j, now_ns, out);
+  set_state(j, hal::NmtState::kPreOperational, now_ns, out);
 }
 
 void EmulatedDrives::apply_injections(double t_s) {
@@ -203,6 +237,10 @@ void EmulatedDrives::on_command(const hal::CommandMessage& m, hal::TimeNs now_ns
   // Lockstep: this command drives the plant for exactly one period, then the drives sample.
   last_cmd_ = cmd;
   plant_->write(plant_t_ns_, plant_t_ns_ + period_ns_, cmd);
+  // A boot fault's condition persists (broken hardware): no enable edge clears it.
+  for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+    if (boot_faults_[j] != 0) plant_->set_drive_fault(j, boot_faults_[j]);
+  }
   plant_t_ns_ += period_ns_;
   plant_->read(plant_t_ns_, last_fb_);
   for (std::size_t j = 0; j < hal::kJointCount; ++j) {

@@ -75,6 +75,7 @@ struct EmulatorStats {
   std::uint64_t heartbeats = 0;
   std::uint64_t emcys = 0;
   std::uint64_t nmt = 0;
+  std::uint64_t resets = 0;  // NMT reset communication / reset node, per drive
 };
 
 class EmulatedDrives {
@@ -121,6 +122,7 @@ class EmulatedDrives {
 
   void on_command(const hal::CommandMessage& m, hal::TimeNs now_ns, std::vector<hal::CanFrame>& out);
   void on_nmt(const hal::NmtMessage& m, hal::TimeNs now_ns, std::vector<hal::CanFrame>& out);
+  void reset_communication(std::size_t j, hal::TimeNs now_ns, std::vector<hal::CanFrame>& out);
   void set_state(std::size_t j, hal::NmtState s, hal::TimeNs now_ns, std::vector<hal::CanFrame>& out);
   void heartbeat(std::size_t j, hal::TimeNs now_ns, std::vector<hal::CanFrame>& out);
   void apply_injections(double t_s);
@@ -138,6 +140,7 @@ class EmulatedDrives {
   hal::Feedback last_fb_{};
   hal::Command last_cmd_{};
   hal::TimeNs last_command_ns_ = 0;
+  std::array<std::uint16_t, hal::kJointCount> boot_faults_{};  // --boot-fault bits, per drive
   bool stopped_answering_ = false;
   bool estop_done_ = false;
   std::vector<bool> silence_done_, fault_done_, glitch_done_;

@@ -48,6 +48,7 @@ RunnerResult run_emulator(EmulatedDrives& drives, const RunnerOptions& o) {
 
   drives.boot(mono_ns(), out);
   flush();
+  if (o.ready != nullptr) o.ready->store(true);
   hal::TimeNs last_frame_ns = mono_ns();
   const auto idle_ns = static_cast<hal::TimeNs>(o.exit_after_idle_s * 1e9);
   for (;;) {
@@ -61,6 +62,9 @@ RunnerResult run_emulator(EmulatedDrives& drives, const RunnerOptions& o) {
       now = mono_ns();
       last_frame_ns = now;
       drives.on_frame(hal::to_can_frame(raw), now, out);
+      // Heartbeats and the command timeout keep their time while frames keep coming: a
+      // receive queue that never empties must not hold them back.
+      if (now >= drives.next_due_ns()) drives.tick(now, out);
       flush();  // answer each command before looking at the next: lockstep
     }
     drives.tick(mono_ns(), out);

@@ -15,6 +15,7 @@ struct RunnerOptions {
   std::string iface = "vcan0";
   double exit_after_idle_s = 0.0;  // > 0: return once no frame came for this long after a command
   const std::atomic<bool>* stop = nullptr;  // return when it becomes true (checked every 10 ms)
+  std::atomic<bool>* ready = nullptr;  // set once the socket is open and the boot-up messages are sent
 };
 
 struct RunnerResult {

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "hal/can_protocol/emcy_codes.h"
 #include "sim/cli/number_text.h"
 
 namespace llrr::tools {
@@ -56,6 +57,22 @@ TimedJointFault parse_joint_at(const std::string& spec, bool time_required, bool
   }
   f.t_s = parse_number(t, spec, "time");
   return f;
+}
+
+BootFault parse_boot_fault(const std::string& spec) {
+  BootFault b;
+  b.spec = spec;
+  const auto colon = spec.find(':');
+  b.joint = parse_joint_name(spec.substr(0, colon));
+  const std::string name = colon == std::string::npos ? "internal" : spec.substr(colon + 1);
+  for (std::uint16_t bit = 1; bit <= hal::kAllDriveFaults; bit = static_cast<std::uint16_t>(bit << 1)) {
+    // The command timeout is the watchdog's, not a hardware fault a drive boots with.
+    if (bit == hal::drive_fault::kCommandTimeout || name != hal::drive_fault_name(bit)) continue;
+    b.bits = bit;
+    return b;
+  }
+  throw std::invalid_argument("'" + spec + "': unknown fault '" + name +
+                              "' (overcurrent, overtemperature, undervoltage, overvoltage, encoder or internal)");
 }
 
 void parse_drop(const std::string& spec, FaultPlan& plan) {

@@ -16,6 +16,15 @@ struct TimedJointFault {
   std::int32_t counts = 0;  // encoder glitch only; 0 = the default (10 deg of joint angle)
 };
 
+// --boot-fault JOINT[:FAULT]: the drive powers up with that hardware fault latched (FAULT one
+// of overcurrent, overtemperature, undervoltage, overvoltage, encoder, internal; default
+// internal). It survives NMT resets: the controller must refuse it at start-up.
+struct BootFault {
+  std::string spec;
+  int joint = 0;
+  std::uint16_t bits = 0;  // hal::drive_fault::*
+};
+
 struct FaultPlan {
   double drop_feedback_pct = 0.0;  // --drop-feedback PCT[@T]: each feedback frame dropped with PCT %
   double drop_from_s = 0.0;
@@ -26,11 +35,13 @@ struct FaultPlan {
   std::vector<TimedJointFault> encoder_glitches;  // --encoder-glitch JOINT@T[:COUNTS]
   std::optional<double> stop_answering_s;         // --stop-answering T (or --stop-answering@T)
   std::optional<double> estop_s;                  // --estop T (or --estop@T): the e-stop is pressed
+  std::vector<BootFault> boot_faults;             // --boot-fault JOINT[:FAULT]
 };
 
 // Each throws std::invalid_argument naming the spec and the accepted form.
 TimedJointFault parse_joint_at(const std::string& spec, bool time_required, bool counts_allowed);
 void parse_drop(const std::string& spec, FaultPlan& plan);
 int parse_joint_name(const std::string& name);  // hip|knee|ankle or 0..2
+BootFault parse_boot_fault(const std::string& spec);
 
 }  // namespace llrr::tools

@@ -72,7 +72,7 @@ int run(int argc, char** argv) {
   double delay_ms = 0.0, idle_s = 0.0, command_timeout_ms = 0.0;
   double stop_answering_s = 0.0, estop_s = 0.0;
   std::uint64_t seed = 1;
-  std::vector<std::string> silence, drive_faults, glitches;
+  std::vector<std::string> silence, drive_faults, glitches, boot_faults;
   bool quiet = false;
   app.add_option("--iface", iface, "CAN interface")->capture_default_str()->check(llrr::cli::non_empty());
   app.add_option("--board", board, "board file, e.g. boards/vcan-bench/board.yaml")
@@ -91,6 +91,8 @@ int run(int argc, char** argv) {
   app.add_option("--drive-fault", drive_faults, "JOINT@T: that drive latches an internal fault (repeatable)");
   app.add_option("--encoder-glitch", glitches,
                  "JOINT@T[:COUNTS]: the encoder count jumps by COUNTS (default 10 deg of joint angle)");
+  app.add_option("--boot-fault", boot_faults,
+                 "JOINT[:FAULT]: that drive powers up with a latched hardware fault (default internal; repeatable)");
   CLI::Option* stop_answering =
       app.add_option("--stop-answering", stop_answering_s, "T: from T on no drive sends anything (also --stop-answering@T)")
           ->check(llrr::cli::finite_in(0.0, 1e9));
@@ -137,6 +139,9 @@ int run(int argc, char** argv) {
     });
     for_option("--encoder-glitch", [&] {
       for (const auto& s : glitches) p.encoder_glitches.push_back(parse_joint_at(s, true, true));
+    });
+    for_option("--boot-fault", [&] {
+      for (const auto& s : boot_faults) p.boot_faults.push_back(parse_boot_fault(s));
     });
     if (*stop_answering) p.stop_answering_s = stop_answering_s;
     if (*estop) p.estop_s = estop_s;

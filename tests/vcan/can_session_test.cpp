@@ -28,10 +28,10 @@ TEST(CanSession, SummaryCarriesTheBusAsTheDrivesSawIt) {
   const hal::CanBusReport& c = *r.can;
   const std::uint64_t commands = emu.drives().commands().size();
   ASSERT_GT(commands, 400u);
-  // Every COMMAND the drives received was one the backend sent; besides those only the two
-  // NMT frames (start, stop) went out.
+  // Every COMMAND the drives received was one the backend sent; besides those only the three
+  // NMT frames (reset communication, start, stop) went out.
   EXPECT_GE(c.tx_frames, commands);
-  EXPECT_LE(c.tx_frames, commands + 2);
+  EXPECT_LE(c.tx_frames, commands + 3);
   EXPECT_EQ(c.tx_drops, 0u);
   EXPECT_EQ(c.tx_errors, 0u);
   EXPECT_EQ(c.error_frames, 0u);

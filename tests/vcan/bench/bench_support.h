@@ -58,9 +58,17 @@ class EmulatorThread {
     tools::RunnerOptions o;
     o.iface = vcan_iface();
     o.stop = &stop_;
-    thread_ = std::thread([this, o] { result_ = tools::run_emulator(drives_, o); });
-    // Its boot-up heartbeats go out at once; the backend also waits for periodic ones.
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    o.ready = &ready_;
+    thread_ = std::thread([this, o] {
+      result_ = tools::run_emulator(drives_, o);
+      done_.store(true);
+    });
+    // Ready once its socket is bound (the backend's start-up resets the drives, so their
+    // first boot-up need not be seen); bounded, in case the socket cannot be opened.
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (!ready_.load() && !done_.load() && std::chrono::steady_clock::now() < until) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
   }
   ~EmulatorThread() { stop(); }
   EmulatorThread(const EmulatorThread&) = delete;
@@ -77,6 +85,8 @@ class EmulatorThread {
  private:
   tools::EmulatedDrives drives_;
   std::atomic<bool> stop_{false};
+  std::atomic<bool> ready_{false};
+  std::atomic<bool> done_{false};
   tools::RunnerResult result_;
   std::thread thread_;
 };

@@ -79,7 +79,8 @@ TEST(CandumpCapture, EverySessionFrameDecodesBack) {
                            "--exit-after-idle", "1", "--command-timeout-ms", "2000"},
                           "");
   ASSERT_GT(emu, 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // candump's socket is bound by then
+  // Both ready: candump has logged a heartbeat of the emulator (one every 100 ms per drive).
+  ASSERT_TRUE(log_reaches(log, " 701#", std::chrono::seconds(30))) << "candump logged no heartbeat of llrr-drive-emu";
 
   firmware::SessionOptions o;
   o.board_path = bench::kBenchBoard;

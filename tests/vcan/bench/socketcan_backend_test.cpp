@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <thread>
 
 #include "hal/socketcan/frame_convert.h"
 #include "hal/socketcan/socketcan_hardware.h"
@@ -19,6 +20,24 @@ namespace llrr {
 namespace {
 
 hal::SocketcanConfig backend_config() { return bench::bench_backend_config(); }
+
+bool all_enabled(const hal::Feedback& fb) {
+  for (const auto& j : fb.joints) {
+    if (!j.fresh || (j.status & hal::status::kEnabled) == 0) return false;
+  }
+  return true;
+}
+
+// Enables all three drives (write + read) until they report it, bounded.
+void enable_all(hal::SocketcanHardware& hw, hal::Feedback& fb, hal::Command& cmd, hal::TimeNs& t) {
+  for (auto& j : cmd.joints) j.enable = true;
+  for (int k = 0; k < 200 && !all_enabled(fb); ++k) {
+    ASSERT_EQ(hw.write(t, t + 1'000'000, cmd), hal::IoStatus::kOk);
+    t += 1'000'000;
+    (void)hw.read(t, fb);
+  }
+  ASSERT_TRUE(all_enabled(fb)) << "the drives never reported enabled";
+}
 
 TEST(SocketcanBackend, StartsWhenAllThreeDrivesAreHealthyAndStopsThemCleanly) {
   bench::EmulatorThread emu(bench::bench_emulator_config());
@@ -45,14 +64,17 @@ TEST(SocketcanBackend, StartsWhenAllThreeDrivesAreHealthyAndStopsThemCleanly) {
   }
   hal::Command cmd;
   for (auto& j : cmd.joints) j.enable = true;
-  for (int k = 1; k <= 20; ++k) {
+  // Cycles until every drive reports enabled (the plant's enable delay is 2 ms of lockstep
+  // time, i.e. a few answered commands; an answer late under emulation costs one more).
+  int k = 1;
+  for (; k <= 200 && !all_enabled(fb); ++k) {
     ASSERT_EQ(hw.write(k * 1'000'000, (k + 1) * 1'000'000, cmd), hal::IoStatus::kOk);
-    ASSERT_EQ(hw.read((k + 1) * 1'000'000, fb), hal::IoStatus::kOk);
+    (void)hw.read((k + 1) * 1'000'000, fb);
   }
-  for (const auto& j : fb.joints) EXPECT_NE(j.status & hal::status::kEnabled, 0) << "enable delay is 2 ms";
+  for (const auto& j : fb.joints) EXPECT_NE(j.status & hal::status::kEnabled, 0) << "enabled within 200 commands";
   // As at the end of a session: a last write with no read after it. stop() takes its answers
   // before sending its own commands, so none of them arrives stale.
-  ASSERT_EQ(hw.write(21'000'000, 22'000'000, cmd), hal::IoStatus::kOk);
+  ASSERT_EQ(hw.write(k * 1'000'000, (k + 1) * 1'000'000, cmd), hal::IoStatus::kOk);
   hw.stop();
   EXPECT_EQ(hw.tracker_stats().stale, 0u) << "every answer matched the command outstanding when it came";
   EXPECT_EQ(hw.tracker_stats().duplicate, 0u);
@@ -65,6 +87,75 @@ TEST(SocketcanBackend, StartsWhenAllThreeDrivesAreHealthyAndStopsThemCleanly) {
   for (std::size_t j = 0; j < hal::kJointCount; ++j) EXPECT_EQ(emu.drives().nmt_state(j), hal::NmtState::kStopped);
   EXPECT_EQ(hw.stats().tx_failures, 0u);
   EXPECT_EQ(hw.stats().malformed, 0u);
+  // The start-up reset every drive's communication once, and stop() confirmed them disabled.
+  EXPECT_EQ(emu.drives().stats().resets, 3u);
+  EXPECT_TRUE(hw.shutdown().ran);
+  EXPECT_EQ(hw.shutdown().disable_commands, 1) << "the first disabled command is confirmed by all three";
+  EXPECT_EQ(hw.shutdown().unconfirmed_mask, 0);
+  EXPECT_TRUE(hw.shutdown().nmt_stop_sent);
+}
+
+// A read with no command outstanding after an enabling command sends nothing: the drives'
+// command watchdog sees no new command and trips (it would never trip if the read re-sent the
+// last command with a fresh sequence, as the backend once did).
+TEST(SocketcanBackend, AReadWithoutAWriteNeverFeedsTheDrivesWatchdog) {
+  tools::EmulatorConfig cfg = bench::bench_emulator_config();
+  cfg.command_timeout_ns = 50'000'000;
+  bench::EmulatorThread emu(cfg);
+  hal::SocketcanHardware hw(backend_config());
+  ASSERT_TRUE(hw.start()) << hw.error();
+  hal::Feedback fb;
+  hal::Command cmd;
+  hal::TimeNs t = 0;
+  ASSERT_NO_FATAL_FAILURE(enable_all(hw, fb, cmd, t));
+  const std::uint64_t commands_before = hw.stats().commands;
+  const std::uint64_t polls_before = hw.stats().polls;
+  // Reads only, for at least twice the watchdog's 50 ms (each waits feedback_wait, 20 ms).
+  const auto t0 = std::chrono::steady_clock::now();
+  int reads = 0;
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::milliseconds(100) || reads < 5) {
+    t += 1'000'000;
+    EXPECT_EQ(hw.read(t, fb), hal::IoStatus::kNoData) << "nothing was asked, nothing is fresh";
+    for (const auto& j : fb.joints) EXPECT_FALSE(j.fresh);
+    ++reads;
+    // Nothing outstanding, so the read returns at once: pace it like a loop would.
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  EXPECT_EQ(hw.stats().commands, commands_before) << "no frame went out for the reads";
+  EXPECT_EQ(hw.stats().polls, polls_before);
+  EXPECT_EQ(hw.stats().skipped_polls, static_cast<std::uint64_t>(reads));
+  EXPECT_EQ(fb.joints[0].status & hal::status::kReady, 0) << "silent for feedback_timeout_cycles reads: lost";
+  // The same enabling command again: the drives answer with the watchdog's latched timeout.
+  ASSERT_EQ(hw.write(t, t + 1'000'000, cmd), hal::IoStatus::kOk);
+  t += 1'000'000;
+  ASSERT_EQ(hw.read(t, fb), hal::IoStatus::kOk);
+  for (const auto& j : fb.joints) {
+    EXPECT_NE(j.faults & hal::drive_fault::kCommandTimeout, 0) << "the watchdog saw no command for > 50 ms";
+    EXPECT_EQ(j.status & hal::status::kEnabled, 0);
+  }
+  hw.stop();
+  emu.stop();
+  int timeouts = 0;
+  for (const auto& i : emu.drives().injections()) timeouts += i.what.rfind("command-timeout:", 0) == 0 ? 1 : 0;
+  EXPECT_EQ(timeouts, 3);
+}
+
+// A drive that powers up with a latched hardware fault keeps it through the NMT reset: start()
+// refuses it, naming the drive and the fault, and nothing is ever enabled.
+TEST(SocketcanBackend, StartRefusesADriveThatBootsWithALatchedFault) {
+  tools::EmulatorConfig cfg = bench::bench_emulator_config();
+  cfg.faults.boot_faults.push_back(tools::parse_boot_fault("knee:overtemperature"));
+  bench::EmulatorThread emu(cfg);
+  hal::SocketcanHardware hw(backend_config());
+  EXPECT_FALSE(hw.start());
+  const std::string e = hw.error();
+  EXPECT_NE(e.find("drive knee (node 2"), std::string::npos) << e;
+  EXPECT_NE(e.find("latched fault overtemperature"), std::string::npos) << e;
+  EXPECT_EQ(e.find("hip"), std::string::npos) << e;
+  emu.stop();
+  EXPECT_EQ(emu.drives().stats().resets, 3u) << "the reset went to every drive";
+  for (const auto& c : emu.drives().commands()) EXPECT_EQ(c.enable_mask, 0) << "nothing was enabled";
+  EXPECT_EQ(emu.drives().faults(1), hal::drive_fault::kOvertemperature);
 }
 
 TEST(SocketcanBackend, StartFailsNamingTheMissingDrive) {

@@ -313,6 +313,58 @@ TEST(EmulatedDrives, BootsToPreOperationalAndAnswersOnlyWhenOperational) {
   EXPECT_EQ(bus.drives.stats().cycles, 1u);
 }
 
+// NMT reset communication: boot-up, then PRE-OPERATIONAL, the bridge released, the command
+// watchdog's latched timeout cleared; a hardware fault the drive booted with stays latched.
+TEST(EmulatedDrives, ResetCommunicationClearsTheWatchdogTimeoutOnly) {
+  tools::EmulatorConfig cfg = bench_config();
+  cfg.command_timeout_ns = 5'000'000;
+  cfg.faults.boot_faults.push_back(tools::parse_boot_fault("ankle:encoder"));
+  Bus bus(cfg);
+  bus.start_operational();
+  hal::Command cmd;
+  for (auto& j : cmd.joints) j.enable = true;
+  bus.command(cmd, 1, 1'000'000);
+  bus.take();
+  bus.drives.tick(1'000'000 + 5'000'001, bus.out);  // the controller is gone: the watchdog trips
+  bus.take();
+  EXPECT_EQ(bus.drives.faults(0), hal::drive_fault::kCommandTimeout);
+  EXPECT_EQ(bus.drives.faults(2), hal::drive_fault::kEncoder | hal::drive_fault::kCommandTimeout);
+  bus.nmt(hal::NmtCommand::kResetCommunication, 7'000'000);
+  const auto f = bus.take();
+  ASSERT_EQ(count(f, hal::FrameKind::kHeartbeat), 6);
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    EXPECT_EQ(f[i].heartbeat.state, i % 2 == 0 ? hal::NmtState::kBootUp : hal::NmtState::kPreOperational)
+        << "boot-up first, then PRE-OPERATIONAL, drive by drive";
+  }
+  EXPECT_EQ(bus.drives.stats().resets, 3u);
+  EXPECT_EQ(bus.drives.faults(0), 0);
+  EXPECT_EQ(bus.drives.faults(1), 0);
+  EXPECT_EQ(bus.drives.faults(2), hal::drive_fault::kEncoder) << "a hardware fault survives the reset";
+  // Started again, the next disabled command is answered fault-free but for the ankle, and
+  // nothing is enabled.
+  bus.nmt(hal::NmtCommand::kStart, 8'000'000);
+  bus.take();
+  bus.command(hal::Command{}, 2, 8'000'000);
+  int answers = 0;
+  for (const auto& d : bus.take()) {
+    if (d.type.kind != hal::FrameKind::kFeedback) continue;
+    ++answers;
+    EXPECT_EQ(d.feedback.faults, d.feedback.joint == Joint::kAnkle ? hal::drive_fault::kEncoder : 0);
+    EXPECT_EQ(d.feedback.status & hal::status::kEnabled, 0);
+  }
+  EXPECT_EQ(answers, 3);
+}
+
+TEST(FaultPlan, BootFaultNamesTheHardwareFault) {
+  EXPECT_EQ(tools::parse_boot_fault("knee").bits, hal::drive_fault::kInternal);
+  EXPECT_EQ(tools::parse_boot_fault("hip:overcurrent").bits, hal::drive_fault::kOvercurrent);
+  EXPECT_EQ(tools::parse_boot_fault("ankle:overtemperature").joint, 2);
+  EXPECT_THROW(tools::parse_boot_fault("knee:command_timeout"), std::invalid_argument)
+      << "the watchdog's timeout is not a fault a drive boots with";
+  EXPECT_THROW(tools::parse_boot_fault("knee:melted"), std::invalid_argument);
+  EXPECT_THROW(tools::parse_boot_fault("elbow"), std::invalid_argument);
+}
+
 // Lockstep: N commands over the bus move the plant exactly as N cycles of the in-process
 // plant backend (read at t_k, then write), whatever the wall-clock times of the frames.
 TEST(EmulatedDrives, LockstepMatchesThePlantBackendCycleForCycle) {
