@@ -1,7 +1,8 @@
 # Drive bus of this board: CAN 2.0A, 11-bit ids. Wire format, timing and the meaning of every
 # key: hal/can_protocol/PROTOCOL.md. Ids default to the CiA 301 predefined connection set
 # (feedback 0x180+node, EMCY 0x080+node, heartbeat 0x700+node, joint sensor 0x280+node); any
-# of them may be overridden per drive (feedback_id, emcy_id, heartbeat_id, joint_sensor_id).
+# of them may be overridden per drive (feedback_id, emcy_id, heartbeat_id, joint_sensor_id,
+# sdo_request_id 0x600+node, sdo_response_id 0x580+node).
 # Frames and signals: llrr.dbc beside this file.
 bitrate_bps: 1000000
 command_id: 0x200            # one broadcast command for the three drives, every cycle
@@ -9,6 +10,7 @@ sync:
   enabled: false             # the command frame is the sync point; no separate SYNC
   id: 0x080
 heartbeat_period_ms: 100     # each drive's heartbeat producer time
+heartbeat_consumer_ms: 250   # controller: a drive whose last heartbeat is older than this is lost (0: off)
 emcy_inhibit_ms: 100         # a drive sends at most one EMCY per 100 ms (the faults are in every feedback)
 feedback_timeout_cycles: 3   # controller: 3 cycles without fresh feedback -> fault
 # The bench board runs the controller in virtual time (no wall-clock rhythm, and a shared or

@@ -52,6 +52,22 @@ json shutdown_json(const hal::CanShutdownReport& s) {
               {"nmt_stop_sent", s.nmt_stop_sent}};
 }
 
+// summary.json's `drives`: each drive's identity as read by SDO at start-up (1018h).
+json drives_json(const hal::CanBusReport& c) {
+  json a = json::array();
+  for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+    const hal::DriveIdentity& d = c.drives[j];
+    if (!d.read) continue;
+    a.push_back(json{{"joint", hal::kJointNames[j]},
+                     {"node_id", d.node_id},
+                     {"vendor_id", d.vendor_id},
+                     {"product_code", d.product_code},
+                     {"revision", d.revision},
+                     {"serial", d.serial}});
+  }
+  return a;
+}
+
 // summary.json's `can` block (schema: firmware/README.md); keys are stable, indices are
 // hal::DecodeResult's stable numbers.
 json can_json(const hal::CanBusReport& c) {
@@ -193,6 +209,7 @@ std::string summary_json(const SessionResult& r) {
                                        {"records", r.fault_window.size()},
                                        {"lost", r.fault_window_lost}}}};
   j["can"] = r.can ? can_json(*r.can) : json(nullptr);
+  j["drives"] = r.can ? drives_json(*r.can) : json(nullptr);
   j["warnings"] = r.warnings;
   return j.dump(2) + "\n";
 }
@@ -248,6 +265,16 @@ std::string format_session_report(const SessionResult& r) {
       << ", fd " << c.rx_fd << "), " << c.rx_overflows << " overflows; round trip us p50/p99/max "
       << c.round_trip_p50_us << " / " << c.round_trip_p99_us << " / " << c.round_trip_max_us << " (" << c.round_trips
       << ")\n";
+    for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+      const hal::DriveIdentity& d = c.drives[j];
+      if (!d.read) continue;
+      char line[160];
+      std::snprintf(line, sizeof line,
+                    "  drive %s: node %u, vendor 0x%08X, product 0x%08X, revision 0x%08X, serial %u\n",
+                    hal::kJointNames[j], static_cast<unsigned>(d.node_id), d.vendor_id, d.product_code, d.revision,
+                    d.serial);
+      s << line;
+    }
     if (c.shutdown.ran && (c.shutdown.unconfirmed_mask != 0 || !c.shutdown.nmt_stop_sent)) {
       s << "  can: SHUTDOWN UNCONFIRMED:";
       for (std::size_t j = 0; j < hal::kJointCount; ++j) {

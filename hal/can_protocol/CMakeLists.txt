@@ -3,6 +3,7 @@
 add_library(llrr_can_protocol STATIC
   bus_load.cpp
   can_config.cpp
-  drive_protocol.cpp)
+  drive_protocol.cpp
+  sdo.cpp)
 target_include_directories(llrr_can_protocol PUBLIC ${LLRR_ROOT})
 target_link_libraries(llrr_can_protocol PUBLIC llrr_hal llrr_sim PRIVATE llrr_warnings)

@@ -16,7 +16,7 @@ void read_id(ConfigReader& r, const char* key, std::uint32_t& id) { r.integer_or
 }  // namespace
 
 const char* check_can_ids(const CanConfig& c) noexcept {
-  std::array<std::uint32_t, 2 + 4 * kJointCount + 1> ids{};
+  std::array<std::uint32_t, 2 + 6 * kJointCount + 1> ids{};
   std::size_t n = 0;
   ids[n++] = kNmtId;
   ids[n++] = c.command_id;
@@ -31,6 +31,8 @@ const char* check_can_ids(const CanConfig& c) noexcept {
     ids[n++] = d.emcy_id;
     ids[n++] = d.heartbeat_id;
     ids[n++] = d.joint_sensor_id;
+    ids[n++] = d.sdo_request_id;
+    ids[n++] = d.sdo_response_id;
   }
   for (std::size_t i = 0; i < n; ++i) {
     if (ids[i] > kCanStandardIdMax) return "CAN ids must be 11-bit (<= 0x7FF)";
@@ -49,6 +51,11 @@ void visit_can_config(ConfigReader& r, CanConfig& c) {
   read_id(sync, "id", c.sync_id);
   sync.finish();
   r.integer("heartbeat_period_ms", c.heartbeat_period_ms, 1, 65535);
+  r.integer("heartbeat_consumer_ms", c.heartbeat_consumer_ms, 0, 65535);
+  if (c.heartbeat_consumer_ms != 0 && c.heartbeat_consumer_ms <= c.heartbeat_period_ms) {
+    r.fail("heartbeat_consumer_ms", std::to_string(c.heartbeat_consumer_ms),
+           "0 (off) or more than heartbeat_period_ms = " + std::to_string(c.heartbeat_period_ms) + " ms");
+  }
   r.integer("emcy_inhibit_ms", c.emcy_inhibit_ms, 1, 6553);
   r.integer("feedback_timeout_cycles", c.feedback_timeout_cycles, 1, 100);
   r.integer("command_timeout_ms", c.command_timeout_ms, 1, 1000);
@@ -67,6 +74,8 @@ void visit_can_config(ConfigReader& r, CanConfig& c) {
     read_id(d, "emcy_id", bus.emcy_id);
     read_id(d, "heartbeat_id", bus.heartbeat_id);
     read_id(d, "joint_sensor_id", bus.joint_sensor_id);
+    read_id(d, "sdo_request_id", bus.sdo_request_id);
+    read_id(d, "sdo_response_id", bus.sdo_response_id);
     d.finish();
     c.drives[j] = bus;
   }

@@ -23,6 +23,8 @@ inline constexpr std::uint32_t kTpdo1Base = 0x180;
 inline constexpr std::uint32_t kRpdo1Base = 0x200;
 inline constexpr std::uint32_t kTpdo2Base = 0x280;
 inline constexpr std::uint32_t kHeartbeatBase = 0x700;
+inline constexpr std::uint32_t kSdoResponseBase = 0x580;  // SDO server -> client (drive -> controller)
+inline constexpr std::uint32_t kSdoRequestBase = 0x600;   // SDO client -> server (controller -> drive)
 
 struct DriveBusConfig {
   std::uint8_t node_id = 0;
@@ -30,10 +32,18 @@ struct DriveBusConfig {
   std::uint32_t emcy_id = 0;       // default kEmcyBase + node_id
   std::uint32_t heartbeat_id = 0;  // default kHeartbeatBase + node_id
   std::uint32_t joint_sensor_id = 0;  // default kTpdo2Base + node_id
+  std::uint32_t sdo_request_id = 0;   // default kSdoRequestBase + node_id (controller -> drive)
+  std::uint32_t sdo_response_id = 0;  // default kSdoResponseBase + node_id (drive -> controller)
 };
 
 constexpr DriveBusConfig default_drive_bus(std::uint8_t node_id) noexcept {
-  return {node_id, kTpdo1Base + node_id, kEmcyBase + node_id, kHeartbeatBase + node_id, kTpdo2Base + node_id};
+  return {node_id,
+          kTpdo1Base + node_id,
+          kEmcyBase + node_id,
+          kHeartbeatBase + node_id,
+          kTpdo2Base + node_id,
+          kSdoRequestBase + node_id,
+          kSdoResponseBase + node_id};
 }
 
 // joint_sensor.period_cycles: below kJointCount some joint would never be due; above 256
@@ -48,6 +58,10 @@ struct CanConfig {
   bool sync_enabled = false;  // the command frame already acts as SYNC
   std::uint32_t sync_id = kSyncDefaultId;
   int heartbeat_period_ms = 100;     // drive heartbeat producer time (1017h)
+  // Controller: heartbeat consumer time (1016h-style, one for all drives): a drive whose last
+  // heartbeat is older than this is lost, even if it still answers commands. 0: off. Must
+  // exceed heartbeat_period_ms; 2.5 periods tolerate one lost heartbeat and scheduling.
+  int heartbeat_consumer_ms = 250;
   // Min. time between two EMCYs of one drive (1015h). EMCY is informative (the fault bits
   // are in every feedback), so a long inhibit costs no reaction time and saves bus load.
   int emcy_inhibit_ms = 100;

@@ -60,6 +60,8 @@ const char* frame_name(FrameType t) noexcept {
   static constexpr const char* kEmcy[] = {"EMCY_HIP", "EMCY_KNEE", "EMCY_ANKLE"};
   static constexpr const char* kHeartbeat[] = {"HEARTBEAT_HIP", "HEARTBEAT_KNEE", "HEARTBEAT_ANKLE"};
   static constexpr const char* kJointSensor[] = {"JOINT_SENSOR_HIP", "JOINT_SENSOR_KNEE", "JOINT_SENSOR_ANKLE"};
+  static constexpr const char* kSdoRequest[] = {"SDO_REQUEST_HIP", "SDO_REQUEST_KNEE", "SDO_REQUEST_ANKLE"};
+  static constexpr const char* kSdoResponse[] = {"SDO_RESPONSE_HIP", "SDO_RESPONSE_KNEE", "SDO_RESPONSE_ANKLE"};
   const auto j = static_cast<std::size_t>(t.joint);
   if (j >= kJointCount) return "INVALID";
   switch (t.kind) {
@@ -70,6 +72,8 @@ const char* frame_name(FrameType t) noexcept {
     case FrameKind::kEmcy: return kEmcy[j];
     case FrameKind::kHeartbeat: return kHeartbeat[j];
     case FrameKind::kJointSensor: return kJointSensor[j];
+    case FrameKind::kSdoRequest: return kSdoRequest[j];
+    case FrameKind::kSdoResponse: return kSdoResponse[j];
   }
   return "INVALID";
 }
@@ -104,6 +108,14 @@ bool DriveProtocol::classify(std::uint32_t id, FrameType& out) const noexcept {
     }
     if (id == d.joint_sensor_id) {
       out = {FrameKind::kJointSensor, joint};
+      return true;
+    }
+    if (id == d.sdo_request_id) {
+      out = {FrameKind::kSdoRequest, joint};
+      return true;
+    }
+    if (id == d.sdo_response_id) {
+      out = {FrameKind::kSdoResponse, joint};
       return true;
     }
   }
@@ -311,6 +323,60 @@ DecodeResult DriveProtocol::decode_sync(const CanFrame& in) const noexcept {
   return check(in, FrameKind::kSync, kSyncLen, type);
 }
 
+namespace {
+void put_sdo(const SdoMessage& m, std::uint8_t* d) noexcept {
+  d[0] = m.command;
+  put_u16(&d[1], m.index);
+  d[3] = m.sub_index;
+  for (int i = 0; i < 4; ++i) d[4 + i] = static_cast<std::uint8_t>((m.data >> (8 * i)) & 0xFFu);
+}
+SdoMessage get_sdo(Joint j, const std::uint8_t* d) noexcept {
+  SdoMessage m;
+  m.joint = j;
+  m.command = d[0];
+  m.index = get_u16(&d[1]);
+  m.sub_index = d[3];
+  m.data = static_cast<std::uint32_t>(d[4]) | (static_cast<std::uint32_t>(d[5]) << 8) |
+           (static_cast<std::uint32_t>(d[6]) << 16) | (static_cast<std::uint32_t>(d[7]) << 24);
+  return m;
+}
+// CiA 301 server command specifiers (byte 0, bits 5-7): 0..6 are defined, 7 is not.
+bool valid_response_command(std::uint8_t c) noexcept { return (c >> 5) != 7; }
+}  // namespace
+
+EncodeResult DriveProtocol::encode_sdo_request(const SdoMessage& msg, CanFrame& out) const noexcept {
+  const auto j = static_cast<std::size_t>(msg.joint);
+  if (j >= kJointCount) return EncodeResult::kOutOfRange;
+  start_frame(out, config_.drives[j].sdo_request_id, kSdoLen);
+  put_sdo(msg, out.data);
+  return EncodeResult::kOk;
+}
+
+DecodeResult DriveProtocol::decode_sdo_request(const CanFrame& in, SdoMessage& out) const noexcept {
+  FrameType type;
+  if (const DecodeResult r = check(in, FrameKind::kSdoRequest, kSdoLen, type); r != DecodeResult::kOk) return r;
+  // Every client command specifier is the server's to judge (it answers an abort): the
+  // frame itself is valid.
+  out = get_sdo(type.joint, in.data);
+  return DecodeResult::kOk;
+}
+
+EncodeResult DriveProtocol::encode_sdo_response(const SdoMessage& msg, CanFrame& out) const noexcept {
+  const auto j = static_cast<std::size_t>(msg.joint);
+  if (j >= kJointCount || !valid_response_command(msg.command)) return EncodeResult::kOutOfRange;
+  start_frame(out, config_.drives[j].sdo_response_id, kSdoLen);
+  put_sdo(msg, out.data);
+  return EncodeResult::kOk;
+}
+
+DecodeResult DriveProtocol::decode_sdo_response(const CanFrame& in, SdoMessage& out) const noexcept {
+  FrameType type;
+  if (const DecodeResult r = check(in, FrameKind::kSdoResponse, kSdoLen, type); r != DecodeResult::kOk) return r;
+  if (!valid_response_command(in.data[0])) return DecodeResult::kOutOfRange;
+  out = get_sdo(type.joint, in.data);
+  return DecodeResult::kOk;
+}
+
 DecodeResult DriveProtocol::decode(const CanFrame& in, DecodedFrame& out) const noexcept {
   if (in.extended || in.remote || in.error || in.fd) return DecodeResult::kUnsupported;
   FrameType type;
@@ -324,6 +390,8 @@ DecodeResult DriveProtocol::decode(const CanFrame& in, DecodedFrame& out) const 
     case FrameKind::kEmcy: return decode_emcy(in, out.emcy);
     case FrameKind::kHeartbeat: return decode_heartbeat(in, out.heartbeat);
     case FrameKind::kJointSensor: return decode_joint_sensor(in, out.joint_sensor);
+    case FrameKind::kSdoRequest: return decode_sdo_request(in, out.sdo);
+    case FrameKind::kSdoResponse: return decode_sdo_response(in, out.sdo);
   }
   return DecodeResult::kUnknownId;
 }

@@ -16,6 +16,7 @@ inline constexpr std::uint8_t kHeartbeatLen = 1;
 inline constexpr std::uint8_t kNmtLen = 2;
 inline constexpr std::uint8_t kSyncLen = 0;
 inline constexpr std::uint8_t kJointSensorLen = 3;
+inline constexpr std::uint8_t kSdoLen = 8;
 
 // The joint-sensor frame carries 14-bit readings; a board whose sensors have more bits
 // cannot be carried and must be refused where the board is loaded.
@@ -26,7 +27,7 @@ inline constexpr double kDutyScale = 32767.0;     // raw = duty * 32767; raw -32
 inline constexpr double kCurrentScale_mA = 1000.0; // raw = current_A * 1000; raw -32768 is invalid
 
 // DBC message name: COMMAND, SYNC, NMT, FEEDBACK_<JOINT>, EMCY_<JOINT>, HEARTBEAT_<JOINT>,
-// JOINT_SENSOR_<JOINT>.
+// JOINT_SENSOR_<JOINT>, SDO_REQUEST_<JOINT>, SDO_RESPONSE_<JOINT>.
 const char* frame_name(FrameType t) noexcept;
 
 class DriveProtocol {
@@ -46,6 +47,8 @@ class DriveProtocol {
   DecodeResult decode_joint_sensor(const CanFrame& in, JointSensorMessage& out) const noexcept;
   EncodeResult encode_nmt(const NmtMessage& msg, CanFrame& out) const noexcept;
   EncodeResult encode_sync(CanFrame& out) const noexcept;
+  EncodeResult encode_sdo_request(const SdoMessage& msg, CanFrame& out) const noexcept;
+  DecodeResult decode_sdo_response(const CanFrame& in, SdoMessage& out) const noexcept;
 
   // Drive side (the drive emulator, tests).
   DecodeResult decode_command(const CanFrame& in, CommandMessage& out) const noexcept;
@@ -56,6 +59,9 @@ class DriveProtocol {
   EncodeResult encode_joint_sensor(const JointSensorMessage& msg, CanFrame& out) const noexcept;
   DecodeResult decode_nmt(const CanFrame& in, NmtMessage& out) const noexcept;
   DecodeResult decode_sync(const CanFrame& in) const noexcept;
+  DecodeResult decode_sdo_request(const CanFrame& in, SdoMessage& out) const noexcept;
+  // kOutOfRange (nothing written) for a command specifier CiA 301 does not define (scs 7).
+  EncodeResult encode_sdo_response(const SdoMessage& msg, CanFrame& out) const noexcept;
 
   // Any frame of the protocol (logs, tools, fuzzing). `out.type` tells which member is set.
   DecodeResult decode(const CanFrame& in, DecodedFrame& out) const noexcept;

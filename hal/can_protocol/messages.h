@@ -28,7 +28,17 @@ enum class EncodeResult : std::uint8_t {
   kOutOfRange = 1,  // non-finite or out-of-range physical value: nothing was written
 };
 
-enum class FrameKind : std::uint8_t { kNmt, kSync, kCommand, kFeedback, kEmcy, kHeartbeat, kJointSensor };
+enum class FrameKind : std::uint8_t {
+  kNmt,
+  kSync,
+  kCommand,
+  kFeedback,
+  kEmcy,
+  kHeartbeat,
+  kJointSensor,
+  kSdoRequest,   // controller (SDO client) -> one drive's SDO server
+  kSdoResponse,  // that drive's answer
+};
 
 // What an identifier means under a given configuration; `joint` only for per-drive kinds.
 struct FrameType {
@@ -96,6 +106,18 @@ struct EmcyMessage {
   std::uint16_t faults = 0;         // drive_fault::* latched when the EMCY was sent
 };
 
+// A CiA 301 SDO frame (8 bytes), either direction, as it is on the wire: the codec checks only
+// the length (and, for responses, that the command specifier is one CiA 301 defines);
+// sdo.h interprets it. Byte 0 `command`, bytes 1-2 `index`, byte 3 `sub_index`, bytes 4-7
+// `data`, all little-endian.
+struct SdoMessage {
+  Joint joint = Joint::kHip;  // the drive addressed (request) or answering (response)
+  std::uint8_t command = 0;
+  std::uint16_t index = 0;
+  std::uint8_t sub_index = 0;
+  std::uint32_t data = 0;
+};
+
 // Any frame, decoded; `type.kind` says which member is valid.
 struct DecodedFrame {
   FrameType type{};
@@ -105,6 +127,7 @@ struct DecodedFrame {
   EmcyMessage emcy{};
   HeartbeatMessage heartbeat{};
   JointSensorMessage joint_sensor{};
+  SdoMessage sdo{};
 };
 
 // Frames seen, by DecodeResult. Rejected frames are counted here and never used.

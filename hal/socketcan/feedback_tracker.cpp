@@ -9,6 +9,7 @@ void FeedbackTracker::reset() noexcept {
   latest_sent_ = 0;
   sent_any_ = false;
   require_operational_ = false;
+  heartbeat_consumer_ns_ = 0;
   stats_ = {};
 }
 
@@ -84,7 +85,7 @@ void FeedbackTracker::on_emcy(const EmcyMessage& m) noexcept {
   joints_[idx].emcy_faults = m.faults;
 }
 
-void FeedbackTracker::on_heartbeat(const HeartbeatMessage& m) noexcept {
+void FeedbackTracker::on_heartbeat(const HeartbeatMessage& m, TimeNs mono_ns) noexcept {
   const auto idx = static_cast<std::size_t>(m.joint);
   if (idx >= kJointCount) return;
   ++stats_.heartbeats;
@@ -93,8 +94,22 @@ void FeedbackTracker::on_heartbeat(const HeartbeatMessage& m) noexcept {
     ++stats_.not_operational;
   }
   j.heard = true;
+  j.last_heartbeat_ns = mono_ns;
+  j.heartbeat_lost = false;
   if (m.state == NmtState::kBootUp) j.booted = true;
   j.nmt = m.state;
+}
+
+void FeedbackTracker::check_heartbeats(TimeNs now_ns) noexcept {
+  if (heartbeat_consumer_ns_ <= 0 || !require_operational_) return;
+  for (Joint& j : joints_) {
+    // CiA 301 consumers start timing at the first heartbeat; start-up guarantees one.
+    if (j.heartbeat_lost || j.last_heartbeat_ns <= 0) continue;
+    if (now_ns - j.last_heartbeat_ns > heartbeat_consumer_ns_) {
+      j.heartbeat_lost = true;
+      ++stats_.heartbeat_timeouts;
+    }
+  }
 }
 
 bool FeedbackTracker::all_answered() const noexcept {
@@ -142,7 +157,8 @@ int FeedbackTracker::close_read(TimeNs now_ns, Feedback& out, TimeNs rx_clock_no
     if (f.faults != 0) f.status = static_cast<std::uint16_t>(f.status | status::kFault);
     // A drive we cannot hear, or one that left OPERATIONAL, follows no command: it is
     // neither ready nor enabled as far as the controller may assume.
-    const bool not_following = j.misses >= timeout_cycles_ || (require_operational_ && j.nmt != NmtState::kOperational);
+    const bool not_following = j.misses >= timeout_cycles_ || j.heartbeat_lost ||
+                               (require_operational_ && j.nmt != NmtState::kOperational);
     if (not_following) f.status = static_cast<std::uint16_t>(f.status & status::kFault);
     out.joints[i] = f;
   }

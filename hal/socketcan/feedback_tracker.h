@@ -22,6 +22,7 @@ struct TrackerStats {
   std::uint64_t heartbeats = 0;
   std::uint64_t timeouts = 0;    // a drive went N cycles without fresh feedback (edge count)
   std::uint64_t not_operational = 0;  // a heartbeat left OPERATIONAL while running (edges)
+  std::uint64_t heartbeat_timeouts = 0;  // a drive's heartbeat older than the consumer time (edges)
 };
 
 class FeedbackTracker {
@@ -34,8 +35,15 @@ class FeedbackTracker {
 
   // Forgets everything (a new session).
   void reset() noexcept;
-  // From now on a heartbeat outside OPERATIONAL means the drive does not follow commands.
+  // From now on a heartbeat outside OPERATIONAL means the drive does not follow commands,
+  // and (with a consumer time) a drive whose heartbeat stops is lost.
   void require_operational(bool on) noexcept { require_operational_ = on; }
+  // Heartbeat consumer time (1016h-style); 0: off. Times are the caller's monotonic clock.
+  void set_heartbeat_consumer(TimeNs consumer_ns) noexcept { heartbeat_consumer_ns_ = consumer_ns; }
+  // Marks lost every drive whose last heartbeat (on_heartbeat's time) is older than the
+  // consumer time at `now_ns`; a new heartbeat clears it. Only while require_operational.
+  void check_heartbeats(TimeNs now_ns) noexcept;
+  bool heartbeat_lost(std::size_t joint) const noexcept { return joints_[joint].heartbeat_lost; }
 
   // A command with `sequence` went out: answers to it are fresh, to anything older stale.
   void command_sent(std::uint8_t sequence) noexcept;
@@ -45,7 +53,8 @@ class FeedbackTracker {
   void on_feedback(const FeedbackMessage& m, TimeNs rx_time_ns) noexcept;
   void on_emcy(const EmcyMessage& m) noexcept;
   void on_joint_sensor(const JointSensorMessage& m, TimeNs rx_time_ns = 0) noexcept;
-  void on_heartbeat(const HeartbeatMessage& m) noexcept;
+  // `mono_ns`: when it arrived, on the clock check_heartbeats() is given (0: not timed).
+  void on_heartbeat(const HeartbeatMessage& m, TimeNs mono_ns = 0) noexcept;
 
   // Every drive has answered the latest command, and each joint-sensor frame its sequence
   // makes due has arrived.
@@ -93,12 +102,15 @@ class FeedbackTracker {
     std::uint16_t emcy_faults = 0;
     bool heard = false;          // any heartbeat since reset
     bool booted = false;         // a boot-up message since reset
+    TimeNs last_heartbeat_ns = 0;
+    bool heartbeat_lost = false;
     NmtState nmt = NmtState::kBootUp;
   };
 
   int timeout_cycles_;
   int joint_sensor_period_;
   bool require_operational_ = false;
+  TimeNs heartbeat_consumer_ns_ = 0;
   std::uint8_t latest_sent_ = 0;
   bool sent_any_ = false;
   std::array<Joint, kJointCount> joints_{};

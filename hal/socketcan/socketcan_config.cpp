@@ -33,6 +33,9 @@ SocketcanConfig load_socketcan_config(sim::yaml::ConfigReader& r, double rate_hz
   double start_ms = static_cast<double>(c.start_timeout_ns) * 1e-6;
   r.number("start_timeout_ms", start_ms, 10.0, 60000.0, "ms");
   c.start_timeout_ns = static_cast<TimeNs>(std::llround(start_ms * 1e6));
+  double sdo_ms = static_cast<double>(c.sdo_timeout_ns) * 1e-6;
+  r.number("sdo_timeout_ms", sdo_ms, 1.0, 10000.0, "ms");
+  c.sdo_timeout_ns = static_cast<TimeNs>(std::llround(sdo_ms * 1e6));
   r.integer("sndbuf_bytes", c.sndbuf_bytes, 1024, 1 << 20);
   r.integer("rcvbuf_bytes", c.rcvbuf_bytes, 4096, 1 << 28);
   r.finish();

@@ -10,6 +10,7 @@
 //       can: can.yaml             # bus description, relative to the board file
 //       feedback_wait_ms: 0.5     # read(): longest wait for the last command's answers
 //       start_timeout_ms: 1000    # start(): longest wait for each handshake step
+//       sdo_timeout_ms: 100       # start(): longest wait for each SDO answer (identity)
 //       sndbuf_bytes: 4096        # SO_SNDBUF: small, so a full TX path refuses frames at once
 #include <string>
 
@@ -31,6 +32,9 @@ struct SocketcanConfig {
   // monotonic clock it must leave room for the cycle's compute time; default half a period.
   TimeNs feedback_wait_ns = 500'000;
   TimeNs start_timeout_ns = 1'000'000'000;
+  // start() reads each drive's identity by SDO (4 expedited uploads per drive, one at a
+  // time); each answer is awaited at most this long.
+  TimeNs sdo_timeout_ns = 100'000'000;
   // SO_SNDBUF as requested (the kernel doubles it and enforces its minimum, ~4.6 kB):
   // a handful of frames, so a bus that does not drain refuses the next command (dropped
   // and counted) instead of queueing commands that would arrive late.

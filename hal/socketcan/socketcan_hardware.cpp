@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "hal/can_protocol/emcy_codes.h"
+#include "hal/can_protocol/sdo.h"
 #include "hal/can_protocol/sequence.h"
 #include "hal/socketcan/frame_convert.h"
 
@@ -63,12 +64,13 @@ bool SocketcanHardware::fail(const std::string& why) {
 bool SocketcanHardware::start() {
   stop();
   if (const char* why = check_can_ids(config_.can)) return fail(std::string("bad bus configuration: ") + why);
-  std::array<std::uint32_t, 4 * kJointCount> ids{};
+  std::array<std::uint32_t, 5 * kJointCount> ids{};
   for (std::size_t j = 0; j < kJointCount; ++j) {
-    ids[4 * j] = config_.can.drives[j].feedback_id;
-    ids[4 * j + 1] = config_.can.drives[j].emcy_id;
-    ids[4 * j + 2] = config_.can.drives[j].heartbeat_id;
-    ids[4 * j + 3] = config_.can.drives[j].joint_sensor_id;
+    ids[5 * j] = config_.can.drives[j].feedback_id;
+    ids[5 * j + 1] = config_.can.drives[j].emcy_id;
+    ids[5 * j + 2] = config_.can.drives[j].heartbeat_id;
+    ids[5 * j + 3] = config_.can.drives[j].joint_sensor_id;
+    ids[5 * j + 4] = config_.can.drives[j].sdo_response_id;
   }
   CanSocketOptions so;
   so.rcvbuf_bytes = config_.rcvbuf_bytes;
@@ -134,7 +136,22 @@ bool SocketcanHardware::start() {
                 " ms of NMT reset communication" + (tracker_.heard(j) ? " (only other heartbeats)" : "") +
                 "; is it powered and on this bus?");
   }
-  // 2. NMT start, then every drive must report OPERATIONAL. The boot-up message already says
+  // 2. Each drive's identity (1018h sub 1..4) by SDO, one expedited upload at a time, each
+  //    bounded by sdo_timeout: a drive that cannot say what it is does not run a session.
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    DriveIdentity id;
+    id.node_id = config_.can.drives[j].node_id;
+    std::uint32_t* fields[] = {&id.vendor_id, &id.product_code, &id.revision, &id.serial};
+    for (std::uint8_t sub = 1; sub <= 4; ++sub) {
+      std::string why;
+      if (!sdo_upload(j, sdo::kIdentity, sub, *fields[sub - 1], why)) {
+        return fail(drive_name(j) + ": identity 1018h:" + std::to_string(sub) + " not read by SDO: " + why);
+      }
+    }
+    id.read = true;
+    identity_[j] = id;
+  }
+  // 3. NMT start, then every drive must report OPERATIONAL. The boot-up message already says
   //    PRE-OPERATIONAL (CiA 301 sends it on entering that state), so no "enter
   //    pre-operational" is needed in between.
   if (!send_nmt(NmtCommand::kStart)) return fail("cannot send NMT start");
@@ -145,7 +162,8 @@ bool SocketcanHardware::start() {
                 std::to_string(timeout_ms) + " ms after NMT start");
   }
   tracker_.require_operational(true);
-  // 3. One disabled zero-duty command: every drive answers, ready and fault-free.
+  tracker_.set_heartbeat_consumer(static_cast<TimeNs>(config_.can.heartbeat_consumer_ms) * 1'000'000);
+  // 4. One disabled zero-duty command: every drive answers, ready and fault-free.
   if (send_command(Command{}) != CanIo::kDone) return fail("cannot send the first command");
   if (!wait_until([this] { return tracker_.all_answered(); }, config_.start_timeout_ns)) {
     const auto j = static_cast<std::size_t>(first_missing([this](std::size_t k) { return tracker_.answered(k); }));
@@ -180,10 +198,58 @@ bool SocketcanHardware::start() {
   return true;
 }
 
+bool SocketcanHardware::sdo_upload(std::size_t j, std::uint16_t index, std::uint8_t sub, std::uint32_t& value,
+                                   std::string& why) {
+  CanFrame f;
+  if (protocol_.encode_sdo_request(sdo::upload_request(static_cast<Joint>(j), index, sub), f) != EncodeResult::kOk) {
+    why = "cannot encode the request";
+    return false;
+  }
+  sdo_ = SdoWait{};
+  sdo_.active = true;
+  sdo_.joint = j;
+  sdo_.index = index;
+  sdo_.sub_index = sub;
+  if (!send_blocking(to_raw_frame(f))) {
+    why = "cannot send the request";
+    return false;
+  }
+  const TimeNs until = mono_ns() + config_.sdo_timeout_ns;
+  for (;;) {
+    RawCanFrame r;
+    while (!sdo_.done && socket_.receive(r) == CanIo::kDone) handle(r);
+    if (sdo_.done) break;
+    const TimeNs left = until - mono_ns();
+    if (left <= 0) break;
+    socket_.wait_readable(left);
+  }
+  sdo_.active = false;
+  char buf[128];
+  if (!sdo_.done) {
+    std::snprintf(buf, sizeof buf, "no answer within %lld ms", static_cast<long long>(config_.sdo_timeout_ns / 1'000'000));
+    why = buf;
+    return false;
+  }
+  switch (sdo_.result) {
+    case sdo::UploadResult::kValue: value = sdo_.value; return true;
+    case sdo::UploadResult::kAborted:
+      std::snprintf(buf, sizeof buf, "abort 0x%08X (%s)", sdo_.value, sdo::abort_text(sdo_.value));
+      why = buf;
+      return false;
+    case sdo::UploadResult::kMalformed:
+    case sdo::UploadResult::kOther: break;
+  }
+  why = "the answer is not an expedited upload";
+  return false;
+}
+
 bool SocketcanHardware::send_nmt(NmtCommand c) noexcept {
   CanFrame f;
   if (protocol_.encode_nmt(NmtMessage{c, 0}, f) != EncodeResult::kOk) return false;
-  const RawCanFrame raw = to_raw_frame(f);
+  return send_blocking(to_raw_frame(f));
+}
+
+bool SocketcanHardware::send_blocking(const RawCanFrame& raw) noexcept {
   // Not real-time (start/stop): a full TX path is retried after a 1 ms sleep, never by
   // polling for POLLOUT, which does not signal room in the interface's queue.
   const TimeNs until = mono_ns() + config_.start_timeout_ns;
@@ -312,8 +378,21 @@ void SocketcanHardware::handle(const RawCanFrame& raw) noexcept {
   switch (d.type.kind) {
     case FrameKind::kFeedback: tracker_.on_feedback(d.feedback, raw.rx_time_ns); break;
     case FrameKind::kEmcy: tracker_.on_emcy(d.emcy); break;
-    case FrameKind::kHeartbeat: tracker_.on_heartbeat(d.heartbeat); break;
+    case FrameKind::kHeartbeat: tracker_.on_heartbeat(d.heartbeat, mono_ns()); break;
     case FrameKind::kJointSensor: tracker_.on_joint_sensor(d.joint_sensor, raw.rx_time_ns); break;
+    case FrameKind::kSdoResponse:
+      // Only start-up asks: an answer nobody waits for (or for another object) is ignored.
+      if (sdo_.active && !sdo_.done && static_cast<std::size_t>(d.sdo.joint) == sdo_.joint) {
+        int bytes = 0;
+        const sdo::UploadResult r = sdo::read_upload_response(d.sdo, sdo_.index, sdo_.sub_index, sdo_.value, bytes);
+        if (r != sdo::UploadResult::kOther) {
+          sdo_.result = r;
+          sdo_.done = true;
+        }
+      } else {
+        ++stats_.unexpected;
+      }
+      break;
     default: ++stats_.unexpected; break;  // the filters let only the four kinds above through
   }
 }
@@ -378,6 +457,8 @@ IoStatus SocketcanHardware::read(TimeNs now, Feedback& out) noexcept {
   // Arrival times onto the loop's clock: the frame's age on CLOCK_REALTIME (kernel stamp to
   // now) subtracted from `now`. A wall-clock step backwards makes ages 0 (no worse than
   // stamping at the read); a step forwards makes samples look old (stale: fail-safe).
+  // The heartbeat consumer runs on the wall clock the drives produce their heartbeats on.
+  if (config_.can.heartbeat_consumer_ms > 0) tracker_.check_heartbeats(mono_ns());
   const int fresh = tracker_.close_read(now, out, config_.arrival_times ? realtime_ns() : 0);
   bool any_answer = false;
   for (std::size_t j = 0; j < kJointCount; ++j) any_answer = any_answer || out.joints[j].fresh;

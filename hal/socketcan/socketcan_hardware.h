@@ -41,6 +41,7 @@
 
 #include "hal/can_bus_report.h"
 #include "hal/can_protocol/drive_protocol.h"
+#include "hal/can_protocol/sdo.h"
 #include "hal/robot_hardware.h"
 #include "hal/socketcan/can_socket.h"
 #include "hal/socketcan/feedback_tracker.h"
@@ -122,6 +123,8 @@ class SocketcanHardware final : public RobotHardware {
   // did not confirm).
   const CanShutdownReport& shutdown() const noexcept { return shutdown_; }
   bool can_report(CanBusReport& out) const noexcept override;
+  // Each drive's identity as read by SDO in the last start() (also can_report().drives).
+  const std::array<DriveIdentity, kJointCount>& identity() const noexcept { return identity_; }
   // Sequence of the last command sent (answers carrying it are fresh).
   std::uint8_t last_sequence() const noexcept { return sequence_; }
 
@@ -133,6 +136,10 @@ class SocketcanHardware final : public RobotHardware {
   void collect(TimeNs until_mono_ns, int max_frames) noexcept;
   void handle(const RawCanFrame& f) noexcept;
   bool send_nmt(NmtCommand c) noexcept;
+  // Not real-time: one send, a full TX path retried after 1 ms sleeps up to start_timeout.
+  bool send_blocking(const RawCanFrame& raw) noexcept;
+  // Not real-time: one expedited SDO upload from drive j, waiting at most sdo_timeout.
+  bool sdo_upload(std::size_t j, std::uint16_t index, std::uint8_t sub, std::uint32_t& value, std::string& why);
   bool fail(const std::string& why);
   std::string drive_name(std::size_t j) const;
 
@@ -144,6 +151,15 @@ class SocketcanHardware final : public RobotHardware {
   bool any_enabled_ = false;  // the last command sent enabled some drive
   CanShutdownReport shutdown_{};
   std::array<DriveIdentity, kJointCount> identity_{};
+  struct SdoWait {
+    bool active = false;  // an upload is awaited (start-up only)
+    bool done = false;
+    std::size_t joint = 0;
+    std::uint16_t index = 0;
+    std::uint8_t sub_index = 0;
+    sdo::UploadResult result = sdo::UploadResult::kOther;
+    std::uint32_t value = 0;
+  } sdo_{};
   std::uint8_t sequence_ = 0;
   bool outstanding_ = false;  // a command went out that no read() has closed yet
   bool started_ = false;

@@ -73,6 +73,13 @@ SignalList signals_of(const hal::DecodedFrame& f) noexcept {
       s.add("joint_sensor_ok", f.joint_sensor.ok ? 1 : 0);
       s.add("sequence", f.joint_sensor.sequence);
       break;
+    case hal::FrameKind::kSdoRequest:
+    case hal::FrameKind::kSdoResponse:
+      s.add("command", f.sdo.command);
+      s.add("index", f.sdo.index);
+      s.add("sub_index", f.sdo.sub_index);
+      s.add("data", f.sdo.data);
+      break;
   }
   return s;
 }

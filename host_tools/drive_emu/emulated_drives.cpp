@@ -26,6 +26,7 @@ EmulatedDrives::EmulatedDrives(const EmulatorConfig& config)
       silence_done_(config.faults.silence.size(), false),
       fault_done_(config.faults.drive_faults.size(), false),
       glitch_done_(config.faults.encoder_glitches.size(), false),
+      heartbeat_stop_done_(config.faults.heartbeat_stops.size(), false),
       rng_(config.faults.seed) {
   plant_->start();
   // A drive silenced from time 0 is one that never came up: not even its boot-up message.
@@ -61,9 +62,15 @@ bool EmulatedDrives::drop_this() noexcept {
   return u * 100.0 < config_.faults.drop_feedback_pct;
 }
 
-void EmulatedDrives::heartbeat(std::size_t j, hal::TimeNs now_ns, std::vector<hal::CanFrame>& out) {
-  drives_[j].next_heartbeat_ns = now_ns + static_cast<hal::TimeNs>(config_.can.heartbeat_period_ms) * 1'000'000;
-  if (!transmitting(j)) return;
+void EmulatedDrives::heartbeat(std::size_t j, hal::TimeNs now_ns, std::vector<hal::CanFrame>& out, bool periodic) {
+  const auto period_ns = static_cast<hal::TimeNs>(config_.can.heartbeat_period_ms) * 1'000'000;
+  // Periodic ones keep their phase (due + period), so a late wake-up delays one heartbeat
+  // and not every later one; after a state change, or when more than a period behind, the
+  // period starts again from now.
+  hal::TimeNs& next = drives_[j].next_heartbeat_ns;
+  next = periodic ? next + period_ns : now_ns + period_ns;
+  if (next <= now_ns) next = now_ns + period_ns;
+  if (!transmitting(j) || drives_[j].heartbeat_stopped) return;
   hal::CanFrame f;
   if (protocol_.encode_heartbeat({static_cast<hal::Joint>(j), drives_[j].nmt}, f) == hal::EncodeResult::kOk) {
     out.push_back(f);
@@ -143,6 +150,12 @@ void EmulatedDrives::apply_injections(double t_s) {
     silence_done_[i] = true;
     drives_[static_cast<std::size_t>(p.silence[i].joint)].silent = true;
     injections_.push_back({p.silence[i].spec, p.silence[i].joint, stats_.cycles, t_s});
+  }
+  for (std::size_t i = 0; i < p.heartbeat_stops.size(); ++i) {
+    if (heartbeat_stop_done_[i] || t_s + kEps < p.heartbeat_stops[i].t_s) continue;
+    heartbeat_stop_done_[i] = true;
+    drives_[static_cast<std::size_t>(p.heartbeat_stops[i].joint)].heartbeat_stopped = true;
+    injections_.push_back({p.heartbeat_stops[i].spec, p.heartbeat_stops[i].joint, stats_.cycles, t_s});
   }
   for (std::size_t i = 0; i < p.drive_faults.size(); ++i) {
     if (fault_done_[i] || t_s + kEps < p.drive_faults[i].t_s) continue;
@@ -307,8 +320,30 @@ void EmulatedDrives::on_frame(const hal::CanFrame& f, hal::TimeNs now_ns, std::v
   switch (d.type.kind) {
     case hal::FrameKind::kCommand: on_command(d.command, now_ns, out); break;
     case hal::FrameKind::kNmt: on_nmt(d.nmt, now_ns, out); break;
+    case hal::FrameKind::kSdoRequest: on_sdo(d.sdo, out); break;
     default: break;  // SYNC, other drives' frames: nothing for a drive to do
   }
+}
+
+hal::sdo::ServerObjects EmulatedDrives::sdo_objects(std::size_t j) const noexcept {
+  hal::sdo::ServerObjects o;
+  o.device_type = kDeviceType;
+  o.error_register = hal::error_register_for(drives_[j].faults);
+  o.heartbeat_producer_ms = static_cast<std::uint16_t>(config_.can.heartbeat_period_ms);
+  o.vendor_id = kVendorId;
+  o.product_code = kProductCode;
+  o.revision = kRevision;
+  o.serial = kSerialBase + config_.can.drives[j].node_id;
+  return o;
+}
+
+void EmulatedDrives::on_sdo(const hal::SdoMessage& m, std::vector<hal::CanFrame>& out) {
+  const auto j = static_cast<std::size_t>(m.joint);
+  // CiA 301: SDO is served in PRE-OPERATIONAL and OPERATIONAL, not in STOPPED.
+  if (j >= hal::kJointCount || !transmitting(j) || drives_[j].nmt == hal::NmtState::kStopped) return;
+  ++stats_.sdo_requests;
+  hal::CanFrame f;
+  if (protocol_.encode_sdo_response(hal::sdo::serve(m, sdo_objects(j)), f) == hal::EncodeResult::kOk) out.push_back(f);
 }
 
 void EmulatedDrives::tick(hal::TimeNs now_ns, std::vector<hal::CanFrame>& out) {
@@ -317,7 +352,7 @@ void EmulatedDrives::tick(hal::TimeNs now_ns, std::vector<hal::CanFrame>& out) {
     delayed_.pop_front();
   }
   for (std::size_t j = 0; j < hal::kJointCount; ++j) {
-    if (now_ns >= drives_[j].next_heartbeat_ns) heartbeat(j, now_ns, out);
+    if (now_ns >= drives_[j].next_heartbeat_ns) heartbeat(j, now_ns, out, true);
   }
   if (config_.command_timeout_ns > 0 && stats_.commands > 0 &&
       now_ns - last_command_ns_ > config_.command_timeout_ns) {

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "hal/can_protocol/drive_protocol.h"
+#include "hal/can_protocol/sdo.h"
 #include "hal/plant/plant_hardware.h"
 #include "hal/plant/plant_sensors.h"
 #include "host_tools/drive_emu/fault_plan.h"
@@ -76,10 +77,19 @@ struct EmulatorStats {
   std::uint64_t emcys = 0;
   std::uint64_t nmt = 0;
   std::uint64_t resets = 0;  // NMT reset communication / reset node, per drive
+  std::uint64_t sdo_requests = 0;  // SDO requests answered (values and aborts)
 };
 
 class EmulatedDrives {
  public:
+  // What the emulated drives' SDO server reports (1000h, 1018h): placeholders of the emulator,
+  // not a CiA-registered vendor. Revision 1.0 (major in bits 16-31); serial kSerialBase + node.
+  static constexpr std::uint32_t kDeviceType = 0x00000000;  // no standardised device profile
+  static constexpr std::uint32_t kVendorId = 0x4C4C5252;    // "LLRR"
+  static constexpr std::uint32_t kProductCode = 0x00000001;
+  static constexpr std::uint32_t kRevision = 0x00010000;
+  static constexpr std::uint32_t kSerialBase = 1000;
+
   explicit EmulatedDrives(const EmulatorConfig& config);
 
   // Power-on at wall time `now_ns`: every drive sends its boot-up message and enters
@@ -114,6 +124,7 @@ class EmulatedDrives {
     double last_emcy_t_s = -1e9;
     bool enable_requested = false;
     bool silent = false;
+    bool heartbeat_stopped = false;  // --stop-heartbeat: its heartbeat producer failed
   };
   struct Delayed {
     hal::TimeNs due_ns;
@@ -122,9 +133,11 @@ class EmulatedDrives {
 
   void on_command(const hal::CommandMessage& m, hal::TimeNs now_ns, std::vector<hal::CanFrame>& out);
   void on_nmt(const hal::NmtMessage& m, hal::TimeNs now_ns, std::vector<hal::CanFrame>& out);
+  void on_sdo(const hal::SdoMessage& m, std::vector<hal::CanFrame>& out);
+  hal::sdo::ServerObjects sdo_objects(std::size_t j) const noexcept;
   void reset_communication(std::size_t j, hal::TimeNs now_ns, std::vector<hal::CanFrame>& out);
   void set_state(std::size_t j, hal::NmtState s, hal::TimeNs now_ns, std::vector<hal::CanFrame>& out);
-  void heartbeat(std::size_t j, hal::TimeNs now_ns, std::vector<hal::CanFrame>& out);
+  void heartbeat(std::size_t j, hal::TimeNs now_ns, std::vector<hal::CanFrame>& out, bool periodic = false);
   void apply_injections(double t_s);
   void refresh_faults(std::vector<hal::CanFrame>& out);
   bool transmitting(std::size_t j) const noexcept;
@@ -143,7 +156,7 @@ class EmulatedDrives {
   std::array<std::uint16_t, hal::kJointCount> boot_faults_{};  // --boot-fault bits, per drive
   bool stopped_answering_ = false;
   bool estop_done_ = false;
-  std::vector<bool> silence_done_, fault_done_, glitch_done_;
+  std::vector<bool> silence_done_, fault_done_, glitch_done_, heartbeat_stop_done_;
   hal::plant::NoiseSource rng_;  // SplitMix64: the same seed gives the same drops
   std::deque<Delayed> delayed_;
   EmulatorStats stats_{};

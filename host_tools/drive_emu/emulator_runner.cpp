@@ -26,7 +26,8 @@ RunnerResult run_emulator(EmulatedDrives& drives, const RunnerOptions& o) {
   RunnerResult result;
   hal::CanSocket socket;
   const hal::CanConfig& can = drives.protocol_config();
-  std::array<std::uint32_t, 3> ids{hal::kNmtId, can.command_id, can.sync_id};
+  std::array<std::uint32_t, 3 + hal::kJointCount> ids{hal::kNmtId, can.command_id, can.sync_id};
+  for (std::size_t j = 0; j < hal::kJointCount; ++j) ids[3 + j] = can.drives[j].sdo_request_id;
   if (!socket.open(o.iface, ids)) {
     result.error = socket.error();
     return result;

@@ -24,7 +24,7 @@ struct RunnerResult {
   std::uint64_t send_failures = 0;  // frames the TX queue refused for 10 ms
 };
 
-// Opens its own socket (filters: NMT, command, SYNC), boots the drives and serves them
+// Opens its own socket (filters: NMT, command, SYNC, the drives' SDO requests), boots the drives and serves them
 // until the stop flag or the idle limit. Blocks.
 RunnerResult run_emulator(EmulatedDrives& drives, const RunnerOptions& options);
 

@@ -31,6 +31,7 @@ struct FaultPlan {
   std::uint64_t seed = 1;          // --seed: the drop sequence is a pure function of it
   double delay_feedback_ms = 0.0;  // --delay-feedback-ms MS: every feedback frame sent MS later (wall)
   std::vector<TimedJointFault> silence;           // --silence JOINT[@T]
+  std::vector<TimedJointFault> heartbeat_stops;   // --stop-heartbeat JOINT@T: heartbeats stop, answers go on
   std::vector<TimedJointFault> drive_faults;      // --drive-fault JOINT@T
   std::vector<TimedJointFault> encoder_glitches;  // --encoder-glitch JOINT@T[:COUNTS]
   std::optional<double> stop_answering_s;         // --stop-answering T (or --stop-answering@T)

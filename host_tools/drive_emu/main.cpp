@@ -72,7 +72,7 @@ int run(int argc, char** argv) {
   double delay_ms = 0.0, idle_s = 0.0, command_timeout_ms = 0.0;
   double stop_answering_s = 0.0, estop_s = 0.0;
   std::uint64_t seed = 1;
-  std::vector<std::string> silence, drive_faults, glitches, boot_faults;
+  std::vector<std::string> silence, drive_faults, glitches, boot_faults, heartbeat_stops;
   bool quiet = false;
   app.add_option("--iface", iface, "CAN interface")->capture_default_str()->check(llrr::cli::non_empty());
   app.add_option("--board", board, "board file, e.g. boards/vcan-bench/board.yaml")
@@ -91,6 +91,8 @@ int run(int argc, char** argv) {
   app.add_option("--drive-fault", drive_faults, "JOINT@T: that drive latches an internal fault (repeatable)");
   app.add_option("--encoder-glitch", glitches,
                  "JOINT@T[:COUNTS]: the encoder count jumps by COUNTS (default 10 deg of joint angle)");
+  app.add_option("--stop-heartbeat", heartbeat_stops,
+                 "JOINT@T: that drive stops sending heartbeats from T on, and keeps answering (repeatable)");
   app.add_option("--boot-fault", boot_faults,
                  "JOINT[:FAULT]: that drive powers up with a latched hardware fault (default internal; repeatable)");
   CLI::Option* stop_answering =
@@ -139,6 +141,9 @@ int run(int argc, char** argv) {
     });
     for_option("--encoder-glitch", [&] {
       for (const auto& s : glitches) p.encoder_glitches.push_back(parse_joint_at(s, true, true));
+    });
+    for_option("--stop-heartbeat", [&] {
+      for (const auto& s : heartbeat_stops) p.heartbeat_stops.push_back(parse_joint_at(s, true, false));
     });
     for_option("--boot-fault", [&] {
       for (const auto& s : boot_faults) p.boot_faults.push_back(parse_boot_fault(s));

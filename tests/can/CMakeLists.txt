@@ -1,6 +1,6 @@
 # Drive protocol: codec, configuration, DBC agreement, bus load, candump parsing, tools.
 llrr_add_test(NAME can_codec_test
-  SOURCES codec_test.cpp malformed_frames_test.cpp sequence_test.cpp can_config_test.cpp
+  SOURCES codec_test.cpp malformed_frames_test.cpp sequence_test.cpp can_config_test.cpp sdo_test.cpp
   LIBS llrr_can_protocol LABELS can)
 llrr_add_test(NAME can_dbc_test SOURCES dbc_agreement_test.cpp dbc_reader.cpp LIBS llrr_candump LABELS can)
 llrr_add_test(NAME can_load_test SOURCES bus_load_test.cpp LIBS llrr_can_protocol nlohmann_json::nlohmann_json

@@ -43,7 +43,10 @@ TEST(CanConfig, ShippedBoardsLoadWithTheCiA301Defaults) {
       EXPECT_EQ(c.drives[j].emcy_id, 0x081 + j);
       EXPECT_EQ(c.drives[j].heartbeat_id, 0x701 + j);
       EXPECT_EQ(c.drives[j].joint_sensor_id, 0x281 + j);  // TPDO2
+      EXPECT_EQ(c.drives[j].sdo_request_id, 0x601 + j);
+      EXPECT_EQ(c.drives[j].sdo_response_id, 0x581 + j);
     }
+    EXPECT_EQ(c.heartbeat_consumer_ms, 250);
     EXPECT_EQ(c.joint_sensor_period_cycles, 5);
     EXPECT_EQ(c.emcy_inhibit_ms, 100);
     EXPECT_EQ(check_can_ids(c), nullptr);
@@ -62,6 +65,19 @@ TEST(CanConfig, IdsFollowNodeIdsUnlessOverridden) {
   EXPECT_TRUE(c.sync_enabled);
   EXPECT_EQ(c.sync_id, 0x081u);
   EXPECT_EQ(c.drives[2].joint_sensor_id, 0x28Cu);
+}
+
+TEST(CanConfig, HeartbeatConsumerAndSdoIdsAreReadAndChecked) {
+  EXPECT_EQ(from_text("heartbeat_consumer_ms: 0\n").heartbeat_consumer_ms, 0) << "0: off";
+  const std::string e = error_of("heartbeat_period_ms: 100\nheartbeat_consumer_ms: 100\n");
+  EXPECT_NE(e.find("heartbeat_consumer_ms"), std::string::npos) << e;
+  EXPECT_NE(e.find("more than heartbeat_period_ms = 100 ms"), std::string::npos) << e;
+  const CanConfig c = from_text("drives:\n  knee: {sdo_request_id: 0x640, sdo_response_id: 0x5C0}\n");
+  EXPECT_EQ(c.drives[1].sdo_request_id, 0x640u);
+  EXPECT_EQ(c.drives[1].sdo_response_id, 0x5C0u);
+  EXPECT_EQ(c.drives[2].sdo_request_id, 0x603u);
+  const std::string dup = error_of("drives:\n  hip: {sdo_response_id: 0x182}\n");
+  EXPECT_NE(dup.find("unique"), std::string::npos) << dup;
 }
 
 TEST(CanConfig, JointSensorPeriodAndIdsAreReadAndChecked) {

@@ -47,6 +47,8 @@ std::uint8_t expected_len(FrameKind k) {
     case FrameKind::kEmcy: return kEmcyLen;
     case FrameKind::kHeartbeat: return kHeartbeatLen;
     case FrameKind::kJointSensor: return kJointSensorLen;
+    case FrameKind::kSdoRequest:
+    case FrameKind::kSdoResponse: return kSdoLen;
   }
   return 0xFF;
 }
@@ -93,13 +95,13 @@ TEST_F(DbcAgreement, NodesMessagesIdsAndLengthsMatchTheCodec) {
     EXPECT_EQ(m.name, frame_name(t));
     EXPECT_EQ(m.dlc, expected_len(t.kind)) << m.name;
     const bool from_controller = t.kind == FrameKind::kNmt || t.kind == FrameKind::kSync ||
-                                 t.kind == FrameKind::kCommand;
+                                 t.kind == FrameKind::kCommand || t.kind == FrameKind::kSdoRequest;
     const std::string name = frame_name(t);
     EXPECT_EQ(m.transmitter, from_controller ? std::string("CONTROLLER") : "DRIVE_" + name.substr(name.rfind('_') + 1))
         << m.name;
     seen.insert(m.name);
   }
-  // Conversely every id the codec knows is in the DBC (NMT, SYNC, COMMAND, 4 per drive x 3).
+  // Conversely every id the codec knows is in the DBC (NMT, SYNC, COMMAND, 6 per drive x 3).
   int known = 0;
   for (std::uint32_t id = 0; id <= kCanStandardIdMax; ++id) {
     FrameType t;
@@ -107,8 +109,8 @@ TEST_F(DbcAgreement, NodesMessagesIdsAndLengthsMatchTheCodec) {
     ++known;
     EXPECT_TRUE(seen.count(frame_name(t))) << frame_name(t) << " missing from the DBC";
   }
-  EXPECT_EQ(known, 15);
-  EXPECT_EQ(dbc.messages.size(), 15u);
+  EXPECT_EQ(known, 21);
+  EXPECT_EQ(dbc.messages.size(), 21u);
 }
 
 TEST_F(DbcAgreement, SignalRangesMatchTheCodecScaling) {
@@ -196,6 +198,22 @@ TEST_F(DbcAgreement, CodecEncodingReadsBackThroughTheDbc) {
     EXPECT_EQ(jm.signal("joint_sensor_ok")->raw(f.data), js.ok ? 1 : 0);
     EXPECT_EQ(jm.signal("sequence")->raw(f.data), seq);
     expect_same(f, d);
+
+    SdoMessage sdo;
+    sdo.joint = static_cast<Joint>((i + 2) % 3);
+    sdo.command = static_cast<std::uint8_t>(byte(rng) & 0xDF);  // scs 7 (0xE0..0xFF) is not a response
+    sdo.index = static_cast<std::uint16_t>(byte(rng) | (byte(rng) << 8));
+    sdo.sub_index = static_cast<std::uint8_t>(byte(rng));
+    sdo.data = static_cast<std::uint32_t>(counts(rng));
+    for (bool request : {true, false}) {
+      ASSERT_EQ(request ? protocol.encode_sdo_request(sdo, f) : protocol.encode_sdo_response(sdo, f), EncodeResult::kOk);
+      ASSERT_EQ(protocol.decode(f, d), DecodeResult::kOk);
+      const test::DbcMessage& sm = msg(frame_name(d.type));
+      EXPECT_EQ(sm.id, f.id);
+      EXPECT_EQ(sm.signal("index")->raw(f.data), sdo.index);
+      EXPECT_EQ(sm.signal("data")->raw(f.data), sdo.data);
+      expect_same(f, d);
+    }
   }
 }
 
@@ -264,8 +282,8 @@ TEST_F(DbcAgreement, ValuesOutsideTheDbcRangeAreRejected) {
     }
   }
   // duty x3 and current x3 (raw -32768), NMT command below and above, NMT node, EMCY joint
-  // x3, heartbeat state x3 (raw above 127).
-  EXPECT_EQ(checked, 15);
+  // x3, heartbeat state x3 (raw above 127), SDO response command x3 (scs 7).
+  EXPECT_EQ(checked, 18);
 }
 
 }  // namespace

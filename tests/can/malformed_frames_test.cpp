@@ -62,7 +62,8 @@ TEST_F(Malformed, EveryWrongLengthIsRejected) {
 
 TEST_F(Malformed, EveryUnknownIdIsRejected) {
   const std::set<std::uint32_t> ours{0x000, 0x200, 0x181, 0x182, 0x183, 0x081, 0x082, 0x083,
-                                     0x701, 0x702, 0x703, 0x281, 0x282, 0x283};
+                                     0x701, 0x702, 0x703, 0x281, 0x282, 0x283, 0x581, 0x582, 0x583,
+                                     0x601, 0x602, 0x603};
   std::uint64_t unknown = 0;
   for (std::uint32_t id = 0; id <= 0x7FF; ++id) {
     const DecodeResult r = decode(make(id, {0, 0, 0, 0, 0, 0, 0, 0}));

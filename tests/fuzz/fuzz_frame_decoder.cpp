@@ -39,6 +39,8 @@ void check_canonical(const DriveProtocol& p, const CanFrame& f, const DecodedFra
     case FrameKind::kEmcy: r = p.encode_emcy(d.emcy, again); break;
     case FrameKind::kHeartbeat: r = p.encode_heartbeat(d.heartbeat, again); break;
     case FrameKind::kJointSensor: r = p.encode_joint_sensor(d.joint_sensor, again); break;
+    case FrameKind::kSdoRequest: r = p.encode_sdo_request(d.sdo, again); break;
+    case FrameKind::kSdoResponse: r = p.encode_sdo_response(d.sdo, again); break;
   }
   if (r != EncodeResult::kOk || !same(f, again)) __builtin_trap();
 }
@@ -86,6 +88,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if ((p.decode_nmt(f, nmt) == DecodeResult::kOk) != (ok && k == FrameKind::kNmt)) __builtin_trap();
   if ((p.decode_joint_sensor(f, js) == DecodeResult::kOk) != (ok && k == FrameKind::kJointSensor)) __builtin_trap();
   if ((p.decode_sync(f) == DecodeResult::kOk) != (ok && k == FrameKind::kSync)) __builtin_trap();
+  SdoMessage sdo;
+  if ((p.decode_sdo_request(f, sdo) == DecodeResult::kOk) != (ok && k == FrameKind::kSdoRequest)) __builtin_trap();
+  if ((p.decode_sdo_response(f, sdo) == DecodeResult::kOk) != (ok && k == FrameKind::kSdoResponse)) __builtin_trap();
   if (f.error) (void)llrr::tools::error_frame_signals(f.id, f.data, f.len);
   return 0;
 }

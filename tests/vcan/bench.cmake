@@ -19,6 +19,8 @@ llrr_add_test(NAME candump_capture_test SOURCES ${_bench}/candump_capture_test.c
               LABELS vcan TIMEOUT 180)
 llrr_add_test(NAME session_restart_test SOURCES ${_bench}/session_restart_test.cpp
               LIBS llrr_firmware_app llrr_hal_socketcan llrr_drive_emu LABELS vcan TIMEOUT 300)
+llrr_add_test(NAME bus_timing_test SOURCES ${_bench}/bus_timing_test.cpp
+              LIBS llrr_firmware_app llrr_hal_socketcan llrr_drive_emu LABELS vcan TIMEOUT 300)
 # The in-VM run needs the tools these tests start as child processes.
 add_dependencies(candump_capture_test llrr-drive-emu llrr-candecode)
 add_dependencies(session_restart_test llrr-drive-emu llrr-firmware)

@@ -29,9 +29,10 @@ TEST(CanSession, SummaryCarriesTheBusAsTheDrivesSawIt) {
   const std::uint64_t commands = emu.drives().commands().size();
   ASSERT_GT(commands, 400u);
   // Every COMMAND the drives received was one the backend sent; besides those only the three
-  // NMT frames (reset communication, start, stop) went out.
-  EXPECT_GE(c.tx_frames, commands);
-  EXPECT_LE(c.tx_frames, commands + 3);
+  // NMT frames (reset communication, start, stop) and the start-up's 12 SDO requests (1018h
+  // sub 1..4 of each drive) went out.
+  EXPECT_EQ(c.tx_frames, commands + 15);
+  EXPECT_EQ(emu.drives().stats().sdo_requests, 12u);
   EXPECT_EQ(c.tx_drops, 0u);
   EXPECT_EQ(c.tx_errors, 0u);
   EXPECT_EQ(c.error_frames, 0u);
@@ -53,6 +54,24 @@ TEST(CanSession, SummaryCarriesTheBusAsTheDrivesSawIt) {
   EXPECT_EQ(j["can"]["bus_state"], "error-active");
   const std::string console = firmware::format_session_report(r);
   EXPECT_NE(console.find("can: bus error-active"), std::string::npos) << console;
+  // The identity each drive's SDO server gave, as llrr-drive-emu defines it.
+  ASSERT_TRUE(j["drives"].is_array());
+  ASSERT_EQ(j["drives"].size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    const auto& d = j["drives"][k];
+    EXPECT_EQ(d["joint"], hal::kJointNames[k]);
+    EXPECT_EQ(d["node_id"], k + 1);
+    EXPECT_EQ(d["vendor_id"], tools::EmulatedDrives::kVendorId);
+    EXPECT_EQ(d["product_code"], tools::EmulatedDrives::kProductCode);
+    EXPECT_EQ(d["revision"], tools::EmulatedDrives::kRevision);
+    EXPECT_EQ(d["serial"], tools::EmulatedDrives::kSerialBase + k + 1);
+  }
+  EXPECT_NE(console.find("drive knee: node 2, vendor 0x4C4C5252, product 0x00000001, revision 0x00010000, serial 1002"),
+            std::string::npos)
+      << console;
+  ASSERT_TRUE(j["can"]["shutdown"].is_object());
+  EXPECT_EQ(j["can"]["shutdown"]["unconfirmed"].size(), 0u);
+  EXPECT_EQ(j["can"]["shutdown"]["nmt_stop_sent"], true);
   std::printf("MEASURED session can block: tx %llu, accepted %llu, round trips %llu p50 %.0f us p99 %.0f us max %.0f us\n",
               static_cast<unsigned long long>(c.tx_frames), static_cast<unsigned long long>(c.decode[0]),
               static_cast<unsigned long long>(c.round_trips), c.round_trip_p50_us, c.round_trip_p99_us,

@@ -203,6 +203,53 @@ TEST(BenchFaults, EncoderGlitch) {
                   {FaultCode::kEncoderJump}, 1, 1});
 }
 
+// A drive whose heartbeat stops while it keeps answering every command is lost all the same:
+// the controller's heartbeat consumer (can.yaml heartbeat_consumer_ms) drops its ready/enabled
+// status and the supervisor's drive-fault disables the drives. Measured on the wall clock,
+// from the kernel stamps of the knee's last heartbeat and of the first disabled command: never
+// before the consumer time has passed, and within it plus the reads' scheduling.
+TEST(BenchFaults, HeartbeatStopsWhileTheDriveStillAnswers) {
+  const hal::CanConfig can = hal::load_can_config(LLRR_SOURCE_DIR "/boards/vcan-bench/can.yaml");
+  ASSERT_GT(can.heartbeat_consumer_ms, can.heartbeat_period_ms);
+  bench::Sniffer sniff;
+  ASSERT_TRUE(sniff.ok());
+  tools::EmulatorConfig cfg = bench::bench_emulator_config();
+  cfg.faults.heartbeat_stops.push_back(tools::parse_joint_at("knee@0.6", true, false));
+  bench::EmulatorThread emu(cfg);
+  const firmware::SessionResult r = firmware::run_session(session(3.0));
+  emu.stop();
+  sniff.stop();
+  ASSERT_EQ(r.end, SessionEnd::kFault) << describe(r);
+  ASSERT_FALSE(r.faults.empty());
+  EXPECT_EQ(r.faults.front().code, FaultCode::kDriveFault) << describe(r);
+  EXPECT_EQ(r.faults.front().joint, 1) << describe(r);
+  hal::TimeNs last_hb = 0, off = 0;
+  for (const hal::RawCanFrame& f : sniff.frames()) {
+    if (!f.error && f.id == can.drives[1].heartbeat_id) last_hb = f.rx_time_ns;
+  }
+  // The first disabled command after the knee's heartbeat went quiet for good.
+  for (const hal::RawCanFrame& f : sniff.frames()) {
+    if (!f.error && off == 0 && f.id == can.command_id && f.len == 8 && f.data[6] == 0 && f.rx_time_ns > last_hb) {
+      off = f.rx_time_ns;
+    }
+  }
+  ASSERT_NE(last_hb, 0);
+  ASSERT_NE(off, 0) << "no disabled command after the knee's last heartbeat";
+  const double delay_ms = 1e-6 * static_cast<double>(off - last_hb);
+  EXPECT_GE(delay_ms, can.heartbeat_consumer_ms - 1.0) << "lost before the consumer time passed";
+  EXPECT_LE(delay_ms, can.heartbeat_consumer_ms + 150.0);
+  // The knee answered every command up to the one that disabled it: only its heartbeat failed.
+  const auto& cmds = emu.drives().commands();
+  std::uint64_t knee_missing = 0;
+  for (const auto& c : cmds) {
+    if (c.enable_mask != 0 && (c.sent_mask & 2u) == 0) ++knee_missing;
+  }
+  EXPECT_EQ(knee_missing, 0u);
+  std::printf("MEASURED heartbeat consumer: knee's last heartbeat -> first disabled command %.1f ms (consumer %d ms, "
+              "producer %d ms); %s\n",
+              delay_ms, can.heartbeat_consumer_ms, can.heartbeat_period_ms, describe(r).c_str());
+}
+
 // Random feedback loss: isolated drops are survived; the first run of N drops in a row on
 // one drive (N = feedback_timeout_cycles) is a fault within N cycles of that run's start.
 TEST(BenchFaults, FeedbackLoss) {

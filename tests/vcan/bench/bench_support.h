@@ -51,6 +51,14 @@ inline hal::SocketcanConfig bench_backend_config() {
   return c;
 }
 
+// For tests that play the drives by hand after start_then_play_the_drives(): the emulator's
+// heartbeats stop with it, so the heartbeat consumer (its own tests elsewhere) is off here.
+inline hal::SocketcanConfig played_backend_config() {
+  hal::SocketcanConfig c = bench_backend_config();
+  c.can.heartbeat_consumer_ms = 0;
+  return c;
+}
+
 // llrr-drive-emu's core on the bench interface, in a thread, for the lifetime of the object.
 class EmulatorThread {
  public:

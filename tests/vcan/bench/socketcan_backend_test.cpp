@@ -87,6 +87,17 @@ TEST(SocketcanBackend, StartsWhenAllThreeDrivesAreHealthyAndStopsThemCleanly) {
   for (std::size_t j = 0; j < hal::kJointCount; ++j) EXPECT_EQ(emu.drives().nmt_state(j), hal::NmtState::kStopped);
   EXPECT_EQ(hw.stats().tx_failures, 0u);
   EXPECT_EQ(hw.stats().malformed, 0u);
+  // The start-up read every drive's identity by SDO (llrr-drive-emu's placeholders).
+  for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+    const hal::DriveIdentity& id = hw.identity()[j];
+    EXPECT_TRUE(id.read);
+    EXPECT_EQ(id.node_id, j + 1);
+    EXPECT_EQ(id.vendor_id, tools::EmulatedDrives::kVendorId);
+    EXPECT_EQ(id.product_code, tools::EmulatedDrives::kProductCode);
+    EXPECT_EQ(id.revision, tools::EmulatedDrives::kRevision);
+    EXPECT_EQ(id.serial, tools::EmulatedDrives::kSerialBase + j + 1);
+  }
+  EXPECT_EQ(emu.drives().stats().sdo_requests, 12u);
   // The start-up reset every drive's communication once, and stop() confirmed them disabled.
   EXPECT_EQ(emu.drives().stats().resets, 3u);
   EXPECT_TRUE(hw.shutdown().ran);
@@ -216,7 +227,7 @@ class RawTx {
 
 
 TEST(SocketcanBackend, ReadJudgesEveryFrame) {
-  hal::SocketcanHardware hw(backend_config());
+  hal::SocketcanHardware hw(bench::played_backend_config());
   ASSERT_NO_FATAL_FAILURE(bench::start_then_play_the_drives(hw));
   const hal::DriveProtocol p(hw.config().can);
   RawTx tx;
@@ -268,7 +279,7 @@ TEST(SocketcanBackend, ReadJudgesEveryFrame) {
 // awaited and lands in the HAL, one sampled at an older command does not, and the STO bit
 // of any drive's feedback is the HAL's e-stop.
 TEST(SocketcanBackend, JointSensorFramesAndTheStoBitReachTheHal) {
-  hal::SocketcanHardware hw(backend_config());
+  hal::SocketcanHardware hw(bench::played_backend_config());
   ASSERT_NO_FATAL_FAILURE(bench::start_then_play_the_drives(hw));
   const hal::DriveProtocol p(hw.config().can);
   const int period = hw.config().can.joint_sensor_period_cycles;
@@ -341,6 +352,34 @@ TEST(SocketcanBackend, JointSensorFramesAndTheStoBitReachTheHal) {
   EXPECT_NE(fb.joints[2].status & hal::status::kSafeTorqueOff, 0);
   EXPECT_EQ(hw.decode_stats().rejected(), 0u);
   hw.stop();
+}
+
+// The SDO server over the wire, bytes as CiA 301 lays them out: an upload of 1018h:4 from the
+// knee (node 2, request 0x602) answered on 0x582 with its serial, an object that does not exist
+// aborted with 0x06020000.
+TEST(SocketcanBackend, TheDrivesSdoServerAnswersOnTheWire) {
+  bench::EmulatorThread emu(bench::bench_emulator_config());
+  hal::CanSocket rx;
+  const std::uint32_t ids[] = {0x582};
+  ASSERT_TRUE(rx.open(bench::vcan_iface(), ids));
+  RawTx tx;
+  ASSERT_TRUE(tx.ok());
+  auto ask = [&](std::initializer_list<std::uint8_t> req) {
+    std::uint8_t d[8]{};
+    std::copy(req.begin(), req.end(), d);
+    tx.send(0x602, d, 8);
+    hal::RawCanFrame f;
+    for (int k = 0; k < 100; ++k) {
+      if (rx.receive(f) == hal::CanIo::kDone) return std::vector<std::uint8_t>(f.data, f.data + f.len);
+      rx.wait_readable(20'000'000);
+    }
+    return std::vector<std::uint8_t>{};
+  };
+  // Serial 1002 = 0x000003EA, little-endian.
+  EXPECT_EQ(ask({0x40, 0x18, 0x10, 0x04}), (std::vector<std::uint8_t>{0x43, 0x18, 0x10, 0x04, 0xEA, 0x03, 0x00, 0x00}));
+  EXPECT_EQ(ask({0x40, 0x00, 0x20, 0x00}), (std::vector<std::uint8_t>{0x80, 0x00, 0x20, 0x00, 0x00, 0x00, 0x02, 0x06}));
+  emu.stop();
+  EXPECT_EQ(emu.drives().stats().sdo_requests, 2u);
 }
 
 }  // namespace

@@ -129,6 +129,37 @@ TEST(FeedbackTracker, HeartbeatOutsideOperationalMeansNotFollowing) {
   EXPECT_EQ(fb.joints[2].status & hal::status::kReady, 0);
 }
 
+// The heartbeat consumer: a drive whose last heartbeat is older than the consumer time is not
+// followed (ready/enabled dropped) even though it answers; a new heartbeat brings it back.
+TEST(FeedbackTracker, AStoppedHeartbeatLosesTheDriveThatStillAnswers) {
+  FeedbackTracker t(3);
+  t.require_operational(true);
+  t.set_heartbeat_consumer(250'000'000);
+  hal::Feedback fb;
+  for (Joint j : {Joint::kHip, Joint::kKnee, Joint::kAnkle}) t.on_heartbeat({j, hal::NmtState::kOperational}, 1'000'000'000);
+  t.on_heartbeat({Joint::kHip, hal::NmtState::kOperational}, 1'200'000'000);
+  t.on_heartbeat({Joint::kAnkle, hal::NmtState::kOperational}, 1'200'000'000);
+  t.check_heartbeats(1'250'000'000);  // exactly the consumer time since the knee's: not yet
+  EXPECT_FALSE(t.heartbeat_lost(1));
+  t.check_heartbeats(1'250'000'001);
+  EXPECT_TRUE(t.heartbeat_lost(1));
+  EXPECT_FALSE(t.heartbeat_lost(0));
+  t.command_sent(1);
+  answer_all(t, 1);
+  EXPECT_EQ(t.close_read(0, fb), 3) << "its answers are still fresh";
+  EXPECT_EQ(fb.joints[1].status & hal::status::kReady, 0) << "but it is not followed";
+  EXPECT_NE(fb.joints[0].status & hal::status::kReady, 0);
+  EXPECT_EQ(t.stats().heartbeat_timeouts, 1u);
+  t.check_heartbeats(1'400'000'000);
+  EXPECT_EQ(t.stats().heartbeat_timeouts, 1u) << "counted once per loss";
+  t.on_heartbeat({Joint::kKnee, hal::NmtState::kOperational}, 1'410'000'000);
+  t.check_heartbeats(1'420'000'000);
+  t.command_sent(2);
+  answer_all(t, 2);
+  t.close_read(1, fb);
+  EXPECT_NE(fb.joints[1].status & hal::status::kReady, 0);
+}
+
 hal::JointSensorMessage sensor(Joint j, std::uint8_t seq, std::uint16_t raw, bool ok = true) {
   hal::JointSensorMessage m;
   m.joint = j;
