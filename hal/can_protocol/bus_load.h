@@ -34,7 +34,7 @@ struct BusLoad {
 // Everything that may be on the bus in one control cycle at `rate_hz` in OPERATIONAL:
 // the command (+ SYNC when enabled), the three feedbacks, the joint-sensor frames averaged
 // over their 256-command schedule, heartbeats amortised over their period, and EMCYs at
-// the most their inhibit time allows. NMT frames are not counted: they are sent only
+// the most their inhibit time allows. NMT and SDO frames are not counted: they are sent only
 // before the first and after the last command of a session.
 BusLoad worst_case_bus_load(const CanConfig& c, double rate_hz, double bitrate_bps) noexcept;
 
