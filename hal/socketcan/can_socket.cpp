@@ -134,6 +134,9 @@ CanIo CanSocket::send(const RawCanFrame& frame) noexcept {
   can_frame f{};
   f.can_id = frame.extended ? ((frame.id & CAN_EFF_MASK) | CAN_EFF_FLAG) : (frame.id & CAN_SFF_MASK);
   if (frame.remote) f.can_id |= CAN_RTR_FLAG;
+  // An error frame (class bits in the id): only a test bench sends one, standing in for what
+  // a CAN controller reports to its host (vcan passes it to every other socket).
+  if (frame.error) f.can_id = (frame.id & CAN_ERR_MASK) | CAN_ERR_FLAG;
   f.len = frame.len > 8 ? 8 : frame.len;
   std::memcpy(f.data, frame.data, f.len);
   const ssize_t n = ::send(fd_, &f, sizeof(f), MSG_DONTWAIT);

@@ -7,6 +7,8 @@
 #include "hal/can_protocol/emcy_codes.h"
 #include "hal/can_protocol/sequence.h"
 
+#include <linux/can/error.h>
+
 namespace llrr::tools {
 namespace {
 
@@ -27,6 +29,7 @@ EmulatedDrives::EmulatedDrives(const EmulatorConfig& config)
       fault_done_(config.faults.drive_faults.size(), false),
       glitch_done_(config.faults.encoder_glitches.size(), false),
       heartbeat_stop_done_(config.faults.heartbeat_stops.size(), false),
+      bus_off_done_(config.faults.bus_offs.size(), false),
       rng_(config.faults.seed) {
   plant_->start();
   // A drive silenced from time 0 is one that never came up: not even its boot-up message.
@@ -142,7 +145,20 @@ void EmulatedDrives::reset_communication(std::size_t j, hal::TimeNs now_ns, std:
   set_state(j, hal::NmtState::kPreOperational, now_ns, out);
 }
 
-void EmulatedDrives::apply_injections(double t_s) {
+void EmulatedDrives::error_frame(std::uint32_t classes, std::uint8_t ctrl, std::uint8_t tec, std::uint8_t rec,
+                                 std::vector<hal::CanFrame>& out) {
+  hal::CanFrame f;
+  f.error = true;
+  f.id = classes;
+  f.len = 8;
+  f.data[1] = ctrl;
+  f.data[6] = tec;
+  f.data[7] = rec;
+  out.push_back(f);
+  ++stats_.error_frames;
+}
+
+void EmulatedDrives::apply_injections(double t_s, std::vector<hal::CanFrame>& out) {
   const FaultPlan& p = config_.faults;
   constexpr double kEps = 1e-9;
   for (std::size_t i = 0; i < p.silence.size(); ++i) {
@@ -150,6 +166,31 @@ void EmulatedDrives::apply_injections(double t_s) {
     silence_done_[i] = true;
     drives_[static_cast<std::size_t>(p.silence[i].joint)].silent = true;
     injections_.push_back({p.silence[i].spec, p.silence[i].joint, stats_.cycles, t_s});
+  }
+  for (std::size_t i = 0; i < p.bus_offs.size(); ++i) {
+    // A node that went bus-off takes no part in the bus any more: for everyone else it is
+    // silent (only its own controller knows why).
+    if (bus_off_done_[i] || t_s + kEps < p.bus_offs[i].t_s) continue;
+    bus_off_done_[i] = true;
+    drives_[static_cast<std::size_t>(p.bus_offs[i].joint)].silent = true;
+    injections_.push_back({p.bus_offs[i].spec, p.bus_offs[i].joint, stats_.cycles, t_s});
+  }
+  if (p.no_ack_s && !no_ack_ && t_s + kEps >= *p.no_ack_s) {
+    // The drives' logic loses power: no node sends anything, and no node acknowledges, so the
+    // controller's own CAN interface reports each frame it sends as unacknowledged.
+    no_ack_ = true;
+    stopped_answering_ = true;
+    injections_.push_back({"no-ack", -1, stats_.cycles, t_s});
+  }
+  if (p.error_passive_s && !error_passive_done_ && t_s + kEps >= *p.error_passive_s) {
+    // A disturbed bus: the controller's interface reports error-passive N times (TEC 128+),
+    // then recovers to error-active. Frames still get through: an advisory, not a fault.
+    error_passive_done_ = true;
+    for (int k = 0; k < p.error_passive_frames; ++k) {
+      error_frame(CAN_ERR_CRTL | CAN_ERR_CNT, CAN_ERR_CRTL_TX_PASSIVE, 130, 0, out);
+    }
+    error_frame(CAN_ERR_CRTL | CAN_ERR_CNT, CAN_ERR_CRTL_ACTIVE, 90, 0, out);
+    injections_.push_back({"error-passive", -1, stats_.cycles, t_s});
   }
   for (std::size_t i = 0; i < p.heartbeat_stops.size(); ++i) {
     if (heartbeat_stop_done_[i] || t_s + kEps < p.heartbeat_stops[i].t_s) continue;
@@ -238,7 +279,8 @@ void EmulatedDrives::on_command(const hal::CommandMessage& m, hal::TimeNs now_ns
   // This command opens cycle N (= cycles + 1), the period [N - 1, N) of emulated time; what
   // is due by its start acts on this very answer and is recorded as cycle N.
   ++stats_.cycles;
-  apply_injections(static_cast<double>(stats_.cycles - 1) / config_.rate_hz);
+  apply_injections(static_cast<double>(stats_.cycles - 1) / config_.rate_hz, out);
+  if (no_ack_) error_frame(CAN_ERR_ACK, 0, 0, 0, out);
   CommandRecord rec;
   rec.cycle = stats_.cycles;
   rec.sequence = m.sequence;

@@ -78,6 +78,7 @@ struct EmulatorStats {
   std::uint64_t nmt = 0;
   std::uint64_t resets = 0;  // NMT reset communication / reset node, per drive
   std::uint64_t sdo_requests = 0;  // SDO requests answered (values and aborts)
+  std::uint64_t error_frames = 0;  // error frames reported in the controller's name (--no-ack, --error-passive)
 };
 
 class EmulatedDrives {
@@ -138,7 +139,9 @@ class EmulatedDrives {
   void reset_communication(std::size_t j, hal::TimeNs now_ns, std::vector<hal::CanFrame>& out);
   void set_state(std::size_t j, hal::NmtState s, hal::TimeNs now_ns, std::vector<hal::CanFrame>& out);
   void heartbeat(std::size_t j, hal::TimeNs now_ns, std::vector<hal::CanFrame>& out, bool periodic = false);
-  void apply_injections(double t_s);
+  void apply_injections(double t_s, std::vector<hal::CanFrame>& out);
+  void error_frame(std::uint32_t classes, std::uint8_t ctrl, std::uint8_t tec, std::uint8_t rec,
+                   std::vector<hal::CanFrame>& out);
   void refresh_faults(std::vector<hal::CanFrame>& out);
   bool transmitting(std::size_t j) const noexcept;
   bool drop_this() noexcept;
@@ -156,7 +159,9 @@ class EmulatedDrives {
   std::array<std::uint16_t, hal::kJointCount> boot_faults_{};  // --boot-fault bits, per drive
   bool stopped_answering_ = false;
   bool estop_done_ = false;
-  std::vector<bool> silence_done_, fault_done_, glitch_done_, heartbeat_stop_done_;
+  std::vector<bool> silence_done_, fault_done_, glitch_done_, heartbeat_stop_done_, bus_off_done_;
+  bool no_ack_ = false;             // --no-ack in effect: every command is reported unacknowledged
+  bool error_passive_done_ = false;
   hal::plant::NoiseSource rng_;  // SplitMix64: the same seed gives the same drops
   std::deque<Delayed> delayed_;
   EmulatorStats stats_{};

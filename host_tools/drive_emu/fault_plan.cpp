@@ -75,6 +75,17 @@ BootFault parse_boot_fault(const std::string& spec) {
                               "' (overcurrent, overtemperature, undervoltage, overvoltage, encoder or internal)");
 }
 
+void parse_error_passive(const std::string& spec, FaultPlan& plan) {
+  const auto colon = spec.find(':');
+  plan.error_passive_s = parse_number(spec.substr(0, colon), spec, "time");
+  if (colon == std::string::npos) return;
+  const double n = parse_number(spec.substr(colon + 1), spec, "count");
+  if (n < 1.0 || n > 1000.0 || n != static_cast<double>(static_cast<int>(n))) {
+    throw std::invalid_argument("'" + spec + "': count must be an integer in [1, 1000]");
+  }
+  plan.error_passive_frames = static_cast<int>(n);
+}
+
 void parse_drop(const std::string& spec, FaultPlan& plan) {
   const auto at = spec.find('@');
   plan.drop_feedback_pct = parse_number(spec.substr(0, at), spec, "percentage");

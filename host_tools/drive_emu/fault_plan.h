@@ -37,6 +37,10 @@ struct FaultPlan {
   std::optional<double> stop_answering_s;         // --stop-answering T (or --stop-answering@T)
   std::optional<double> estop_s;                  // --estop T (or --estop@T): the e-stop is pressed
   std::vector<BootFault> boot_faults;             // --boot-fault JOINT[:FAULT]
+  std::vector<TimedJointFault> bus_offs;          // --bus-off JOINT@T: that drive's CAN controller goes bus-off
+  std::optional<double> no_ack_s;                 // --no-ack T: the drives' logic loses power
+  std::optional<double> error_passive_s;          // --error-passive T[:N]: a burst of N error-passive reports
+  int error_passive_frames = 10;
 };
 
 // Each throws std::invalid_argument naming the spec and the accepted form.
@@ -44,5 +48,7 @@ TimedJointFault parse_joint_at(const std::string& spec, bool time_required, bool
 void parse_drop(const std::string& spec, FaultPlan& plan);
 int parse_joint_name(const std::string& name);  // hip|knee|ankle or 0..2
 BootFault parse_boot_fault(const std::string& spec);
+// T[:N], N in [1, 1000] (default 10).
+void parse_error_passive(const std::string& spec, FaultPlan& plan);
 
 }  // namespace llrr::tools

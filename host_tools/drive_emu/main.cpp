@@ -72,7 +72,9 @@ int run(int argc, char** argv) {
   double delay_ms = 0.0, idle_s = 0.0, command_timeout_ms = 0.0;
   double stop_answering_s = 0.0, estop_s = 0.0;
   std::uint64_t seed = 1;
-  std::vector<std::string> silence, drive_faults, glitches, boot_faults, heartbeat_stops;
+  std::vector<std::string> silence, drive_faults, glitches, boot_faults, heartbeat_stops, bus_offs;
+  std::string error_passive;
+  double no_ack_s = 0.0;
   bool quiet = false;
   app.add_option("--iface", iface, "CAN interface")->capture_default_str()->check(llrr::cli::non_empty());
   app.add_option("--board", board, "board file, e.g. boards/vcan-bench/board.yaml")
@@ -91,6 +93,12 @@ int run(int argc, char** argv) {
   app.add_option("--drive-fault", drive_faults, "JOINT@T: that drive latches an internal fault (repeatable)");
   app.add_option("--encoder-glitch", glitches,
                  "JOINT@T[:COUNTS]: the encoder count jumps by COUNTS (default 10 deg of joint angle)");
+  app.add_option("--bus-off", bus_offs, "JOINT@T: that drive's CAN controller goes bus-off at T: it sends nothing more");
+  CLI::Option* no_ack_opt =
+      app.add_option("--no-ack", no_ack_s, "T: the drives' logic loses power at T: nothing answers, every command unacknowledged")
+          ->check(llrr::cli::finite_in(0.0, 1e9));
+  app.add_option("--error-passive", error_passive, "T[:N]: at T, N (10) error-passive reports, then error-active again")
+      ->check(llrr::cli::non_empty());
   app.add_option("--stop-heartbeat", heartbeat_stops,
                  "JOINT@T: that drive stops sending heartbeats from T on, and keeps answering (repeatable)");
   app.add_option("--boot-fault", boot_faults,
@@ -142,6 +150,11 @@ int run(int argc, char** argv) {
     for_option("--encoder-glitch", [&] {
       for (const auto& s : glitches) p.encoder_glitches.push_back(parse_joint_at(s, true, true));
     });
+    for_option("--bus-off", [&] {
+      for (const auto& s : bus_offs) p.bus_offs.push_back(parse_joint_at(s, true, false));
+    });
+    if (*no_ack_opt) p.no_ack_s = no_ack_s;
+    if (!error_passive.empty()) for_option("--error-passive", [&] { parse_error_passive(error_passive, p); });
     for_option("--stop-heartbeat", [&] {
       for (const auto& s : heartbeat_stops) p.heartbeat_stops.push_back(parse_joint_at(s, true, false));
     });

@@ -152,12 +152,13 @@ struct FaultCase {
 
 constexpr double kInjectT = 0.6;  // s of emulated time: the exercise is running by then
 
-void run_fault_case(const FaultCase& fc) {
+void run_fault_case(const FaultCase& fc, firmware::SessionResult* result = nullptr) {
   tools::EmulatorConfig cfg = bench::bench_emulator_config();
   fc.plan(cfg.faults);
   bench::EmulatorThread emu(cfg);
   const firmware::SessionResult r = firmware::run_session(session(1.2));
   emu.stop();
+  if (result != nullptr) *result = r;
   ASSERT_EQ(r.end, SessionEnd::kFault) << describe(r);
   EXPECT_EQ(r.final_state, firmware::SafetyState::kFault) << "latched";
   ASSERT_FALSE(r.faults.empty());
@@ -201,6 +202,49 @@ TEST(BenchFaults, EncoderGlitch) {
   run_fault_case({"knee encoder glitch",
                   [](tools::FaultPlan& p) { p.encoder_glitches.push_back(tools::parse_joint_at("knee@0.6", true, true)); },
                   {FaultCode::kEncoderJump}, 1, 1});
+}
+
+// The drives' logic loses power (llrr-drive-emu --no-ack): nothing answers and the controller's
+// interface reports every command unacknowledged: fault 35 no-drive-on-bus within the feedback
+// timeout.
+TEST(BenchFaults, NoAckWhenTheDrivesLoseLogicPower) {
+  firmware::SessionResult r;
+  // The drives are lost at the same read (drive-fault); no-drive-on-bus must be among them.
+  run_fault_case({"no-ack", [](tools::FaultPlan& p) { p.no_ack_s = kInjectT; },
+                  {FaultCode::kNoDriveOnBus, FaultCode::kDriveFault}, -1, kFeedbackTimeoutCycles},
+                 &r);
+  EXPECT_TRUE(std::any_of(r.faults.begin(), r.faults.end(),
+                          [](const auto& f) { return f.code == FaultCode::kNoDriveOnBus; }))
+      << describe(r);
+  ASSERT_TRUE(r.can.has_value());
+  EXPECT_GT(r.can->err_no_ack, 0u);
+}
+
+// One drive's CAN controller goes bus-off (--bus-off): for the bus it is silent.
+TEST(BenchFaults, OneDriveBusOff) {
+  run_fault_case({"knee bus-off",
+                  [](tools::FaultPlan& p) { p.bus_offs.push_back(tools::parse_joint_at("knee@0.6", true, false)); },
+                  kSilentCodes, 1, kFeedbackTimeoutCycles});
+}
+
+// A burst of error-passive reports (--error-passive) while every frame still gets through:
+// advisories counted in the session's can block, the bus state back to error-active, no fault.
+TEST(BenchFaults, ErrorPassiveBurstIsAnAdvisory) {
+  tools::EmulatorConfig cfg = bench::bench_emulator_config();
+  tools::parse_error_passive("0.6:25", cfg.faults);
+  bench::EmulatorThread emu(cfg);
+  const firmware::SessionResult r = firmware::run_session(session(1.2));
+  emu.stop();
+  ASSERT_EQ(r.end, SessionEnd::kCompleted) << describe(r);
+  ASSERT_TRUE(r.can.has_value());
+  EXPECT_EQ(r.can->err_passive, 25u);
+  EXPECT_EQ(r.can->max_tx_error_count, 130);
+  EXPECT_EQ(r.can->worst_bus_state, hal::CanBusState::kPassive);
+  EXPECT_EQ(r.can->bus_state, hal::CanBusState::kActive) << "recovered";
+  EXPECT_EQ(emu.drives().stats().error_frames, 26u);
+  std::printf("MEASURED error-passive burst: %llu reports counted, worst state %s, session %s\n",
+              static_cast<unsigned long long>(r.can->err_passive), hal::can_bus_state_name(r.can->worst_bus_state),
+              describe(r).c_str());
 }
 
 // A drive whose heartbeat stops while it keeps answering every command is lost all the same:

@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -72,6 +73,9 @@ TEST(CandumpCapture, EverySessionFrameDecodesBack) {
   const std::string dir = LLRR_BIN_DIR "/../tests/vcan/candump-capture";
   ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
   const std::string log = dir + "/session.log", json = dir + "/decoded.jsonl";
+  // A previous run's log must not pass for this one's readiness (the child truncates it only
+  // when it gets to run).
+  std::filesystem::remove(log);
   // Line-buffered, so the log shows how far candump has got (see the end of the session).
   const pid_t dump = spawn({"stdbuf", "-oL", "candump", "-L", bench::vcan_iface()}, log);
   ASSERT_GT(dump, 0);
@@ -183,7 +187,9 @@ TEST(CandumpCapture, EverySessionFrameDecodesBack) {
   EXPECT_GT(sensor_frames, commands / 2) << "154 of every 256 commands";
   EXPECT_EQ(sensor_frames, sensor_expected);
   EXPECT_EQ(by_frame["JOINT_SENSOR_HIP"] + by_frame["JOINT_SENSOR_KNEE"] + by_frame["JOINT_SENSOR_ANKLE"], sensor_frames);
-  EXPECT_GE(by_frame["NMT"], 2u) << "start and stop";
+  EXPECT_EQ(by_frame["NMT"], 3u) << "reset communication, start and stop";
+  EXPECT_EQ(by_frame["SDO_REQUEST_KNEE"], 4u) << "1018h sub 1..4";
+  EXPECT_EQ(by_frame["SDO_RESPONSE_KNEE"], 4u);
   EXPECT_GE(by_frame["HEARTBEAT_KNEE"], 3u);
   std::printf("candump: %zu frames, %llu undecodable, %llu commands (%llu answers after the next command), %llu "
               "joint-sensor frames;",

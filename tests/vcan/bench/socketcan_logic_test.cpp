@@ -386,6 +386,18 @@ TEST(EmulatedDrives, ResetCommunicationClearsTheWatchdogTimeoutOnly) {
   EXPECT_EQ(answers, 3);
 }
 
+TEST(FaultPlan, ErrorPassiveBurstSpec) {
+  tools::FaultPlan p;
+  tools::parse_error_passive("0.5", p);
+  EXPECT_DOUBLE_EQ(*p.error_passive_s, 0.5);
+  EXPECT_EQ(p.error_passive_frames, 10);
+  tools::parse_error_passive("1:25", p);
+  EXPECT_EQ(p.error_passive_frames, 25);
+  EXPECT_THROW(tools::parse_error_passive("1:0", p), std::invalid_argument);
+  EXPECT_THROW(tools::parse_error_passive("1:2.5", p), std::invalid_argument);
+  EXPECT_THROW(tools::parse_error_passive("x", p), std::invalid_argument);
+}
+
 TEST(FaultPlan, BootFaultNamesTheHardwareFault) {
   EXPECT_EQ(tools::parse_boot_fault("knee").bits, hal::drive_fault::kInternal);
   EXPECT_EQ(tools::parse_boot_fault("hip:overcurrent").bits, hal::drive_fault::kOvercurrent);
