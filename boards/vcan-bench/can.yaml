@@ -10,7 +10,10 @@ sync:
   enabled: false             # the command frame is the sync point; no separate SYNC
   id: 0x080
 heartbeat_period_ms: 100     # each drive's heartbeat producer time
-heartbeat_consumer_ms: 250   # controller: a drive whose last heartbeat is older than this is lost (0: off)
+# The emulated drives' heartbeats come from a thread or process of the same (emulated, shared)
+# machine, which stalls for a few 100 ms under load (measured gaps up to ~300 ms), so the
+# consumer is loose here as the watchdog is below; the robot's can.yaml keeps 250 ms.
+heartbeat_consumer_ms: 1000  # controller: a drive whose last heartbeat is older than this is lost (0: off)
 emcy_inhibit_ms: 100         # a drive sends at most one EMCY per 100 ms (the faults are in every feedback)
 feedback_timeout_cycles: 3   # controller: 3 cycles without fresh feedback -> fault
 # The bench board runs the controller in virtual time (no wall-clock rhythm, and a shared or
