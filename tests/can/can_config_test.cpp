@@ -46,7 +46,8 @@ TEST(CanConfig, ShippedBoardsLoadWithTheCiA301Defaults) {
       EXPECT_EQ(c.drives[j].sdo_request_id, 0x601 + j);
       EXPECT_EQ(c.drives[j].sdo_response_id, 0x581 + j);
     }
-    EXPECT_EQ(c.heartbeat_consumer_ms, 250);
+    // The robot's consumer time; the bench's is loose (its can.yaml says why).
+    EXPECT_EQ(c.heartbeat_consumer_ms, std::string(board) == "vcan-bench" ? 1000 : 250) << board;
     EXPECT_EQ(c.joint_sensor_period_cycles, 5);
     EXPECT_EQ(c.emcy_inhibit_ms, 100);
     EXPECT_EQ(check_can_ids(c), nullptr);
