@@ -67,6 +67,9 @@ void visit_plant(ConfigReader r, const std::string& base_dir, PlantBackendConfig
   r.boolean("friction", c.options.friction);
   r.number("enable_delay_s", c.enable_delay_s, 0.0, 1.0, "s");
   r.number("drive_trip_current_A", c.drive_trip_current_A, 0.0, 1000.0, "A");
+  double timeout_ms = c.command_timeout_s * 1e3;
+  r.number("command_timeout_ms", timeout_ms, 0.0, 1000.0, "ms");
+  c.command_timeout_s = timeout_ms * 1e-3;
   r.choice("disabled_bridge", c.disabled_bridge, {"brake", "float"});
   r.number("current_noise_A", c.current_noise_A, 0.0, 10.0, "A");
   std::int64_t seed = static_cast<std::int64_t>(c.noise_seed);

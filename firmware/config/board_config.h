@@ -31,6 +31,8 @@ struct PlantBackendConfig {
   sim::PlantOptions options{};
   double enable_delay_s = 0.005;
   double drive_trip_current_A = 18.0;
+  // The drives' command watchdog (hal/can_protocol/PROTOCOL.md: 5 ms there too); 0: off.
+  double command_timeout_s = 0.005;
   std::string disabled_bridge = "brake";  // brake (shorted windings) | float (all switches open)
   double current_noise_A = 0.0;
   std::uint64_t noise_seed = 1;

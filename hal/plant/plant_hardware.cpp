@@ -89,6 +89,8 @@ bool PlantHardware::start() {
   estop_ = false;
   has_epoch_ = false;
   epoch_ns_ = 0;
+  commanded_ = false;
+  last_write_ns_ = 0;
   return true;
 }
 
@@ -150,6 +152,23 @@ void PlantHardware::record_truth() noexcept {
   }
 }
 
+void PlantHardware::check_command_timeout(TimeNs now) noexcept {
+  if (config_.command_timeout_ns <= 0 || !commanded_) return;
+  const TimeNs due = last_write_ns_ + config_.command_timeout_ns;
+  if (now <= due) return;
+  bool armed = false;
+  for (const DriveState& d : drives_) armed = armed || (d.request && (d.faults & drive_fault::kCommandTimeout) == 0);
+  if (!armed) return;
+  // The drives act at the timeout's instant, not at the read that finds it: the plant runs
+  // on the stale command until then and with the bridges off (braking) after.
+  integrate_to(static_cast<double>(due - epoch_ns_) * 1e-9);
+  for (DriveState& d : drives_) {
+    if (!d.request || (d.faults & drive_fault::kCommandTimeout) != 0) continue;
+    d.faults |= drive_fault::kCommandTimeout;
+    d.enabled = false;
+  }
+}
+
 void PlantHardware::update_drive_states(TimeNs now) noexcept {
   for (auto& d : drives_) {
     if (estop_ || d.faults != 0 || !d.request) {
@@ -165,6 +184,7 @@ IoStatus PlantHardware::read(TimeNs now, Feedback& out) noexcept {
     has_epoch_ = true;
     epoch_ns_ = now;
   }
+  check_command_timeout(now);
   integrate_to(static_cast<double>(now - epoch_ns_) * 1e-9);
   update_drive_states(now);
 
@@ -226,6 +246,10 @@ void PlantHardware::sample_joint_sensor(std::size_t j, TimeNs now, JointFeedback
 }
 
 IoStatus PlantHardware::write(TimeNs now, TimeNs /*deadline*/, const Command& cmd) noexcept {
+  // A write the watchdog has not yet judged (no read since the timeout passed) is judged first.
+  if (has_epoch_) check_command_timeout(now);
+  commanded_ = true;
+  last_write_ns_ = now;
   for (std::size_t j = 0; j < kJointCount; ++j) {
     DriveState& d = drives_[j];
     const JointCommand& c = cmd.joints[j];

@@ -15,6 +15,9 @@
 //    L/R and there is no braking torque at all.
 //  - faults are sticky: kFault + fault bits, bridge off, until enable is released and raised.
 //  - its own overcurrent trip (hardware protection, independent of the firmware's limit).
+//  - a command watchdog, as the real drives have (hal/can_protocol/PROTOCOL.md): no write for
+//    command_timeout_ns while a drive's enable is requested -> that drive latches
+//    drive_fault::kCommandTimeout at the timeout's instant and its bridge goes off (brakes).
 // Fault-injection and patient hooks are plain setters, safe to call between cycles from the
 // loop's thread (not thread-safe).
 //
@@ -52,6 +55,9 @@ struct PlantHardwareConfig {
   std::uint64_t noise_seed = 1;
   TimeNs enable_delay_ns = 5'000'000;
   double drive_trip_current_A = 18.0;  // the drive's own protection; <= 0 disables it
+  // The drives' command watchdog (PROTOCOL.md: 5 ms): armed from the first write, on every drive
+  // whose enable is requested; 0 disables it.
+  TimeNs command_timeout_ns = 0;
   // What a disabled (or faulted, or e-stopped) bridge does. Dynamic braking shorts the
   // windings (U = 0): the back-EMF brakes the joint, Kg^2 Km Ke / R ~ 6.9 N m s here, so a
   // limb released by a fault sinks slowly instead of falling. Floating opens every switch:
@@ -176,6 +182,9 @@ class PlantHardware final : public RobotHardware {
 
   void integrate_to(double t_s) noexcept;
   void record_truth() noexcept;  // after every plant step
+  // The watchdog: when no write came for command_timeout_ns before `now`, integrates to the
+  // timeout's instant and latches kCommandTimeout on every drive with enable requested.
+  void check_command_timeout(TimeNs now) noexcept;
   void update_drive_states(TimeNs now) noexcept;
   // Samples joint j's sensor when its next sample is due at `now`; fills the joint-sensor
   // fields of `f` (fresh only in the read that sampled).
@@ -199,6 +208,8 @@ class PlantHardware final : public RobotHardware {
   bool estop_ = false;
   bool has_epoch_ = false;
   TimeNs epoch_ns_ = 0;
+  bool commanded_ = false;    // a write came since start()
+  TimeNs last_write_ns_ = 0;
 };
 
 }  // namespace llrr::hal
