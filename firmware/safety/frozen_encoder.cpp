@@ -22,7 +22,14 @@ void FrozenEncoderDetector::update(bool fresh, std::int32_t counts, double ref_s
     if (fresh) restart(counts, current_A);
     return;
   }
-  if (!should_move || (fresh && counts != counts_) || (motor_.valid() && !voltage_known)) {
+  // A dead encoder need not stand on one count: a frozen disc at an edge, or a noisy line
+  // receiver, toggles between two adjacent counts. So the window holds while the count stays
+  // within one count of where it began; a joint that really moves leaves that band within a
+  // few cycles (one count is 0.0046 deg: 1 ms at 5 deg/s), a standing one is told apart by
+  // its back-EMF. The difference is taken on the int32 circle (the counter wraps).
+  const std::int32_t step = static_cast<std::int32_t>(static_cast<std::uint32_t>(counts) - static_cast<std::uint32_t>(counts_));
+  const bool moved = fresh && (step > 1 || step < -1);
+  if (!should_move || moved || (motor_.valid() && !voltage_known)) {
     if (fresh) {
       restart(counts, current_A);
     } else {

@@ -4,8 +4,9 @@
 // holding it, a contracture). The motor itself can: over a window,
 //   integral(U - R i) dt - L (i_end - i_start) = Ke Kg (q_end - q_start),
 // so the back-EMF says how far the joint really moved while the counts did not change.
-// Frozen = counts unchanged on `cycles` consecutive fresh samples while |qd_ref| is clearly
-// nonzero AND (when a motor model is given) the back-EMF shows more than min_motion_rad.
+// Frozen = counts within one count of the window's first (unchanged, or a +-1 dither between two
+// adjacent counts) on `cycles` consecutive fresh samples while |qd_ref| is clearly nonzero AND
+// (when a motor model is given) the back-EMF shows more than min_motion_rad.
 #include <cstdint>
 
 namespace llrr::firmware {

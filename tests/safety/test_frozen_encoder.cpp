@@ -91,16 +91,73 @@ TEST(FrozenEncoder, ChangingCountsSlowReferenceOrUnknownVoltageRestartTheWindow)
   d.update(true, 0, 1.0, 0.0, u_moving, kDt);
   for (int k = 0; k < 15; ++k) d.update(true, 0, 1.0, 0.0, u_moving, kDt);
   EXPECT_EQ(d.unchanged_cycles(), 15);
-  d.update(true, 1, 1.0, 0.0, u_moving, kDt);  // the counts moved
+  d.update(true, 1, 1.0, 0.0, u_moving, kDt);  // one count: within the dither band
+  EXPECT_EQ(d.unchanged_cycles(), 16);
+  d.update(true, 2, 1.0, 0.0, u_moving, kDt);  // two counts from where the window began: moved
   EXPECT_EQ(d.unchanged_cycles(), 0);
-  for (int k = 0; k < 15; ++k) d.update(true, 1, 1.0, 0.0, u_moving, kDt);
-  d.update(true, 1, 0.01, 0.0, u_moving, kDt);  // reference at rest
+  for (int k = 0; k < 15; ++k) d.update(true, 2, 1.0, 0.0, u_moving, kDt);
+  d.update(true, 2, 0.01, 0.0, u_moving, kDt);  // reference at rest
   EXPECT_EQ(d.unchanged_cycles(), 0);
-  for (int k = 0; k < 15; ++k) d.update(true, 1, 1.0, 0.0, u_moving, kDt);
-  d.update(true, 1, 1.0, 0.0, std::nan(""), kDt);  // bridge state unknown
+  for (int k = 0; k < 15; ++k) d.update(true, 2, 1.0, 0.0, u_moving, kDt);
+  d.update(true, 2, 1.0, 0.0, std::nan(""), kDt);  // bridge state unknown
   EXPECT_EQ(d.unchanged_cycles(), 0);
-  for (int k = 0; k < 15; ++k) d.update(false, 1, 1.0, 0.0, u_moving, kDt);
+  for (int k = 0; k < 15; ++k) d.update(false, 2, 1.0, 0.0, u_moving, kDt);
   EXPECT_EQ(d.unchanged_cycles(), 0) << "cycles without a sample prove nothing";
+}
+
+// A frozen encoder that toggles between two adjacent counts (a disc stopped on a line's edge):
+// against the plant, the knee moving at 0.5 rad/s, the reported count alternating N, N + 1.
+// It is caught at the same 20th sample as one that stands on N.
+TEST(FrozenEncoder, APlusMinusOneDitherOfAFrozenEncoderIsCaught) {
+  test::PlantRig rig;
+  ASSERT_TRUE(rig.run());
+  rig.move[1] = true;
+  rig.qd_target_rad_s << 0.0, -0.5, 0.0;
+  for (int k = 0; k < 200; ++k) rig.step();
+  FrozenEncoderDetector d = detector(rig.motor(1));
+  rig.plant().freeze_encoder(1, true);
+  rig.mark_window(1);
+  const std::int32_t n = rig.fb.joints[1].encoder_counts;
+  d.update(true, n, rig.qd_target_rad_s[1], rig.state.current_A[1], std::nan(""), kDt);
+  const double q0 = rig.truth().q_rad[1];
+  for (int k = 1; k <= 40; ++k) {
+    const double u = rig.applied_V[1];
+    rig.step();
+    const std::int32_t dithered = rig.fb.joints[1].encoder_counts + (k % 2);
+    d.update(true, dithered, rig.qd_target_rad_s[1], rig.state.current_A[1], u, kDt);
+    if (k == 20) {
+      ASSERT_GT(std::fabs(rig.truth().q_rad[1] - q0), 0.005 + rig.frozen_travel_bound_rad(1, k));
+    }
+    EXPECT_EQ(d.frozen(), k >= 20) << k;
+  }
+  // The same dither at the int32 wrap (N = INT32_MAX, N + 1 wraps to INT32_MIN).
+  FrozenEncoderDetector w = detector(rig.motor(1));
+  const double u_moving = rig.motor(1).back_emf_V_s * rig.motor(1).gear_ratio * 0.5;
+  w.update(true, 2147483647, 0.5, 0.0, std::nan(""), kDt);
+  for (int k = 1; k <= 20; ++k) w.update(true, k % 2 ? -2147483647 - 1 : 2147483647, 0.5, 0.0, u_moving, kDt);
+  EXPECT_TRUE(w.frozen());
+}
+
+// What the dither band must not catch: a joint that really moves, however slowly (one count
+// per cycle: 0.08 rad/s, above the reference-speed gate), leaves the band every second
+// sample; a standing joint whose count dithers shows no back-EMF travel.
+TEST(FrozenEncoder, TheDitherBandDoesNotCatchARealSlowMotionOrAStandingJoint) {
+  const MotorModel m = test::PlantRig().motor(1);
+  const double qd = 2.0 * 3.14159265358979 / (4096.0 * m.gear_ratio) / kDt;  // one count per cycle
+  FrozenEncoderDetector slow = detector(m);
+  slow.update(true, 100, qd, 0.0, std::nan(""), kDt);
+  for (int k = 1; k <= 200; ++k) {
+    slow.update(true, 100 + k, qd, 0.0, m.back_emf_V_s * m.gear_ratio * qd, kDt);
+    ASSERT_FALSE(slow.frozen()) << k;
+    ASSERT_LE(slow.unchanged_cycles(), 1) << k;
+  }
+  FrozenEncoderDetector standing = detector(m);
+  standing.update(true, 100, 0.5, 3.0, std::nan(""), kDt);
+  for (int k = 1; k <= 100; ++k) {
+    standing.update(true, 100 + (k % 2), 0.5, 3.0, m.resistance_Ohm * 3.0, kDt);  // U = R i: no back-EMF
+    EXPECT_FALSE(standing.frozen()) << k;
+  }
+  EXPECT_GE(standing.unchanged_cycles(), 20) << "the band held: only the back-EMF told it apart";
 }
 
 TEST(FrozenEncoder, WithoutAModelCountsAloneDecide) {
