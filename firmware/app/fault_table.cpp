@@ -10,26 +10,28 @@
 namespace llrr::firmware {
 namespace {
 
-// IEC 60204-1 stop categories: 0 = power off at once (here the disabled bridges short the
-// windings and brake), 1 = a controlled stop with power, then power off.
-int stop_category(FaultCode c) { return fault_reaction(c) == FaultReaction::kImmediateDisable ? 0 : 1; }
-
 const char* reaction_text(FaultCode c) {
-  return fault_reaction(c) == FaultReaction::kImmediateDisable ? "immediate disable"
-                                                               : "controlled stop, then disable";
+  switch (stop_category(c)) {
+    case StopCategory::k0: return "immediate disable";
+    case StopCategory::k1: return "controlled stop, then disable";
+    case StopCategory::k2: return "controlled stop, then hold";
+  }
+  return "immediate disable";
 }
 
-// Every reaction acts on all three drives today (firmware/safety/README.md, "Known limitations").
-constexpr const char* kScope = "all joints";
+const char* scope_text(FaultCode c) {
+  return fault_scope(c) == FaultScope::kFaultyJoint ? "faulty joint" : "all joints";
+}
 
 }  // namespace
 
 std::string fault_table_text() {
-  std::string out = "code  name                   category  scope       reaction                       reset while present\n";
+  std::string out = "code  name                   category  scope         reaction                       reset while present\n";
   char line[192];
   for (FaultCode c : kAllFaultCodes) {
-    std::snprintf(line, sizeof line, "%4d  %-22s %8d  %-10s  %-30s %s\n", static_cast<int>(c), fault_name(c),
-                  stop_category(c), kScope, reaction_text(c), fault_blocks_reset(c) ? "refused" : "allowed");
+    std::snprintf(line, sizeof line, "%4d  %-22s %8d  %-12s  %-30s %s\n", static_cast<int>(c), fault_name(c),
+                  static_cast<int>(stop_category(c)), scope_text(c), reaction_text(c),
+                  fault_blocks_reset(c) ? "refused" : "allowed");
     out += line;
   }
   return out;
@@ -40,8 +42,8 @@ std::string fault_table_json() {
   for (FaultCode c : kAllFaultCodes) {
     faults.push_back({{"code", static_cast<int>(c)},
                       {"name", fault_name(c)},
-                      {"category", stop_category(c)},
-                      {"scope", kScope},
+                      {"category", static_cast<int>(stop_category(c))},
+                      {"scope", scope_text(c)},
                       {"reaction", reaction_text(c)},
                       {"blocks_reset", fault_blocks_reset(c)}});
   }

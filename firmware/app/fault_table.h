@@ -1,6 +1,6 @@
 #pragma once
 // llrr-firmware --list-faults [--json]: every fault code with what the supervisor does about
-// it, read from the same functions the supervisor uses (fault_reaction, the reset rule), so
+// it, read from the same functions the supervisor uses (stop_category, fault_scope, the reset rule), so
 // the table cannot drift from the code. Non-real-time.
 #include <string>
 

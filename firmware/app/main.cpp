@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "sim/cli/checks.h"
+#include "sim/cli/number_text.h"
 #include "firmware/app/fault_table.h"
 #include "firmware/app/injection.h"
 #include "firmware/app/report_tool.h"
@@ -89,6 +90,17 @@ int run(int argc, char** argv) {
       ->check(llrr::cli::non_empty());
   app.add_option("--duration", o.duration_s, "end the session (with a soft stop) after S seconds")
       ->check(llrr::cli::finite_in(0.001, 86400.0));
+  app.add_option("--observe-after-fault", o.observe_after_fault_s,
+                 "keep the loop running S seconds once a fault has latched (after its controlled stop), the drives as "
+                 "the reaction leaves them, so the record shows the aftermath; (0, 30], default 0.2")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            const llrr::cli::ParsedNumber n = llrr::cli::parse_number_text(text);
+            if (n.status != llrr::cli::NumberStatus::kFinite) return llrr::cli::number_problem(text, n);
+            if (!(n.value > 0.0 && n.value <= 30.0)) return "'" + text + "' is not in (0, 30]";
+            return {};
+          },
+          "NUMBER in (0, 30]"));
   app.add_flag("--realtime", o.realtime, "pace on the monotonic clock (real time) instead of virtual time");
   app.add_option("--inject", injects,
                  "FAULT@T: encoder-jump:JOINT, encoder-freeze:JOINT, drive-fault:JOINT, overcurrent:JOINT, "

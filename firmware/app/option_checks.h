@@ -21,6 +21,9 @@ std::optional<std::string> inapplicable_option(const SessionOptions& o, const Bo
 // or --duration when shorter): it would never be applied.
 std::optional<std::string> event_after_end(const SessionOptions& o, double planned_end_s);
 
+// --observe-after-fault outside (0, 30] s (or not finite): the refusal naming option and value.
+std::optional<std::string> observe_after_fault_refusal(double seconds);
+
 // --duration beyond the planned end of the exercise: the session ends with the exercise.
 std::optional<std::string> duration_beyond_end(const SessionOptions& o, double planned_end_s);
 

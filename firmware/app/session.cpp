@@ -216,6 +216,7 @@ const char* session_end_name(SessionEnd e) noexcept {
 SessionResult run_session(const SessionOptions& o) {
   SessionResult r;
   r.exercise = o.exercise.empty() ? std::string("hold") : o.exercise;
+  if (auto why = observe_after_fault_refusal(o.observe_after_fault_s)) return refused(r, *why);
 
   // --- everything that can be refused, before anything is powered ---
   BoardConfig board;
@@ -376,6 +377,7 @@ SessionResult run_session(const SessionOptions& o) {
   plan.supply_V = board.supply_V;
   plan.direction = board.encoders.direction;
   plan.duration_s = o.duration_s;
+  plan.epilogue_s = o.observe_after_fault_s;
   plan.joint_sensors = geometry.joint_sensors;
   JointEstimator estimator(board.estimator);
   ControlCycle cycle(plan, estimator, *controller, supervisor, player.get());
@@ -390,7 +392,8 @@ SessionResult run_session(const SessionOptions& o) {
     std::fprintf(stderr, "llrr-firmware: warning: %s\n", why->c_str());
     r.warnings.push_back(*why);
   }
-  const double cap_s = planned_s + 5.0;
+  // Room for a stop and the observation after a fault, whenever it comes.
+  const double cap_s = planned_s + 5.0 + o.observe_after_fault_s;
   const auto max_cycles = static_cast<std::uint64_t>(std::ceil(cap_s * board.loop.rate_hz));
   if (!o.out_dir.empty()) {
     const auto free_bytes = o.free_disk_bytes ? o.free_disk_bytes(o.out_dir) : free_disk_bytes(o.out_dir);

@@ -50,6 +50,10 @@ struct SessionOptions {
   std::string controller;          // pid | computed-torque | impedance; empty: the board's
   std::string patient_path;        // --patient; empty: the built-in reference patient
   double duration_s = 0.0;         // > 0: end the session (soft stop) at this time; 0: the exercise's
+  // --observe-after-fault: how long the loop keeps running once FAULT is entered (after a
+  // controlled stop: once it is over), the drives as the reaction leaves them (off, or
+  // holding), so telemetry and truth show the aftermath. In (0, 30] s; anything else is refused.
+  double observe_after_fault_s = 0.2;
   std::optional<double> guidance_percent;  // impedance controller only (refused with another one)
   bool realtime = false;           // pace on the monotonic clock (also when the board says so)
   std::vector<Injection> injections;

@@ -166,7 +166,11 @@ std::string summary_json(const SessionResult& r) {
                       {"name", fault_name(f.code)},
                       {"joint", f.joint >= 0 ? json(hal::kJointNames[static_cast<std::size_t>(f.joint)]) : json(nullptr)},
                       {"t_s", f.t_s},
-                      {"value", f.value}});
+                      {"value", f.value},
+                      // The code's stop category and scope (firmware/safety/README.md); a
+                      // joint-scope code recorded without a joint acted on all joints.
+                      {"category", static_cast<int>(stop_category(f.code))},
+                      {"scope", fault_scope(f.code) == FaultScope::kFaultyJoint && f.joint >= 0 ? "joint" : "all"}});
   }
   j["faults"] = faults;
   json inj = json::array();

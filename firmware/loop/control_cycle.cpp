@@ -74,13 +74,33 @@ void ControlCycle::step(double t_s, hal::TimeNs now_ns, double dt_s, int consecu
     }
   }
 
-  const SafetyState before = supervisor_.state();
-  const bool armed = before == SafetyState::kEnabled || before == SafetyState::kRunning ||
-                     before == SafetyState::kStopping;
+  // Holding after a fault: the pose the supervisor monitors, at rest, whatever the exercise
+  // or its stop would do next.
+  if (supervisor_.holding()) {
+    ref_.q_rad = supervisor_.hold_pose();
+    ref_.qd_rad_s.setZero();
+    ref_.qdd_rad_s2.setZero();
+  }
+  // A joint cut by a joint-scope fault is shown to the controller at its measured angle, at
+  // rest, with that as its reference: no error to act on, and no velocity of a measurement in
+  // doubt (an encoder jump reads as tens of rad/s) to couple through a model's Coriolis and
+  // inertia terms into the torques of the joints that still hold.
+  const std::uint8_t cut = supervisor_.cut_joints();
+  JointState seen = state_;
+  for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+    if ((cut & (1u << j)) == 0) continue;
+    const auto e = static_cast<Eigen::Index>(j);
+    seen.qd_rad_s[e] = 0.0;
+    ref_.q_rad[e] = state_.q_rad[e];
+    ref_.qd_rad_s[e] = 0.0;
+    ref_.qdd_rad_s2[e] = 0.0;
+  }
+
+  const bool armed = supervisor_.powered();
   // Nothing reaches the drives while disarmed, so keep the controller reset at the measured
   // state: it starts bumpless, with no integral wound up while the limb was loose.
-  if (!armed) controller_.reset(state_);
-  const ControlOutput out = controller_.update(state_, ref_, dt_s);
+  if (!armed) controller_.reset(seen);
+  const ControlOutput out = controller_.update(seen, ref_, dt_s);
 
   SupervisorInput in;
   in.now_ns = now_ns;
@@ -243,7 +263,15 @@ void ControlCycle::advance_lifecycle(double t_s, const SupervisorVerdict& v, con
       break;
     }
     case LifecyclePhase::kFault:
-      if (t_s - phase_t0_s_ >= plan_.epilogue_s) fault_epilogue_over_ = true;
+      if (t_s - phase_t0_s_ >= plan_.epilogue_s) {
+        // Joints still holding after the observation are powered off, and the session ends
+        // with the cycle that sends their enable bits low.
+        if (supervisor_.holding()) {
+          supervisor_.request_power_off();
+        } else {
+          fault_epilogue_over_ = true;
+        }
+      }
       break;
     case LifecyclePhase::kDone:
     case LifecyclePhase::kRefused:

@@ -4,8 +4,9 @@
 // The lifecycle it drives through the supervisor's requests:
 //   DISABLED -> enable sequence (polled) -> ENABLED, holding the pose reached -> RUNNING the
 //   exercise -> its end (or the session's duration) -> controlled stop -> ENABLED -> disable
-//   -> done. Any fault latches FAULT; the cycle keeps running (drives off) for a short
-//   epilogue so telemetry shows the aftermath, then reports done.
+//   -> done. Any fault latches FAULT; the cycle keeps running (the drives as the reaction
+//   leaves them: off, or holding) for an observation epilogue so telemetry and truth show
+//   the aftermath, then powers off any joint still holding and reports done.
 // Real-time: step() never allocates, locks, blocks or throws; the only virtual calls are the
 // controller's and the reference source's.
 #include <array>
@@ -28,7 +29,9 @@ struct CyclePlan {
   std::array<int, hal::kJointCount> direction{1, 1, 1};  // drive mounting signs (duty = dir * U / supply)
   double settle_s = 0.2;      // hold after enabling before the exercise starts
   double duration_s = 0.0;    // > 0: stop the exercise (softly) this long after the session start
-  double epilogue_s = 0.2;    // keep cycling (drives off) after a fault, for the record
+  // Keep cycling after a fault latches (drives as the reaction leaves them), for the record
+  // (SessionOptions::observe_after_fault_s).
+  double epilogue_s = 0.2;
   double disable_timeout_s = 1.0;
   // How long the drives may take to show a healthy, fresh sample before enabling is refused
   // (a late first answer on a busy bus must not abort the session; a real problem still does).

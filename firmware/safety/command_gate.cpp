@@ -12,9 +12,10 @@ hal::Command make_command(const SupervisorVerdict& verdict, const ControlOutput&
                     supply_V > 0.0;
   for (std::size_t j = 0; j < hal::kJointCount; ++j) {
     const double u_V = output.voltage_V[static_cast<Eigen::Index>(j)];
-    const double duty = pass && std::isfinite(u_V) ? std::clamp(u_V / supply_V, -1.0, 1.0) : 0.0;
+    const bool on = verdict.drives_enabled && verdict.joint_enabled[j];
+    const double duty = pass && on && std::isfinite(u_V) ? std::clamp(u_V / supply_V, -1.0, 1.0) : 0.0;
     cmd.joints[j].duty = static_cast<float>(duty);
-    cmd.joints[j].enable = verdict.drives_enabled;
+    cmd.joints[j].enable = on;
   }
   return cmd;
 }

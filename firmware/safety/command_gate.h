@@ -7,9 +7,9 @@
 
 namespace llrr::firmware {
 
-// Real-time. Duty = U / supply_V clamped to [-1, 1] when the verdict allows output and U and
-// supply_V are finite (supply_V > 0); otherwise 0 (shorted terminals). Enable bits follow
-// verdict.drives_enabled.
+// Real-time. Duty = U / supply_V clamped to [-1, 1] when the verdict allows output, the joint
+// is enabled and U and supply_V are finite (supply_V > 0); otherwise 0 (shorted terminals).
+// Each joint's enable bit is verdict.drives_enabled && verdict.joint_enabled[j].
 hal::Command make_command(const SupervisorVerdict& verdict, const ControlOutput& output,
                           double supply_V) noexcept;
 

@@ -11,6 +11,7 @@ const char* fault_name(FaultCode code) noexcept {
     case FaultCode::kTrackingError: return "tracking-error";
     case FaultCode::kHardLimitPredicted: return "hard-limit-predicted";
     case FaultCode::kOverspeed: return "overspeed";
+    case FaultCode::kHoldMotion: return "hold-motion";
     case FaultCode::kOvercurrent: return "overcurrent";
     case FaultCode::kEncoderJump: return "encoder-jump";
     case FaultCode::kEncoderFrozen: return "encoder-frozen";
@@ -30,29 +31,63 @@ const char* fault_name(FaultCode code) noexcept {
   return "unknown";
 }
 
-FaultReaction fault_reaction(FaultCode code) noexcept {
+StopCategory stop_category(FaultCode code) noexcept {
   switch (code) {
-    // The position is still trustworthy and the drives still work, so holding the limb with
-    // power is safer than letting it sink under gravity at zero duty.
+    // The position is trustworthy and the drives follow: bring the limb to rest with power
+    // and keep holding it there (within the controller's torque caps) rather than hand it to
+    // gravity. The standstill monitor cuts a held joint that moves anyway (kHoldMotion).
+    // Tracking error: the patient resists the reference; the stop comes to rest from the
+    // measured state and the hold does not push them back, it only keeps the limb from sinking.
     case FaultCode::kSoftLimit:
     case FaultCode::kVelocityLimit:
     case FaultCode::kTrackingError:
-    // The winding is still below its limit when the estimate trips (the margin is the
-    // board's): stopping along the soft-stop reference costs a fraction of a second of
-    // current, far less than the thermal time constant, and does not drop the limb.
+      return StopCategory::k2;
+    // The winding is still below its limit when the estimate trips (the board's margin): the
+    // stop costs a fraction of a second of current against a 600 s time constant, but a hold
+    // would go on heating it, so the hot joint's drive goes off after the stop.
     case FaultCode::kWindingTemperature:
-      return FaultReaction::kControlledStop;
+      return StopCategory::k1;
     // Bus-off, no drive on the bus, a failed transport: no command reaches the drives, so a
     // controlled stop cannot be carried out whatever is chosen here. What holds the leg is
     // the drives' own command timeout (5 ms) into dynamic braking (PROTOCOL.md "Bridge off
     // means dynamic braking"); commanding disable states the same intent, so that nothing
     // re-enables when the bus comes back.
-    case FaultCode::kBusError:
-    case FaultCode::kBusOff:
-    case FaultCode::kNoDriveOnBus:
     default:
-      return FaultReaction::kImmediateDisable;
+      return StopCategory::k0;
   }
+}
+
+FaultScope fault_scope(FaultCode code) noexcept {
+  switch (code) {
+    // Checks of one joint's own measurement chain (its encoder, joint sensor, current
+    // reading, drive) or of one joint's motion against its own limits: the other joints'
+    // encoders, sensors and drives are separate, so their state stays trustworthy and their
+    // commands still reach them. Holding them is what keeps the rest of the leg up.
+    case FaultCode::kSoftLimit:
+    case FaultCode::kHardLimit:
+    case FaultCode::kVelocityLimit:
+    case FaultCode::kTrackingError:
+    case FaultCode::kHardLimitPredicted:
+    case FaultCode::kOverspeed:
+    case FaultCode::kHoldMotion:
+    case FaultCode::kOvercurrent:
+    case FaultCode::kEncoderJump:
+    case FaultCode::kEncoderFrozen:
+    case FaultCode::kStaleFeedback:
+    case FaultCode::kJointSensorMismatch:
+    case FaultCode::kJointSensorLost:
+    case FaultCode::kDriveFault:
+    case FaultCode::kWindingTemperature:
+      return FaultScope::kFaultyJoint;
+    // The e-stop, the bus, the execution (overruns, non-finite numbers) and a drive that does
+    // not follow its enable sequence concern every joint alike.
+    default:
+      return FaultScope::kAllJoints;
+  }
+}
+
+FaultReaction fault_reaction(FaultCode code) noexcept {
+  return stop_category(code) == StopCategory::k0 ? FaultReaction::kImmediateDisable : FaultReaction::kControlledStop;
 }
 
 }  // namespace llrr::firmware

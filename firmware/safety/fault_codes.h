@@ -15,6 +15,9 @@ enum class FaultCode : std::uint16_t {
   kTrackingError = 13,    // |q_ref - q| too large (patient resisting, spasticity): controlled stop
   kHardLimitPredicted = 14,  // q + qd * brake_time would pass the hard limit: immediate disable
   kOverspeed = 15,        // |qd| far above the velocity limit (a runaway): immediate disable
+  // A joint holding with power after a fault (stop category 2, or the others of a joint-scope
+  // cut) moved more than standstill_window_rad from where its hold began: that joint is cut.
+  kHoldMotion = 16,
   // Sensors
   kOvercurrent = 20,      // measured motor current above the limit
   kEncoderJump = 21,      // implausible step between two samples
@@ -44,10 +47,21 @@ enum class FaultReaction : std::uint8_t {
   kImmediateDisable = 1,  // zero duty and disable now
 };
 
+// Stop categories after IEC 60204-1, as the supervisor applies them (firmware/safety/README.md):
+//   k0: power off at once (the disabled bridges short the windings: dynamic braking);
+//   k1: a controlled stop with power, then power off;
+//   k2: a controlled stop, then hold with power under standstill monitoring (kHoldMotion).
+enum class StopCategory : std::uint8_t { k0 = 0, k1 = 1, k2 = 2 };
+// Which joints a reaction removes power from: every joint, or only the joint whose check
+// raised it, the others being brought to rest and held (a category-2 stop) because their own
+// measurements and drives are independent of the fault.
+enum class FaultScope : std::uint8_t { kAllJoints = 0, kFaultyJoint = 1 };
+
 // Every code but kNone, in numeric order (for tables, telemetry headers and tests).
 inline constexpr FaultCode kAllFaultCodes[] = {
     FaultCode::kSoftLimit,      FaultCode::kHardLimit,          FaultCode::kVelocityLimit,
     FaultCode::kTrackingError,  FaultCode::kHardLimitPredicted, FaultCode::kOverspeed,
+    FaultCode::kHoldMotion,
     FaultCode::kOvercurrent,    FaultCode::kEncoderJump,        FaultCode::kEncoderFrozen,
     FaultCode::kStaleFeedback,  FaultCode::kJointSensorMismatch, FaultCode::kJointSensorLost,
     FaultCode::kDriveFault,     FaultCode::kDriveEnableTimeout, FaultCode::kBusError,
@@ -58,8 +72,14 @@ inline constexpr FaultCode kAllFaultCodes[] = {
 
 // "soft-limit", "encoder-jump"...; "none" for kNone, "unknown" for a number not listed.
 const char* fault_name(FaultCode code) noexcept;
-// The one reaction of each code (kImmediateDisable for unknown numbers: the safe default).
+// The one reaction of each code (kImmediateDisable for unknown numbers: the safe default):
+// kImmediateDisable for category 0, kControlledStop for categories 1 and 2.
 FaultReaction fault_reaction(FaultCode code) noexcept;
+// The stop category of each code (k0 for unknown numbers).
+StopCategory stop_category(FaultCode code) noexcept;
+// The scope of each code (kAllJoints for unknown numbers). A joint-scope code recorded
+// without a joint (joint -1) acts on all joints.
+FaultScope fault_scope(FaultCode code) noexcept;
 // Stable telemetry bit of each code (one bit per code, never reused); 0 for kNone/unknown.
 constexpr std::uint32_t fault_bit(FaultCode code) noexcept {
   // Bit positions are telemetry: fixed here, never derived from the enum order.
@@ -71,6 +91,7 @@ constexpr std::uint32_t fault_bit(FaultCode code) noexcept {
     case FaultCode::kTrackingError: return 1u << 3;
     case FaultCode::kHardLimitPredicted: return 1u << 4;
     case FaultCode::kOverspeed: return 1u << 5;
+    case FaultCode::kHoldMotion: return 1u << 6;
     case FaultCode::kOvercurrent: return 1u << 8;
     case FaultCode::kEncoderJump: return 1u << 9;
     case FaultCode::kEncoderFrozen: return 1u << 10;

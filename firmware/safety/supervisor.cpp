@@ -27,7 +27,7 @@ constexpr std::uint32_t kPowered =
              FC::kHardLimitPredicted, FC::kOverspeed, FC::kBusError, FC::kBusOff, FC::kNoDriveOnBus,
              FC::kJointSensorMismatch, FC::kJointSensorLost, FC::kWindingTemperature});
 constexpr std::uint32_t kArmed = bits_of({FC::kDriveFault, FC::kVelocityLimit, FC::kSoftLimit,
-                                          FC::kEncoderFrozen, FC::kTrackingError});
+                                          FC::kEncoderFrozen, FC::kTrackingError, FC::kHoldMotion});
 // Raisable while DISABLED too: a drive that reports a fault, or a current reading beyond
 // the limit, before it is enabled is a fault on record, not just a refused enable (the
 // enable's rising edge would clear the drive's sticky fault bits unrecorded).
@@ -51,8 +51,11 @@ constexpr FC kRaiseOrder[] = {
     FC::kBusError,     FC::kDriveFault,      FC::kStaleFeedback,   FC::kEncoderJump, FC::kEncoderFrozen,
     FC::kJointSensorLost, FC::kJointSensorMismatch,
     FC::kOvercurrent,  FC::kWindingTemperature, FC::kHardLimit,       FC::kHardLimitPredicted, FC::kOverspeed,
-    FC::kVelocityLimit, FC::kSoftLimit,      FC::kTrackingError,
+    FC::kHoldMotion,   FC::kVelocityLimit, FC::kSoftLimit,      FC::kTrackingError,
 };
+
+constexpr std::uint8_t kAllJointsMask = (1u << hal::kJointCount) - 1u;
+constexpr std::uint8_t joint_mask(std::size_t j) noexcept { return static_cast<std::uint8_t>(1u << j); }
 
 std::size_t bit_index(FC code) noexcept {
   return static_cast<std::size_t>(std::countr_zero(fault_bit(code)));
@@ -80,7 +83,7 @@ const char* safety_state_name(SafetyState s) noexcept {
 bool Supervisor::configure(const SafetyLimits& limits, const JointGeometry& geometry) noexcept {
   const bool idle = (state_ == SafetyState::kDisabled &&
                      drives_.phase() != DriveEnableSequencer::Phase::kEnabling) ||
-                    state_ == SafetyState::kFault;
+                    (state_ == SafetyState::kFault && !fault_hold_);
   if (!idle) return false;
   for (std::size_t j = 0; j < hal::kJointCount; ++j) {
     const JointSafetyLimits& l = limits.joints[j];
@@ -106,7 +109,7 @@ bool Supervisor::configure(const SafetyLimits& limits, const JointGeometry& geom
       !(std::isfinite(limits.frozen_min_ref_speed_rad_s) &&
         limits.frozen_min_ref_speed_rad_s >= 0.0) ||
       limits.stale_timeout_ns <= 0 || limits.enable_timeout_ns <= 0 ||
-      !positive(limits.stop_time_s) ||
+      !positive(limits.stop_time_s) || !positive(limits.standstill_window_rad) ||
       !(std::isfinite(limits.overspeed_factor) && limits.overspeed_factor >= 1.0) ||
       !(std::isfinite(limits.advisory_fraction) && limits.advisory_fraction > 0.0 &&
         limits.advisory_fraction <= 1.0) ||
@@ -237,8 +240,12 @@ bool Supervisor::reset() noexcept {
     ++counters_.refused_requests;
     return false;
   }
+  if (fault_hold_) drives_.request_disable();  // the reset ends the holds: every drive off
   state_ = SafetyState::kDisabled;
   latched_ = false;
+  fault_hold_ = false;
+  cut_ = 0;
+  cut_after_stop_ = 0;
   first_fault_ = FaultRecord{};
   fault_bits_ = 0;
   // Drive fault bits still shown are acknowledged by the reset: the drives keep them until
@@ -254,11 +261,30 @@ void Supervisor::enter_fault() noexcept {
   latched_ = true;
   stop_pending_ = false;
   disable_after_stop_ = false;
+  fault_hold_ = false;
+  cut_after_stop_ = 0;
   drives_.request_disable();
 }
 
+void Supervisor::enter_fault_holding(const SupervisorInput& in) noexcept {
+  state_ = SafetyState::kFault;
+  latched_ = true;
+  stop_pending_ = false;
+  disable_after_stop_ = false;
+  fault_hold_ = true;
+  cut_after_stop_ = 0;
+  // The hold target is the reference where the stop left it (the loop holds it still from
+  // here on). A joint still short of it (tracking lag) converging onto it is the hold at
+  // work, not motion: each joint's window is widened by its distance from the target now.
+  hold_q_ = in.reference.q_rad;
+  for (Eigen::Index j = 0; j < 3; ++j) hold_offset_rad_[j] = std::fabs(in.state.q_rad[j] - hold_q_[j]);
+}
+
 bool Supervisor::request_power_off() noexcept {
-  if (state_ == SafetyState::kFault) return true;  // already off
+  if (state_ == SafetyState::kFault) {
+    if (fault_hold_) enter_fault();  // the holds end: every drive off, still latched
+    return true;
+  }
   enter_disabled();
   return true;
 }
@@ -283,7 +309,10 @@ void Supervisor::raise(FaultCode code, std::size_t slot, hal::TimeNs t_ns, doubl
   log_.push(r);
   if (first_fault_.code == FaultCode::kNone) first_fault_ = r;
   fault_bits_ |= fault_bit(code);
-  if (!v.new_fault) v.fault = code;
+  if (!v.new_fault) {
+    v.fault = code;
+    v.fault_joint = r.joint;
+  }
   v.new_fault = true;
 }
 
@@ -352,6 +381,10 @@ void Supervisor::observe(const SupervisorInput& in) noexcept {
       within_soft = false;
     } else {
       if (q < l.hard_min_rad || q > l.hard_max_rad) present(FC::kHardLimit, j, q);
+      if (holding() && (cut_ & joint_mask(j)) == 0) {
+        const double moved = q - hold_q_[ji];
+        if (std::fabs(moved) > limits_.standstill_window_rad + hold_offset_rad_[ji]) present(FC::kHoldMotion, j, moved);
+      }
       const double q_rest = q + qd * l.brake_time_s;
       if ((qd > 0.0 && q_rest > l.hard_max_rad) || (qd < 0.0 && q_rest < l.hard_min_rad)) {
         present(FC::kHardLimitPredicted, j, q_rest);
@@ -416,7 +449,7 @@ void Supervisor::observe(const SupervisorInput& in) noexcept {
     // With joint sensors the cross-check below catches a frozen motor encoder from the joint's
     // own angle; the back-EMF heuristic is left to boards without them, because it trusts the
     // described motor (a winding 30 % hotter than described reads as motion and false-trips).
-    if (armed() && !geometry_.joint_sensors.present) {
+    if (armed() && !geometry_.joint_sensors.present && (cut_ & joint_mask(j)) == 0) {
       frozen_[j].update(f.fresh, f.encoder_counts, in.reference.qd_rad_s[ji],
                         in.state.current_A[ji], applied_V_[ji], dt_s);
     } else {
@@ -444,7 +477,7 @@ void Supervisor::observe(const SupervisorInput& in) noexcept {
     const bool drive_faulted = f.faults != 0 || (f.status & hal::status::kFault) != 0;
     if (drive_faulted) advisories_ |= advisory::kDriveFaultBits;
     const bool dropped_enable = drives_.phase() == DriveEnableSequencer::Phase::kEnabled &&
-                                (f.status & hal::status::kEnabled) == 0;
+                                (cut_ & joint_mask(j)) == 0 && (f.status & hal::status::kEnabled) == 0;
     if (drive_faulted || (armed() && dropped_enable)) {
       present(FC::kDriveFault, j, static_cast<double>(f.faults));
     }
@@ -473,12 +506,17 @@ SupervisorVerdict Supervisor::update(const SupervisorInput& in) noexcept {
   const std::uint32_t raisable = kAlways | (armed_at_start || enabling ? kPowered : 0u) |
                                  (armed_at_start ? kArmed : 0u) |
                                  (state_ == SafetyState::kDisabled ? kAtRest : 0u);
-  bool immediate = false;
-  bool controlled = false;
+  bool immediate = false;   // category 0 on every joint
+  bool controlled = false;  // a controlled stop (category 1 or 2, or the others of a joint cut)
   bool from_measured = false;
+  std::uint8_t cut_now = 0;    // category 0 on these joints only
+  std::uint8_t cut_after = 0;  // category 1: these joints lose power once the stop is over
   std::array<std::uint32_t, kSlots> fresh_edges{};
   for (std::size_t s = 0; s < kSlots; ++s) {
-    fresh_edges[s] = present_[s] & raisable & ~recorded_[s];
+    // A joint already cut has no power left to react with: its conditions still count (for
+    // reset and enable), but they are not raised again as faults.
+    const bool cut = s != kRobotSlot && (cut_ & joint_mask(s)) != 0;
+    fresh_edges[s] = cut ? 0u : present_[s] & raisable & ~recorded_[s];
     recorded_[s] = (recorded_[s] | fresh_edges[s]) & present_[s];
   }
   for (FC code : kRaiseOrder) {
@@ -487,10 +525,19 @@ SupervisorVerdict Supervisor::update(const SupervisorInput& in) noexcept {
       const std::size_t slot = (k + kRobotSlot) % kSlots;  // robot, hip, knee, ankle
       if ((fresh_edges[slot] & bit) == 0) continue;
       raise(code, slot, in.now_ns, present_value_[slot][bit_index(code)], v);
-      if (fault_reaction(code) == FaultReaction::kImmediateDisable) {
-        immediate = true;
+      const bool joint_scoped = fault_scope(code) == FaultScope::kFaultyJoint && slot != kRobotSlot;
+      // Once latched and holding, anything further means the hold itself is in doubt: it is
+      // cut at once in its scope, whatever its own category.
+      const StopCategory cat = state_ == SafetyState::kFault ? StopCategory::k0 : stop_category(code);
+      if (cat == StopCategory::k0) {
+        if (joint_scoped) {
+          cut_now |= joint_mask(slot);
+        } else {
+          immediate = true;
+        }
       } else {
         controlled = true;
+        if (cat == StopCategory::k1) cut_after |= joint_scoped ? joint_mask(slot) : kAllJointsMask;
         if (code == FC::kTrackingError) from_measured = true;
       }
     }
@@ -503,21 +550,29 @@ SupervisorVerdict Supervisor::update(const SupervisorInput& in) noexcept {
     immediate = true;
   }
 
-  if (immediate) {
+  // Only a powered state can keep some joints up: from DISABLED (enabling, at rest) any fault
+  // is a fault of every joint.
+  const bool any_fault = immediate || controlled || cut_now != 0;
+  if (immediate || (any_fault && !armed_at_start)) {
     enter_fault();
-  } else if (controlled) {
+  } else if (any_fault) {
     latched_ = true;
-    if (state_ == SafetyState::kEnabled || state_ == SafetyState::kRunning) {
+    cut_ |= cut_now;
+    cut_after_stop_ |= cut_after;
+    if (cut_ == kAllJointsMask) {
+      enter_fault();
+    } else if (state_ == SafetyState::kEnabled || state_ == SafetyState::kRunning) {
+      // A controlled stop of the whole reference (it is one trajectory); the cut joints are
+      // already off, the category-1 ones go off at its end, the rest hold.
       state_ = SafetyState::kStopping;
       stop_pending_ = false;
       stop_started_ns_ = in.now_ns;
       stop_started_cycle_ = counters_.cycles;
       v.begin_controlled_stop = true;
       v.stop_from_measured = from_measured;
-    } else if (state_ != SafetyState::kStopping) {
-      enter_fault();
     }
-    // Already STOPPING (operator stop): the stop goes on, but now ends in FAULT.
+    // Already STOPPING (an operator's stop, or an earlier fault): the stop goes on and ends in
+    // FAULT. Already holding in FAULT: the cut is all there is to do.
   }
 
   if (state_ == SafetyState::kDisabled && p.became_enabled && !latched_) {
@@ -528,7 +583,12 @@ SupervisorVerdict Supervisor::update(const SupervisorInput& in) noexcept {
     const bool deadline = in.now_ns - stop_started_ns_ >= seconds_to_ns(limits_.stop_time_s);
     if (reference_at_rest || deadline) {
       if (latched_) {
-        enter_fault();
+        cut_ |= cut_after_stop_;
+        if (cut_ == kAllJointsMask) {
+          enter_fault();
+        } else {
+          enter_fault_holding(in);
+        }
       } else if (disable_after_stop_) {
         enter_disabled();
       } else {
@@ -540,15 +600,21 @@ SupervisorVerdict Supervisor::update(const SupervisorInput& in) noexcept {
   // A stop that was about to begin is moot once the drives are off.
   if (state_ == SafetyState::kFault) v.begin_controlled_stop = false;
   v.drives_enabled = drives_.commanded_enabled();
+  for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+    v.joint_enabled[j] = v.drives_enabled && (cut_ & joint_mask(j)) == 0;
+  }
   // A state that became permissive in this cycle passes output from the next one: the
   // checks of this cycle ran under the stricter state.
   bool non_finite = false;
   for (std::uint32_t b : present_) non_finite = non_finite || (b & fault_bit(FC::kNonFiniteOutput)) != 0;
-  v.output_allowed = armed() && armed_at_start && v.drives_enabled && !non_finite;
+  // The verdict that cuts a joint passes no output to any joint: this cycle's output was
+  // computed from the measurement now in doubt (a model-based controller couples one joint's
+  // estimate into the others' torques). One period of zero duty, the enable bits held.
+  v.output_allowed = armed() && armed_at_start && v.drives_enabled && !non_finite && cut_now == 0;
   // What the drives apply until the next update: the output, or zero duty (shorted terminals)
   // on bridges known to be on; unknown otherwise (an open bridge shows the back-EMF).
-  const bool bridges_on = v.drives_enabled && armed_at_start && armed();
   for (Eigen::Index j = 0; j < 3; ++j) {
+    const bool bridges_on = v.joint_enabled[static_cast<std::size_t>(j)] && armed_at_start && armed();
     applied_V_[j] = !bridges_on ? std::numeric_limits<double>::quiet_NaN()
                     : v.output_allowed ? in.output.voltage_V[j]
                                        : 0.0;

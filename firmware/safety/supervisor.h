@@ -56,6 +56,11 @@ struct SafetyLimits {
   hal::TimeNs stale_timeout_ns = 3'000'000;  // no fresh sample for this long
   hal::TimeNs enable_timeout_ns = 200'000'000;
   double stop_time_s = 0.3;              // a controlled stop must finish within this
+  // A joint holding with power after a fault (stop category 2, or one of the joints a
+  // joint-scope cut leaves powered) that gets further than this from its hold target than it
+  // was when the hold began is cut (kHoldMotion, category 0): something (a patient, gravity
+  // past the torque caps) is moving it against the hold.
+  double standstill_window_rad = 0.035;
   double overspeed_factor = 1.5;         // |qd| above factor * velocity_max: immediate disable
   double advisory_fraction = 0.8;        // "near the limit" advisories above this fraction
   double soft_limit_approach_rad = 0.05;  // advisory band inside the soft limits
@@ -101,7 +106,9 @@ struct FaultRecord {
 
 // What the loop must do this cycle.
 struct SupervisorVerdict {
-  bool drives_enabled = false;     // enable bits to send
+  bool drives_enabled = false;     // enable bits to send (each joint's: and joint_enabled)
+  // Per joint: false for a joint cut by a joint-scope fault while the others stay powered.
+  std::array<bool, hal::kJointCount> joint_enabled{true, true, true};
   bool output_allowed = false;     // pass the controller output; else zero duty
   bool begin_controlled_stop = false;  // switch the reference to a soft stop now
   // With begin_controlled_stop: the stop must come to rest from the *measured* state, not
@@ -110,6 +117,7 @@ struct SupervisorVerdict {
   bool stop_from_measured = false;
   bool new_fault = false;
   FaultCode fault = FaultCode::kNone;  // the first fault raised this cycle
+  std::int8_t fault_joint = -1;        // its joint (-1: robot-wide)
   SafetyState state = SafetyState::kDisabled;  // after this cycle
 };
 
@@ -173,10 +181,12 @@ class Supervisor {
   bool request_stop() noexcept;     // RUNNING -> STOPPING -> ENABLED (idempotent while STOPPING)
   bool request_disable() noexcept;  // any -> DISABLED (through a controlled stop when RUNNING)
   // Stop category 0 (IEC 60204-1) on an operator's demand: any state but FAULT -> DISABLED at
-  // once, no controlled stop first; the disabled bridges short the windings and brake.
+  // once, no controlled stop first; the disabled bridges short the windings and brake. In a
+  // FAULT that still holds joints with power, the holds end (FAULT stays, every drive off).
   bool request_power_off() noexcept;
-  // FAULT -> DISABLED, clears the latch. Refused in any other state and while a condition
-  // that caused or would cause a fault is still present (see README).
+  // FAULT -> DISABLED, clears the latch (and ends any hold: every drive off). Refused in any
+  // other state and while a condition that caused or would cause a fault is still present
+  // (see README).
   bool reset() noexcept;
 
   // Real-time, every cycle: runs the checks, records and latches faults, steps the state
@@ -185,6 +195,20 @@ class Supervisor {
 
   SafetyState state() const noexcept { return state_; }
   bool latched() const noexcept { return latched_; }
+  // FAULT with some joints still powered, holding the pose where their hold began.
+  bool holding() const noexcept { return state_ == SafetyState::kFault && fault_hold_; }
+  // Whether the controller's output may reach a drive in this state (ENABLED, RUNNING,
+  // STOPPING, or a FAULT that holds).
+  bool powered() const noexcept { return armed(); }
+  // Joints cut by a joint-scope fault since the last reset (bit j = joint j): their enable
+  // bits are low while the others may hold. The loop feeds them their measured state as the
+  // reference, so a model-based controller does not couple their error into the held joints.
+  std::uint8_t cut_joints() const noexcept { return cut_; }
+  // The pose the held joints hold: the reference where the stop left it. The loop feeds it
+  // (at rest) as the reference while holding(); the standstill monitor measures from it.
+  const Vec3& hold_pose() const noexcept { return hold_q_; }
+  // Each joint's distance from hold_pose() when the hold began (it widens its window).
+  const Vec3& hold_offset() const noexcept { return hold_offset_rad_; }
   // The fault log since configure(); it survives reset() as a record.
   const FaultRecord* faults() const noexcept { return log_.data(); }
   std::size_t fault_count() const noexcept { return log_.size(); }
@@ -212,9 +236,10 @@ class Supervisor {
              SupervisorVerdict& v) noexcept;
   void enter_fault() noexcept;
   void enter_disabled() noexcept;
+  void enter_fault_holding(const SupervisorInput& in) noexcept;
   bool armed() const noexcept {
     return state_ == SafetyState::kEnabled || state_ == SafetyState::kRunning ||
-           state_ == SafetyState::kStopping;
+           state_ == SafetyState::kStopping || (state_ == SafetyState::kFault && fault_hold_);
   }
 
   SafetyLimits limits_{};
@@ -224,6 +249,11 @@ class Supervisor {
   SafetyState state_ = SafetyState::kDisabled;
   bool latched_ = false;
   bool disable_after_stop_ = false;
+  bool fault_hold_ = false;       // in FAULT: the joints not cut hold with power
+  std::uint8_t cut_ = 0;          // joints cut by a joint-scope fault (bit per joint)
+  std::uint8_t cut_after_stop_ = 0;  // category-1 joints: cut when the stop is over
+  Vec3 hold_q_ = Vec3::Zero();         // the hold target (the reference at the hold's start)
+  Vec3 hold_offset_rad_ = Vec3::Zero();  // |measured - target| then: widens the window
   bool stop_pending_ = false;  // a stop was requested between cycles: begins next update
   hal::TimeNs stop_started_ns_ = 0;
   std::uint64_t stop_started_cycle_ = 0;

@@ -1,11 +1,12 @@
 // Closed loop: a patient pushing the knee into hyperextension as the exercise brings it back to
-// full extension takes it past its soft limit: a controlled stop, then FAULT; the firmware
+// full extension takes it past its soft limit: a controlled stop, then FAULT holding every
+// joint (stop category 2); the firmware
 // never drives it past the hard limit. The push (15 N m from 5.0 s, the knee ~14 deg flexed
 // and extending) must beat the patient's own passive resistance near extension and the
 // computed torque's stiffness with the leg in its model (12 N m deflects the knee 1.98 deg, short
 // of the 2 deg soft limit) without tripping the 5 deg tracking-error limit on the way; the
-// scenario releases it 30 ms after the latch (a sustained push on a cut knee is the open
-// stop-category question in firmware/safety/README.md).
+// scenario releases it 30 ms after the latch (a push that goes on moving a held joint is cut
+// by the standstill monitor: tests/closed_loop/fault_reactions.cpp).
 #include "tests/closed_loop/fault_support.h"
 
 namespace llrr::firmware::fault_test {

@@ -43,6 +43,7 @@ struct Scenario {
   double release_after_s = 0.03;      // after the latch
   std::function<void(hal::PlantHardware&)> release;
   double reset_after_s = 0.12;  // after FAULT is entered, within the session's 0.2 s epilogue
+  double observe_after_fault_s = 0.2;  // SessionOptions::observe_after_fault_s
 };
 
 class FaultProbe final : public SessionProbe {
@@ -119,6 +120,7 @@ inline FaultRun run_scenario(const Scenario& s) {
   o.board_path = kBoard;
   o.exercise = s.exercise;
   o.duration_s = s.duration_s;
+  o.observe_after_fault_s = s.observe_after_fault_s;
   o.plots = false;
   for (const auto& i : s.injections) o.injections.push_back(parse_injection(i));
   for (const auto& p : s.patient_torques) o.patient_torques.push_back(parse_patient_torque(p));
@@ -162,7 +164,7 @@ struct Expectation {
   FaultCode code = FaultCode::kNone;
   int joint = -1;
   int max_latency_cycles = 2;  // from the injection's cycle to the cycle that records it
-  bool controlled_stop = false;
+  bool controlled_stop = false;  // category 1 or 2 (checked against the code's table entry)
   bool reset_blocked_while_present = false;  // checked with Scenario::early_reset_after_s
   // The condition outlives the release (a motor encoder that jumped stays off its joint
   // sensor until the joints are referenced again): every reset is refused, FAULT stays.
@@ -196,29 +198,55 @@ inline void expect_fault_handled(const FaultRun& run, const Expectation& e,
   ASSERT_TRUE(run.t_latched_s.has_value());
   EXPECT_NEAR(*run.t_latched_s, f.t_s, 1e-9) << "the probe saw the latch in the fault's cycle";
 
-  // Safe state: immediate disable -> from the fault's cycle no duty, the next cycle every
-  // bridge open; a controlled stop -> the same once the stop is over (<= stop_time_s).
-  const double t_off_s =
-      f.t_s + (e.controlled_stop ? run.limits.stop_time_s + run.period_s : 0.0);
+  // Safe state, by the code's stop category and scope (firmware/safety/README.md): the joints
+  // it cuts get no duty from the cut on (category 0: the fault's cycle; 1: once the stop is
+  // over, <= stop_time_s) and their bridges are open the cycle after; the joints it leaves
+  // powered (the others of a joint-scope fault, every joint for category 2) stay powered,
+  // bridges on, until the reset. The state is STOPPING or FAULT meanwhile, FAULT once any
+  // controlled stop is over.
+  const StopCategory cat = stop_category(e.code);
+  EXPECT_EQ(e.controlled_stop, cat != StopCategory::k0) << fault_name(e.code);
+  const bool joint_scope = fault_scope(e.code) == FaultScope::kFaultyJoint && f.joint >= 0;
+  std::array<bool, 3> cut{};
+  for (std::size_t j = 0; j < 3; ++j) {
+    cut[j] = cat != StopCategory::k2 && (!joint_scope || static_cast<int>(j) == f.joint);
+  }
+  const bool any_held = !(cut[0] && cut[1] && cut[2]);
+  bool held_seen = false;
+  const double t_stop_over_s = f.t_s + (any_held || e.controlled_stop ? run.limits.stop_time_s + run.period_s : 0.0);
+  const double t_off_s = f.t_s + (cat == StopCategory::k1 ? run.limits.stop_time_s + run.period_s : 0.0);
+  const double t_end_s = run.reset_t_s ? *run.reset_t_s - 1e-9 : INFINITY;
   bool saw_fault_state = false;
   for (const TelemetryRecord& t : r.telemetry) {
     if (t.t_s + 1e-9 < f.t_s) continue;
     const auto s = static_cast<SafetyState>(t.state);
-    if (!e.controlled_stop || t.t_s >= t_off_s - 1e-9) {
-      if (!run.reset_t_s || t.t_s < *run.reset_t_s - 1e-9) {
+    if (t.t_s >= t_stop_over_s - 1e-9) {
+      if (t.t_s < t_end_s) {
         EXPECT_EQ(s, SafetyState::kFault) << "t = " << t.t_s;
         saw_fault_state = true;
       }
-      for (std::size_t j = 0; j < 3; ++j) EXPECT_EQ(t.duty[j], 0.0f) << "t = " << t.t_s << " j " << j;
     } else {
       EXPECT_TRUE(s == SafetyState::kStopping || s == SafetyState::kFault) << "t = " << t.t_s;
+    }
+    for (std::size_t j = 0; j < 3; ++j) {
+      if (cut[j] && t.t_s >= t_off_s - 1e-9) {
+        EXPECT_EQ(t.duty[j], 0.0f) << "t = " << t.t_s << " j " << j;
+      }
     }
   }
   EXPECT_TRUE(saw_fault_state);
   for (const CycleTruth& c : run.truth) {
-    if (c.t_s < t_off_s + run.period_s - 1e-9) continue;
-    for (std::size_t j = 0; j < 3; ++j) EXPECT_FALSE(c.bridge_on[j]) << "t = " << c.t_s << " j " << j;
+    if (c.t_s < f.t_s + run.period_s - 1e-9) continue;
+    for (std::size_t j = 0; j < 3; ++j) {
+      if (cut[j] && c.t_s >= t_off_s + run.period_s - 1e-9) {
+        EXPECT_FALSE(c.bridge_on[j]) << "t = " << c.t_s << " j " << j;
+      } else if (!cut[j] && c.t_s < t_end_s) {
+        EXPECT_TRUE(c.bridge_on[j]) << "t = " << c.t_s << " j " << j << ": held with power";
+        held_seen = true;
+      }
+    }
   }
+  EXPECT_EQ(held_seen, any_held) << "the joints left powered were seen holding";
 
   // Latched with the condition gone, until the reset; the reset then succeeds.
   ASSERT_TRUE(run.released) << "the session ended before the condition was ended";
@@ -244,7 +272,14 @@ inline void expect_fault_handled(const FaultRun& run, const Expectation& e,
   for (const CycleTruth& c : run.truth) {
     if (c.t_s + 1e-9 < *run.reset_t_s) continue;
     EXPECT_EQ(c.state, e.reset_stays_refused ? SafetyState::kFault : SafetyState::kDisabled) << "t = " << c.t_s;
-    for (std::size_t j = 0; j < 3; ++j) EXPECT_FALSE(c.bridge_on[j]);
+    // The reset comes between cycles: the next command is the first with the enable bits low.
+    // A refused reset changes nothing: the joints held stay held until the observation ends.
+    if (c.t_s + 1e-9 < *run.reset_t_s + run.period_s) continue;
+    for (std::size_t j = 0; j < 3; ++j) {
+      if (!e.reset_stays_refused || cut[j]) {
+        EXPECT_FALSE(c.bridge_on[j]) << "t = " << c.t_s << " j " << j;
+      }
+    }
   }
 
   expect_never_past_hard_limits(run);

@@ -1,7 +1,7 @@
 // Closed loop: the patient pushes the hip into flexion with 30 N m, more than the hip drive's
 // 29 N m stall torque at 24 V: the thigh is carried up and, through the leg's coupling, the
 // knee falls behind its reference: a tracking error, answered by a protective (controlled)
-// stop, then FAULT. (A push on the knee cannot show it with the patient's leg in the world:
+// stop, then FAULT holding every joint (stop category 2). (A push on the knee cannot show it with the patient's leg in the world:
 // the knee's current limit, 15 A, is below its 20 A stall current, so a resisting knee trips
 // over-current first, and the computed torque's integral takes up any push it can carry.)
 #include "tests/closed_loop/fault_support.h"

@@ -49,10 +49,9 @@ TEST(FaultTable, JsonIsTheSupervisorsOwnRules) {
     const nlohmann::json& f = j["faults"][k++];
     EXPECT_EQ(f["code"], static_cast<int>(c));
     EXPECT_EQ(f["name"], fault_name(c));
-    const bool immediate = fault_reaction(c) == FaultReaction::kImmediateDisable;
-    EXPECT_EQ(f["category"], immediate ? 0 : 1) << fault_name(c);
+    EXPECT_EQ(f["category"], static_cast<int>(stop_category(c))) << fault_name(c);
     EXPECT_EQ(f["blocks_reset"], fault_blocks_reset(c)) << fault_name(c);
-    EXPECT_EQ(f["scope"], "all joints");
+    EXPECT_EQ(f["scope"], fault_scope(c) == FaultScope::kFaultyJoint ? "faulty joint" : "all joints") << fault_name(c);
   }
 }
 
@@ -63,12 +62,24 @@ TEST(FaultTable, TheSafetyReadmeSaysWhatTheCodeDoes) {
     ASSERT_NE(it, rows.end()) << "no README row for " << fault_name(c);
     const std::vector<std::string>& r = it->second;
     EXPECT_EQ(r[1], fault_name(c));
+    ASSERT_GE(r.size(), 9u) << fault_name(c) << ": the row needs category and scope columns";
+    const std::string& category = r[r.size() - 4];
+    const std::string& scope = r[r.size() - 3];
     const std::string& reaction = r[r.size() - 2];
     const std::string& reset = r[r.size() - 1];
-    if (fault_reaction(c) == FaultReaction::kImmediateDisable) {
-      EXPECT_EQ(reaction.rfind("immediate disable", 0), 0u) << fault_name(c) << ": " << reaction;
-    } else {
-      EXPECT_EQ(reaction.rfind("controlled stop", 0), 0u) << fault_name(c) << ": " << reaction;
+    EXPECT_EQ(category, std::to_string(static_cast<int>(stop_category(c)))) << fault_name(c);
+    EXPECT_EQ(scope.rfind(fault_scope(c) == FaultScope::kFaultyJoint ? "faulty joint" : "all joints", 0), 0u)
+        << fault_name(c) << ": " << scope;
+    switch (stop_category(c)) {
+      case StopCategory::k0:
+        EXPECT_EQ(reaction.rfind("immediate disable", 0), 0u) << fault_name(c) << ": " << reaction;
+        break;
+      case StopCategory::k1:
+        EXPECT_EQ(reaction.rfind("controlled stop, then disable", 0), 0u) << fault_name(c) << ": " << reaction;
+        break;
+      case StopCategory::k2:
+        EXPECT_EQ(reaction.rfind("controlled stop, then hold", 0), 0u) << fault_name(c) << ": " << reaction;
+        break;
     }
     EXPECT_EQ(reset.rfind(fault_blocks_reset(c) ? "yes" : "no", 0), 0u) << fault_name(c) << ": " << reset;
   }

@@ -169,7 +169,7 @@ struct SyntheticWorld {
 
     // The drives act on the enable bits from the next cycle on.
     for (std::size_t j = 0; j < 3; ++j) {
-      const bool want = verdict.drives_enabled;
+      const bool want = verdict.drives_enabled && verdict.joint_enabled[j];
       if (!want) {
         drive_enabled[j] = false;
         enable_was_low[j] = true;

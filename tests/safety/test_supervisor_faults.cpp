@@ -7,6 +7,7 @@
 #include <limits>
 #include <vector>
 
+#include "firmware/safety/command_gate.h"
 #include "firmware/safety/supervisor.h"
 #include "tests/safety/plant_rig.h"
 #include "tests/safety/synthetic_world.h"
@@ -18,14 +19,34 @@ using test::kCountsPerRad;
 using test::kPeriod_ns;
 using test::SyntheticWorld;
 
-// Immediate disable: this very verdict blocks the output and drops the enable bits.
+// Immediate disable (stop category 0): this very verdict blocks the output and drops the
+// enable bits of every joint (scope all), or of the faulty joint only while the others stay
+// powered on their way to a hold (scope joint).
 void expect_immediate_disable(const SupervisorVerdict& v, FaultCode code) {
   EXPECT_TRUE(v.new_fault);
   EXPECT_EQ(v.fault, code) << fault_name(v.fault);
-  EXPECT_FALSE(v.output_allowed);
-  EXPECT_FALSE(v.drives_enabled);
-  EXPECT_FALSE(v.begin_controlled_stop);
-  EXPECT_EQ(v.state, SafetyState::kFault);
+  EXPECT_EQ(stop_category(code), StopCategory::k0) << fault_name(code);
+  if (fault_scope(code) == FaultScope::kAllJoints || v.fault_joint < 0) {
+    EXPECT_FALSE(v.output_allowed);
+    EXPECT_FALSE(v.drives_enabled);
+    EXPECT_FALSE(v.begin_controlled_stop);
+    EXPECT_EQ(v.state, SafetyState::kFault);
+    return;
+  }
+  const auto faulty = static_cast<std::size_t>(v.fault_joint);
+  ControlOutput out;
+  out.voltage_V << 6.0, -6.0, 6.0;
+  const hal::Command cmd = make_command(v, out, 24.0);
+  for (std::size_t j = 0; j < 3; ++j) {
+    if (j == faulty) {
+      EXPECT_FALSE(v.joint_enabled[j]) << j;
+      EXPECT_FALSE(cmd.joints[j].enable) << j;
+      EXPECT_EQ(cmd.joints[j].duty, 0.0f) << j;
+    } else {
+      EXPECT_TRUE(cmd.joints[j].enable) << j << ": the other joints stay powered";
+    }
+  }
+  EXPECT_TRUE(v.state == SafetyState::kStopping || v.state == SafetyState::kFault) << safety_state_name(v.state);
 }
 
 void expect_controlled_stop(const SupervisorVerdict& v, FaultCode code) {
@@ -37,13 +58,24 @@ void expect_controlled_stop(const SupervisorVerdict& v, FaultCode code) {
   EXPECT_EQ(v.state, SafetyState::kStopping);
 }
 
-// The fault stays latched for `cycles` with no new fault and the drives off.
+// The fault stays latched for `cycles` (after a controlled stop in progress is over) with no
+// new fault: the drives off, or, in a FAULT that holds, exactly the joints not cut powered.
 void expect_latched(SyntheticWorld& w, int cycles) {
+  const int stop_cycles = static_cast<int>(std::lround(w.limits.stop_time_s / test::kPeriod_s)) + 1;
+  for (int i = 0; i <= stop_cycles && w.sup.state() == SafetyState::kStopping; ++i) {
+    ASSERT_FALSE(w.step().new_fault) << "stop cycle " << i;
+  }
   for (int i = 0; i < cycles; ++i) {
     const SupervisorVerdict v = w.step();
     ASSERT_EQ(v.state, SafetyState::kFault) << "cycle " << i;
-    ASSERT_FALSE(v.drives_enabled);
-    ASSERT_FALSE(v.output_allowed);
+    ASSERT_FALSE(v.new_fault) << "cycle " << i;
+    if (w.sup.holding()) {
+      ASSERT_TRUE(v.output_allowed);
+      for (std::size_t j = 0; j < 3; ++j) ASSERT_EQ(v.joint_enabled[j], (w.sup.cut_joints() & (1u << j)) == 0) << j;
+    } else {
+      ASSERT_FALSE(v.drives_enabled);
+      ASSERT_FALSE(v.output_allowed);
+    }
   }
   EXPECT_TRUE(w.sup.latched());
   EXPECT_FALSE(w.sup.request_enable());
@@ -304,9 +336,13 @@ TEST(SupervisorFault, SoftLimitStartsAControlledStopThenLatchesFault) {
     ASSERT_FALSE(v.new_fault) << "still beyond the soft limit, but recorded once";
   }
   EXPECT_FALSE(w.sup.reset()) << "reset only from FAULT";
+  // Stop category 2: the stop ends in a FAULT that holds every joint with power.
   const SupervisorVerdict end = w.step();
   EXPECT_EQ(end.state, SafetyState::kFault);
-  EXPECT_FALSE(end.drives_enabled);
+  EXPECT_TRUE(end.drives_enabled);
+  EXPECT_TRUE(end.output_allowed);
+  EXPECT_TRUE(w.sup.holding());
+  EXPECT_EQ(w.sup.cut_joints(), 0u);
   expect_latched(w, 20);
   EXPECT_TRUE(w.sup.reset());
   // Still outside the soft limit: enabling is refused until the limb is moved back.
@@ -408,14 +444,14 @@ TEST(SupervisorFault, VelocityLimitStopsAndOverspeedDisables) {
   w.qd_rad_s << 0.0, 3.1, 0.0;
   expect_controlled_stop(w.step(), FaultCode::kVelocityLimit);
   EXPECT_EQ(w.sup.first_fault().joint, 1);
-  // The stop does not decelerate, the joint runs away: escalate to immediate disable.
+  // The stop does not decelerate, the joint runs away: escalate to immediate disable of that
+  // joint; the stop of the others goes on.
   w.qd_rad_s << 0.0, 4.6, 0.0;
   const SupervisorVerdict v = w.step();
-  EXPECT_TRUE(v.new_fault);
-  EXPECT_EQ(v.fault, FaultCode::kOverspeed);
-  EXPECT_EQ(v.state, SafetyState::kFault);
-  EXPECT_FALSE(v.drives_enabled);
-  EXPECT_FALSE(v.output_allowed);
+  expect_immediate_disable(v, FaultCode::kOverspeed);
+  EXPECT_EQ(v.fault_joint, 1);
+  EXPECT_EQ(v.state, SafetyState::kStopping);
+  EXPECT_EQ(w.sup.cut_joints(), 0b010u);
   EXPECT_EQ(w.sup.first_fault().code, FaultCode::kVelocityLimit);
 }
 
