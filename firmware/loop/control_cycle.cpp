@@ -125,7 +125,8 @@ void ControlCycle::step(double t_s, hal::TimeNs now_ns, double dt_s, int consecu
     cmd.joints[j].duty *= static_cast<float>(plan_.direction[j]);
   }
 
-  if (v.state == SafetyState::kRunning || v.state == SafetyState::kStopping) {
+  // The exercise's tracking: RUNNING, and the stop that ends it (not a stop before it ran).
+  if ((v.state == SafetyState::kRunning || v.state == SafetyState::kStopping) && run_t0_s_ >= 0.0) {
     ++tracking_.samples;
     for (std::size_t j = 0; j < hal::kJointCount; ++j) {
       const auto e = static_cast<Eigen::Index>(j);

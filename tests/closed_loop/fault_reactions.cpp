@@ -308,10 +308,17 @@ TEST(ClosedLoopReaction, SummaryFaultsCarryTheirCategoryAndScope) {
   EXPECT_EQ(j["faults"][0]["code"], 21);
   EXPECT_EQ(j["faults"][0]["category"], 0);
   EXPECT_EQ(j["faults"][0]["scope"], "joint");
-  const nlohmann::json& last = j["faults"][j["faults"].size() - 1];
-  EXPECT_EQ(last["code"], 50) << "the e-stop, while hip and knee held";
-  EXPECT_EQ(last["category"], 0);
-  EXPECT_EQ(last["scope"], "all");
+  // The e-stop, while hip and knee held (their drives, forced off by it, also report the
+  // dropped enable: drive-fault, joint scope).
+  bool estop = false;
+  for (const nlohmann::json& f : j["faults"]) {
+    if (f["code"] != 50) continue;
+    estop = true;
+    EXPECT_EQ(f["category"], 0);
+    EXPECT_EQ(f["scope"], "all");
+    EXPECT_TRUE(f["joint"].is_null());
+  }
+  EXPECT_TRUE(estop);
 }
 
 }  // namespace

@@ -378,9 +378,10 @@ TEST(SessionRefusals, TelemetryLargerThanTheFreeDiskSpaceIsRefused) {
   const SessionResult r = run_session(o);
   EXPECT_EQ(r.end, SessionEnd::kRefused);
   EXPECT_EQ(r.cycles, 0u);
-  // 5.2 s planned + the 5 s time cap at 1 kHz: 10 200 rows at most.
+  // 5.2 s planned + the 5 s time cap + the 0.2 s observation after a fault at 1 kHz: 10 400
+  // rows at most.
   EXPECT_NE(r.reason.find("the session's records would need up to "), std::string::npos) << r.reason;
-  EXPECT_NE(r.reason.find("(10200 rows of telemetry.csv x at most " + std::to_string(telemetry_row_bytes_bound()) +
+  EXPECT_NE(r.reason.find("(10400 rows of telemetry.csv x at most " + std::to_string(telemetry_row_bytes_bound()) +
                           " bytes"),
             std::string::npos)
       << r.reason;
@@ -400,7 +401,7 @@ TEST(SessionRefusals, TheTelemetryEstimateBoundsWhatASessionWrites) {
   std::uint64_t estimate = 0;
   // Exactly the estimate free: accepted (the estimate is all a session may need).
   o.free_disk_bytes = [&estimate](const std::string&) -> std::optional<std::uint64_t> {
-    estimate = telemetry_size_estimate_bytes(8000);  // (3 s + the 5 s cap) at 1 kHz
+    estimate = telemetry_size_estimate_bytes(8200);  // (3 s + the 5 s cap + 0.2 s observation) at 1 kHz
     return estimate;
   };
   const SessionResult r = run_session(o);

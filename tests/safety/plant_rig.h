@@ -138,6 +138,10 @@ class PlantRig {
     plant_->write(now_ns, now_ns + kPeriod_ns, cmd);
     applied_V = out.voltage_V;
     if (!verdict.output_allowed) applied_V.setZero();
+    // A cut joint's bridge is off: its terminals see no drive voltage.
+    for (std::size_t j = 0; j < 3; ++j) {
+      if (!cmd.joints[j].enable) applied_V[static_cast<Eigen::Index>(j)] = 0.0;
+    }
     ++cycle;
     return verdict;
   }

@@ -111,8 +111,13 @@ TEST(JointSensorCrossCheck, AnOffsetJumpIsAMismatchAtTheFirstSampleThatShowsIt) 
   EXPECT_EQ(w.sup.first_fault().code, FaultCode::kJointSensorMismatch);
   EXPECT_EQ(w.sup.first_fault().joint, 1);
   EXPECT_NEAR(w.sup.first_fault().value, 2.0 * kDeg, kLsb);
-  EXPECT_EQ(w.sup.state(), SafetyState::kFault);
   EXPECT_EQ(fault_reaction(FaultCode::kJointSensorMismatch), FaultReaction::kImmediateDisable);
+  // Joint scope: the knee is cut at once, hip and ankle stop and then hold.
+  EXPECT_FALSE(w.verdict.joint_enabled[1]);
+  EXPECT_TRUE(w.verdict.joint_enabled[0] && w.verdict.joint_enabled[2]);
+  for (int i = 0; i < 1000 && w.sup.state() == SafetyState::kStopping; ++i) w.step();
+  EXPECT_EQ(w.sup.state(), SafetyState::kFault);
+  EXPECT_TRUE(w.sup.holding());
   // Latched; the reset is refused while the two still disagree, accepted once they agree.
   w.steps(7);
   EXPECT_FALSE(w.sup.reset());

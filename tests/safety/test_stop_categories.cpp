@@ -74,15 +74,23 @@ TEST(StopCategories, AJointEncoderJumpCutsThatJointOnlyAndTheOthersStopThenHold)
   EXPECT_EQ(v.fault_joint, 2);
   EXPECT_EQ(v.state, SafetyState::kStopping);
   EXPECT_TRUE(v.begin_controlled_stop) << "the others come to rest along a controlled stop";
-  EXPECT_TRUE(v.output_allowed);
+  // The cutting verdict passes no output at all (it was computed from the jumped estimate),
+  // the enable bits of the others held; from the next cycle their output passes again.
+  EXPECT_FALSE(v.output_allowed);
   ControlOutput out;
   out.voltage_V << 5.0, 5.0, 5.0;
   const hal::Command cmd = make_command(v, out, 24.0);
   EXPECT_TRUE(cmd.joints[0].enable);
   EXPECT_TRUE(cmd.joints[1].enable);
   EXPECT_FALSE(cmd.joints[2].enable);
-  EXPECT_NEAR(cmd.joints[0].duty, 5.0f / 24.0f, 1e-6f);
-  EXPECT_EQ(cmd.joints[2].duty, 0.0f);
+  for (const auto& jc : cmd.joints) EXPECT_EQ(jc.duty, 0.0f);
+  const SupervisorVerdict next = w.step();
+  EXPECT_TRUE(next.output_allowed);
+  const hal::Command cmd2 = make_command(next, out, 24.0);
+  EXPECT_NEAR(cmd2.joints[0].duty, 5.0f / 24.0f, 1e-6f);
+  EXPECT_NEAR(cmd2.joints[1].duty, 5.0f / 24.0f, 1e-6f);
+  EXPECT_EQ(cmd2.joints[2].duty, 0.0f);
+  EXPECT_FALSE(cmd2.joints[2].enable);
   EXPECT_EQ(w.sup.cut_joints(), 0b100u);
   EXPECT_TRUE(w.sup.latched());
 

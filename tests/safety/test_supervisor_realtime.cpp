@@ -86,7 +86,8 @@ TEST(SupervisorRealtime, NoAllocationInReferencingAndTheJointSensorCrossCheck) {
     w->js_not_ok[2] = false;
     w->qd_rad_s.setZero();
     w->q_rad.setZero();
-    w->steps(10);
+    // The knee (and the ankle) are cut, hip held: past the controlled stop into the hold.
+    w->steps(400);
     if (!w->sup.reset()) break;
   }
   const std::uint64_t during = counter->count();
