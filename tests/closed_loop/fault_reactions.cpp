@@ -31,6 +31,7 @@ struct Cycle {
   SafetyState state = SafetyState::kDisabled;
   bool holding = false;
   std::array<double, 3> hold_pose_rad{};
+  std::array<double, 3> hold_offset_rad{};
   std::array<double, 3> q_true_rad{};
   std::array<bool, 3> bridge_on{};
 };
@@ -50,6 +51,7 @@ class Probe final : public SessionProbe {
     for (std::size_t j = 0; j < 3; ++j) {
       c.q_true_rad[j] = plant->plant().state().q_rad[static_cast<Eigen::Index>(j)];
       c.hold_pose_rad[j] = sup.hold_pose()[static_cast<Eigen::Index>(j)];
+      c.hold_offset_rad[j] = sup.hold_offset()[static_cast<Eigen::Index>(j)];
       c.bridge_on[j] = plant->bridge_on(j);
     }
     log.push_back(c);
@@ -229,22 +231,23 @@ TEST(ClosedLoopReaction, ACategoryTwoHoldIsCutWhenThePatientPushesAHeldJointOutO
   }
   ASSERT_TRUE(cut_s[0].has_value()) << "the pushed hip was never cut";
   EXPECT_FALSE(cut_s[2].has_value()) << "the ankle held";
-  // The truth agrees: each cut joint was truly about one window from its hold pose when it was
-  // cut (the holds had settled before the push: no widening to speak of).
+  // The truth agrees: each cut joint was truly one window (widened by its distance from the
+  // hold pose when the hold began) from its hold pose when it was cut, within what the
+  // estimate and one cycle of motion make of it.
   const double t_power_off = r.log.back().t_s - 0.0015;
   for (std::size_t j = 0; j < 3; ++j) {
-    double q_target = NAN, q_push = NAN, q_cut = NAN;
+    double q_target = NAN, e0 = NAN, q_cut = NAN;
     for (const Cycle& c : r.log) {
       if (std::fabs(c.t_s - *r.push_s) < 0.5e-3) {
         q_target = c.hold_pose_rad[j];
-        q_push = c.q_true_rad[j];
+        e0 = c.hold_offset_rad[j];
       }
       if (cut_s[j] && std::fabs(c.t_s - *cut_s[j]) < 0.5e-3) q_cut = c.q_true_rad[j];
     }
-    ASSERT_TRUE(std::isfinite(q_target));
-    EXPECT_LT(std::fabs(q_push - q_target), 0.2 * kDeg) << j << ": settled on its hold pose before the push";
+    ASSERT_TRUE(std::isfinite(q_target) && std::isfinite(e0));
+    EXPECT_LT(e0, 0.5 * kDeg) << j << ": the hold began close to its pose";
     if (cut_s[j]) {
-      EXPECT_NEAR(std::fabs(q_cut - q_target), r.window_rad, 0.5 * kDeg) << j;
+      EXPECT_NEAR(std::fabs(q_cut - q_target), r.window_rad + e0, 0.5 * kDeg) << j;
       std::printf("hold-motion on the %s %.3f s after the push began, %.3f deg (true) from its hold pose\n",
                   hal::kJointNames[j], *cut_s[j] - *r.push_s, (q_cut - q_target) / kDeg);
     }
