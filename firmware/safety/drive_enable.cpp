@@ -57,10 +57,8 @@ DriveEnableSequencer::Poll DriveEnableSequencer::poll(hal::TimeNs now_ns,
       if (laggard < 0) {
         phase_ = Phase::kDisabled;
       } else if (now_ns - started_ns_ > timeout_ns_) {
-        // Nothing more software can do than keep the bits low and say so once.
-        p.timed_out = true;
-        p.joint = laggard;
-        p.status = fb->joints[static_cast<std::size_t>(laggard)].status;
+        // The bits stay low; the supervisor's drive-not-disabled check (fault 36) watches the
+        // drive from here on, every cycle, for as long as it reports enabled.
         phase_ = Phase::kDisabled;
       }
       break;

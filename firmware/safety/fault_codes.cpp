@@ -24,6 +24,7 @@ const char* fault_name(FaultCode code) noexcept {
     case FaultCode::kWindingTemperature: return "winding-temperature";
     case FaultCode::kBusOff: return "bus-off";
     case FaultCode::kNoDriveOnBus: return "no-drive-on-bus";
+    case FaultCode::kDriveNotDisabled: return "drive-not-disabled";
     case FaultCode::kOverruns: return "overruns";
     case FaultCode::kNonFiniteOutput: return "non-finite-output";
     case FaultCode::kEstop: return "estop";

@@ -34,6 +34,9 @@ enum class FaultCode : std::uint16_t {
   kWindingTemperature = 33,  // estimated winding temperature (from measured current) at its limit
   kBusOff = 34,           // the controller's CAN interface went bus-off: no frame reaches a drive
   kNoDriveOnBus = 35,     // frames unacknowledged (CAN no-ACK) while no drive answers
+  // A drive reports enabled although its enable bit has been low for longer than
+  // enable_timeout: re-checked every cycle for as long as it lasts.
+  kDriveNotDisabled = 36,
   // Execution
   kOverruns = 40,         // N consecutive cycle overruns
   kNonFiniteOutput = 41,  // controller produced NaN/Inf: zero voltage instead
@@ -66,6 +69,7 @@ inline constexpr FaultCode kAllFaultCodes[] = {
     FaultCode::kStaleFeedback,  FaultCode::kJointSensorMismatch, FaultCode::kJointSensorLost,
     FaultCode::kDriveFault,     FaultCode::kDriveEnableTimeout, FaultCode::kBusError,
     FaultCode::kWindingTemperature, FaultCode::kBusOff,         FaultCode::kNoDriveOnBus,
+    FaultCode::kDriveNotDisabled,
     FaultCode::kOverruns,       FaultCode::kNonFiniteOutput,
     FaultCode::kEstop,
 };
@@ -104,6 +108,7 @@ constexpr std::uint32_t fault_bit(FaultCode code) noexcept {
     case FaultCode::kWindingTemperature: return 1u << 19;
     case FaultCode::kBusOff: return 1u << 20;
     case FaultCode::kNoDriveOnBus: return 1u << 21;
+    case FaultCode::kDriveNotDisabled: return 1u << 22;
     case FaultCode::kOverruns: return 1u << 24;
     case FaultCode::kNonFiniteOutput: return 1u << 25;
     case FaultCode::kEstop: return 1u << 28;

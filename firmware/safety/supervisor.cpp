@@ -21,7 +21,7 @@ constexpr std::uint32_t bits_of(std::initializer_list<FC> codes) noexcept {
 // itself. Powered (drives enabled or being enabled): anything that makes the motion unsafe
 // or the measurement untrustworthy. Armed (enable sequence complete): checks that need the
 // drives to be following, or a meaningful reference.
-constexpr std::uint32_t kAlways = bits_of({FC::kEstop, FC::kNonFiniteOutput, FC::kOverruns});
+constexpr std::uint32_t kAlways = bits_of({FC::kEstop, FC::kNonFiniteOutput, FC::kOverruns, FC::kDriveNotDisabled});
 constexpr std::uint32_t kPowered =
     bits_of({FC::kStaleFeedback, FC::kOvercurrent, FC::kEncoderJump, FC::kHardLimit,
              FC::kHardLimitPredicted, FC::kOverspeed, FC::kBusError, FC::kBusOff, FC::kNoDriveOnBus,
@@ -42,13 +42,13 @@ constexpr std::uint32_t kResetBlocking =
     bits_of({FC::kEstop, FC::kNonFiniteOutput, FC::kOverruns, FC::kStaleFeedback,
              FC::kOvercurrent, FC::kHardLimit, FC::kOverspeed, FC::kVelocityLimit,
              FC::kJointSensorMismatch, FC::kJointSensorLost, FC::kWindingTemperature, FC::kBusOff,
-             FC::kNoDriveOnBus});
+             FC::kNoDriveOnBus, FC::kDriveNotDisabled});
 
 // When several faults appear in one cycle, the root cause is recorded first: an encoder
 // jump also makes the estimated position breach a limit, not the other way round.
 constexpr FC kRaiseOrder[] = {
     FC::kEstop,        FC::kNonFiniteOutput, FC::kOverruns,  FC::kBusOff, FC::kNoDriveOnBus,
-    FC::kBusError,     FC::kDriveFault,      FC::kStaleFeedback,   FC::kEncoderJump, FC::kEncoderFrozen,
+    FC::kBusError,     FC::kDriveNotDisabled, FC::kDriveFault,      FC::kStaleFeedback,   FC::kEncoderJump, FC::kEncoderFrozen,
     FC::kJointSensorLost, FC::kJointSensorMismatch,
     FC::kOvercurrent,  FC::kWindingTemperature, FC::kHardLimit,       FC::kHardLimitPredicted, FC::kOverspeed,
     FC::kHoldMotion,   FC::kVelocityLimit, FC::kSoftLimit,      FC::kTrackingError,
@@ -481,6 +481,13 @@ void Supervisor::observe(const SupervisorInput& in) noexcept {
     if (drive_faulted || (armed() && dropped_enable)) {
       present(FC::kDriveFault, j, static_cast<double>(f.faults));
     }
+    // Commanded off (its enable bit low since off_since_ns_) and still reporting enabled past
+    // the enable timeout: a drive that does not obey its disable. Checked every cycle, in
+    // every state, for as long as it lasts, never given up on.
+    if (!commanded_on_[j] && (f.status & hal::status::kEnabled) != 0 &&
+        in.now_ns - off_since_ns_[j] > limits_.enable_timeout_ns) {
+      present(FC::kDriveNotDisabled, j, static_cast<double>(f.status));
+    }
   }
   if (any_stale) ++counters_.stale_cycles;
   last_within_soft_ = within_soft;
@@ -514,9 +521,11 @@ SupervisorVerdict Supervisor::update(const SupervisorInput& in) noexcept {
   std::array<std::uint32_t, kSlots> fresh_edges{};
   for (std::size_t s = 0; s < kSlots; ++s) {
     // A joint already cut has no power left to react with: its conditions still count (for
-    // reset and enable), but they are not raised again as faults.
+    // reset and enable), but they are not raised again as faults — except its drive staying
+    // enabled, which is about the cut itself not taking effect.
     const bool cut = s != kRobotSlot && (cut_ & joint_mask(s)) != 0;
-    fresh_edges[s] = cut ? 0u : present_[s] & raisable & ~recorded_[s];
+    const std::uint32_t maskable = cut ? fault_bit(FC::kDriveNotDisabled) : ~0u;
+    fresh_edges[s] = present_[s] & raisable & ~recorded_[s] & maskable;
     recorded_[s] = (recorded_[s] | fresh_edges[s]) & present_[s];
   }
   for (FC code : kRaiseOrder) {
@@ -602,6 +611,8 @@ SupervisorVerdict Supervisor::update(const SupervisorInput& in) noexcept {
   v.drives_enabled = drives_.commanded_enabled();
   for (std::size_t j = 0; j < hal::kJointCount; ++j) {
     v.joint_enabled[j] = v.drives_enabled && (cut_ & joint_mask(j)) == 0;
+    if (commanded_on_[j] && !v.joint_enabled[j]) off_since_ns_[j] = in.now_ns;
+    commanded_on_[j] = v.joint_enabled[j];
   }
   // A state that became permissive in this cycle passes output from the next one: the
   // checks of this cycle ran under the stricter state.

@@ -263,6 +263,9 @@ class Supervisor {
   std::array<bool, hal::kJointCount> have_sample_{};
   std::array<std::int32_t, hal::kJointCount> last_counts_{};
   std::array<hal::TimeNs, hal::kJointCount> last_sample_ns_{};
+  // Each joint's enable bit as last commanded, and since when it has been low.
+  std::array<bool, hal::kJointCount> commanded_on_{};
+  std::array<hal::TimeNs, hal::kJointCount> off_since_ns_{};
   std::array<FrozenEncoderDetector, hal::kJointCount> frozen_{};
   std::array<JointSensorCheck, hal::kJointCount> joint_sensor_{};
   std::array<WindingThermalEstimator, hal::kJointCount> winding_{};

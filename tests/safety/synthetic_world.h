@@ -60,6 +60,7 @@ struct SyntheticWorld {
   std::array<float, 3> current_A{};
   std::array<std::uint16_t, 3> drive_faults{};  // sticky, like the drive
   std::array<bool, 3> drive_refuses_enable{};
+  std::array<bool, 3> drive_ignores_disable{};  // stays enabled once enabled, whatever the bit says
   std::array<bool, 3> drive_enabled{};
   std::array<bool, 3> enable_was_low{true, true, true};
   bool estop = false;
@@ -171,7 +172,7 @@ struct SyntheticWorld {
     for (std::size_t j = 0; j < 3; ++j) {
       const bool want = verdict.drives_enabled && verdict.joint_enabled[j];
       if (!want) {
-        drive_enabled[j] = false;
+        drive_enabled[j] = drive_enabled[j] && drive_ignores_disable[j];
         enable_was_low[j] = true;
       } else {
         if (enable_was_low[j]) {

@@ -63,9 +63,11 @@ TEST(DriveEnable, DisablingWaitsForEveryDriveToDropItsEnable) {
   DriveEnableSequencer::Poll p = s.poll(1, &fb);
   EXPECT_FALSE(p.enable);
   EXPECT_EQ(s.phase(), Phase::kDisabling);
+  // Past the timeout the sequence stops waiting without a verdict of its own: a drive that
+  // stays enabled is the supervisor's drive-not-disabled fault, checked every cycle.
   p = s.poll(12, &fb);
-  EXPECT_TRUE(p.timed_out);
-  EXPECT_EQ(p.joint, 1);
+  EXPECT_FALSE(p.timed_out);
+  EXPECT_FALSE(p.enable);
   EXPECT_EQ(s.phase(), Phase::kDisabled);
   s.request_enable();
   s.poll(20, &fb);

@@ -37,7 +37,8 @@ TEST(StopCategories, EveryCodeHasTheDocumentedCategoryAndScope) {
       {C::kJointSensorLost, {k0, joint}},    {C::kDriveFault, {k0, joint}},
       {C::kDriveEnableTimeout, {k0, all}},   {C::kBusError, {k0, all}},
       {C::kWindingTemperature, {k1, joint}}, {C::kBusOff, {k0, all}},
-      {C::kNoDriveOnBus, {k0, all}},         {C::kOverruns, {k0, all}},
+      {C::kNoDriveOnBus, {k0, all}},         {C::kDriveNotDisabled, {k0, all}},
+      {C::kOverruns, {k0, all}},
       {C::kNonFiniteOutput, {k0, all}},      {C::kEstop, {k0, all}},
   };
   ASSERT_EQ(table.size(), std::size(kAllFaultCodes));
@@ -214,6 +215,51 @@ TEST(StopCategories, PowerOffEndsAHoldAndResetFromAHoldTurnsEveryDriveOff) {
     EXPECT_TRUE(w.run());
     EXPECT_TRUE(w.verdict.joint_enabled[0] && w.verdict.joint_enabled[1] && w.verdict.joint_enabled[2]);
   }
+}
+
+TEST(StopCategories, ADriveThatStaysEnabledWhenCommandedOffIsAFaultForAsLongAsItLasts) {
+  SyntheticWorld w;
+  ASSERT_TRUE(w.run());
+  w.drive_ignores_disable[1] = true;
+  w.estop = true;
+  ASSERT_EQ(w.step().fault, FaultCode::kEstop);
+  const hal::TimeNs off_ns = w.now_ns;  // the enable bits went low in this verdict
+  w.estop = false;
+  // Within enable_timeout nothing more; the first cycle past it: fault 36 on the knee.
+  int n = w.cycles_until_fault(1000);
+  ASSERT_GT(n, 0);
+  EXPECT_EQ(w.verdict.fault, FaultCode::kDriveNotDisabled);
+  EXPECT_EQ(w.verdict.fault_joint, 1);
+  EXPECT_EQ(w.now_ns, off_ns + w.limits.enable_timeout_ns + test::kPeriod_ns);
+  EXPECT_EQ(stop_category(FaultCode::kDriveNotDisabled), StopCategory::k0);
+  EXPECT_EQ(fault_scope(FaultCode::kDriveNotDisabled), FaultScope::kAllJoints);
+  // Never forgotten: seconds later the condition is still checked, and refuses the reset.
+  for (int i = 0; i < 3000; ++i) {
+    const SupervisorVerdict v = w.step();
+    ASSERT_FALSE(v.drives_enabled);
+    ASSERT_FALSE(v.new_fault) << "recorded once while it lasts";
+  }
+  EXPECT_FALSE(w.sup.reset());
+  EXPECT_EQ(w.sup.enable_block().why, EnableRefusal::kLatched);
+  // The drive lets go: the condition clears, the reset is accepted.
+  w.drive_ignores_disable[1] = false;
+  w.drive_enabled[1] = false;
+  w.step();
+  EXPECT_TRUE(w.sup.reset());
+}
+
+TEST(StopCategories, ACutJointWhoseDriveStaysEnabledCutsEveryJoint) {
+  SyntheticWorld w;
+  ASSERT_TRUE(w.run());
+  w.drive_ignores_disable[1] = true;
+  w.count_offset[1] = static_cast<std::int32_t>(std::lround(0.08 * kCountsPerRad));
+  ASSERT_EQ(w.step().fault, FaultCode::kEncoderJump);
+  ASSERT_EQ(w.sup.cut_joints(), 0b010u);
+  const int n = w.cycles_until_fault(1000);
+  ASSERT_GT(n, 0);
+  EXPECT_EQ(w.verdict.fault, FaultCode::kDriveNotDisabled);
+  EXPECT_FALSE(w.verdict.drives_enabled) << "a drive that does not obey: nothing is held";
+  EXPECT_FALSE(w.sup.holding());
 }
 
 TEST(StopCategories, AJointFaultBeforeTheDrivesAreOnIsAFaultOfEveryJoint) {
