@@ -120,19 +120,41 @@ TEST(BenchClosedLoop, CpmKneeTracksAsInSimulation) {
   RecordProperty("loop_rate_hz", std::to_string(rate_hz));
 }
 
-// The first command cycle at or after `from` that has every drive disabled at zero duty,
-// checking every later one stays so (the fault is latched). 0 when there is none.
-std::uint64_t first_disabled_cycle(const std::vector<tools::CommandRecord>& cmds, std::uint64_t from) {
+// The first command cycle at or after `from` whose enable bits are low for every joint in
+// `cut_mask` (all three: also at zero duty), checking every later one stays so (the fault is
+// latched). 0 when there is none.
+std::uint64_t first_disabled_cycle(const std::vector<tools::CommandRecord>& cmds, std::uint64_t from,
+                                   std::uint8_t cut_mask = 0x7) {
   std::uint64_t found = 0;
   for (const auto& c : cmds) {
     if (c.cycle < from) continue;
-    const bool off = c.enable_mask == 0 && c.max_abs_duty == 0.0f;
+    const bool off = (c.enable_mask & cut_mask) == 0 && (cut_mask != 0x7 || c.max_abs_duty == 0.0f);
     if (found == 0 && off) found = c.cycle;
     if (found != 0) {
       EXPECT_TRUE(off) << "cycle " << c.cycle << " re-enabled after the fault";
     }
   }
   return found;
+}
+
+// The joints the faults of the first fault's cycle remove power from (firmware/safety/README.md):
+// the joint of each joint-scope code, all three for any other code.
+std::uint8_t cut_mask_of(const firmware::SessionResult& r) {
+  if (r.faults.empty()) return 0x7;
+  std::uint8_t mask = 0;
+  for (const firmware::SessionFault& f : r.faults) {
+    if (f.t_s > r.faults.front().t_s + 1e-9) break;
+    const bool joint_scope = firmware::fault_scope(f.code) == firmware::FaultScope::kFaultyJoint && f.joint >= 0;
+    mask = static_cast<std::uint8_t>(mask | (joint_scope ? (1u << f.joint) : 0x7u));
+  }
+  return mask;
+}
+
+std::uint8_t enable_mask_at(const std::vector<tools::CommandRecord>& cmds, std::uint64_t cycle) {
+  for (const auto& c : cmds) {
+    if (c.cycle == cycle) return c.enable_mask;
+  }
+  return 0;
 }
 
 bool enabled_at(const std::vector<tools::CommandRecord>& cmds, std::uint64_t cycle) {
@@ -171,9 +193,14 @@ void run_fault_case(const FaultCase& fc, firmware::SessionResult* result = nullp
   const std::uint64_t n = inj.front().cycle;
   const auto& cmds = emu.drives().commands();
   ASSERT_TRUE(enabled_at(cmds, n)) << "the fault must hit a running session (cycle " << n << ")";
-  const std::uint64_t off = first_disabled_cycle(cmds, n);
+  const std::uint8_t cut = cut_mask_of(r);
+  const std::uint64_t off = first_disabled_cycle(cmds, n, cut);
   ASSERT_NE(off, 0u) << "drives never commanded off";
   EXPECT_LE(off - n, static_cast<std::uint64_t>(fc.max_cycles)) << describe(r);
+  // A joint-scope cut leaves the other joints powered: they stop and hold.
+  if (cut != 0x7) {
+    EXPECT_EQ(enable_mask_at(cmds, off), 0x7 & ~cut) << "the healthy joints hold at the cut";
+  }
   std::printf("%s: injected at cycle %llu, drives commanded off at cycle %llu (+%llu cycles = %.1f ms); %s\n", fc.name,
               static_cast<unsigned long long>(n), static_cast<unsigned long long>(off),
               static_cast<unsigned long long>(off - n), static_cast<double>(off - n) * 1e3 / cfg.rate_hz,
@@ -273,7 +300,9 @@ TEST(BenchFaults, HeartbeatStopsWhileTheDriveStillAnswers) {
   }
   // The first disabled command after the knee's heartbeat went quiet for good.
   for (const hal::RawCanFrame& f : sniff.frames()) {
-    if (!f.error && off == 0 && f.id == can.command_id && f.len == 8 && f.data[6] == 0 && f.rx_time_ns > last_hb) {
+    // The knee's enable bit low: its drive is cut (a joint-scope fault; the others hold).
+    if (!f.error && off == 0 && f.id == can.command_id && f.len == 8 && (f.data[6] & 0x2u) == 0 &&
+        f.rx_time_ns > last_hb) {
       off = f.rx_time_ns;
     }
   }
@@ -289,7 +318,7 @@ TEST(BenchFaults, HeartbeatStopsWhileTheDriveStillAnswers) {
     if (c.enable_mask != 0 && (c.sent_mask & 2u) == 0) ++knee_missing;
   }
   EXPECT_EQ(knee_missing, 0u);
-  std::printf("MEASURED heartbeat consumer: knee's last heartbeat -> first disabled command %.1f ms (consumer %d ms, "
+  std::printf("MEASURED heartbeat consumer: knee's last heartbeat -> first command with the knee disabled %.1f ms (consumer %d ms, "
               "producer %d ms); %s\n",
               delay_ms, can.heartbeat_consumer_ms, can.heartbeat_period_ms, describe(r).c_str());
 }
@@ -323,7 +352,7 @@ TEST(BenchFaults, FeedbackLoss) {
   }
   ASSERT_NE(run_start, 0u) << "30% drops should give a run of 3 well within the session";
   ASSERT_TRUE(enabled_at(cmds, first_drop));
-  const std::uint64_t off = first_disabled_cycle(cmds, first_drop);
+  const std::uint64_t off = first_disabled_cycle(cmds, first_drop, cut_mask_of(r));
   ASSERT_NE(off, 0u);
   EXPECT_LE(off, run_start + kFeedbackTimeoutCycles) << describe(r);
   std::uint64_t dropped_before = 0;
