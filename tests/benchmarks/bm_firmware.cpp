@@ -28,11 +28,7 @@ namespace {
 using namespace llrr::firmware;
 namespace hal = llrr::hal;
 
-// llrr_benchmarks has no LLRR_SOURCE_DIR: find the repository from this file's own path.
-std::string repo_root() {
-  const std::string f = __FILE__;
-  return f.substr(0, f.rfind("/tests/benchmarks/"));
-}
+std::string repo_root() { return LLRR_SOURCE_DIR; }
 const std::string kBoard = repo_root() + "/boards/sim/board.yaml";
 const std::string kNominalWorld = repo_root() + "/boards/sim/worlds/nominal.yaml";
 
@@ -109,14 +105,25 @@ static void BM_ControlCycle(benchmark::State& state) {
   double t = 0.3;
   hal::TimeNs now = clock.now();
   for (auto _ : state) {
-    // Feedback of a live cycle: fresh, stamped now (the supervisor checks staleness).
-    for (auto& j : fb.joints) j.sample_time_ns = now;
+    // Feedback of a live cycle: fresh, stamped now (the supervisor checks the staleness of
+    // both the motor sample and the joint-sensor sample).
+    for (auto& j : fb.joints) {
+      j.fresh = true;
+      j.sample_time_ns = now;
+      j.joint_sensor_fresh = true;  // every cycle: the worst case, the cross-check runs each time
+      j.joint_sensor_time_ns = now;
+    }
     rig.cycle->step(t, now, 0.001, 0, 0, fb, cmd, rec);
     benchmark::DoNotOptimize(cmd);
     t += 0.001;
     now += 1'000'000;
   }
-  if (rig.supervisor.state() != SafetyState::kEnabled) state.SkipWithError("left ENABLED while measuring");
+  if (rig.supervisor.state() != SafetyState::kEnabled) {
+    const std::string why = "left ENABLED while measuring: fault " +
+                            std::to_string(static_cast<int>(rig.supervisor.first_fault().code)) +
+                            " on joint " + std::to_string(rig.supervisor.first_fault().joint);
+    state.SkipWithError(why.c_str());
+  }
 }
 BENCHMARK(BM_ControlCycle);
 
