@@ -10,3 +10,6 @@ set(CMAKE_LIBRARY_ARCHITECTURE aarch64-linux-gnu)
 # yaml-cpp's arm64 development files live in a private prefix (.ci/install-deps says why).
 list(APPEND CMAKE_PREFIX_PATH /opt/llrr-cross/arm64/usr)
 set(CMAKE_CROSSCOMPILING_EMULATOR qemu-aarch64 -L /usr/aarch64-linux-gnu)
+# pkg-config (libsocketcan) must read the target's .pc files, never the host's.
+set(ENV{PKG_CONFIG_LIBDIR} /usr/lib/aarch64-linux-gnu/pkgconfig:/usr/share/pkgconfig)
+set(ENV{PKG_CONFIG_PATH} "")

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 namespace llrr::firmware {
@@ -164,6 +165,34 @@ TEST(TargetCheck, WithoutCan0TheCheckFailsCleanly) {
   EXPECT_NE(line_for(r, "real-time priority"), nullptr);
   EXPECT_NE(line_for(r, "memory locking"), nullptr);
   EXPECT_NE(line_for(r, "PREEMPT_RT"), nullptr);
+}
+
+// The first `key=value` of an INI-style systemd file, or "" when absent.
+std::string ini_value(const std::string& path, const std::string& key) {
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind(key + "=", 0) == 0) return line.substr(key.size() + 1);
+  }
+  return "";
+}
+
+// The bring-up files the package installs must give the interface what the check demands.
+TEST(TargetCheck, CanBringUpFilesPassTheCheck) {
+  const std::string dir = std::string(LLRR_SOURCE_DIR) + "/boards/llrr-controller/system/";
+  const TargetRequirements w = target_requirements(load_board_config(kRobotBoard));
+  EXPECT_EQ(ini_value(dir + "80-llrr-can0.network", "Name"), w.iface);
+  EXPECT_EQ(ini_value(dir + "80-llrr-can0.network", "BitRate"), std::to_string(w.bitrate_bps));
+  EXPECT_EQ(ini_value(dir + "80-llrr-can0.network", "BusErrorReporting"), "yes");
+  EXPECT_EQ(ini_value(dir + "80-llrr-can0.link", "OriginalName"), w.iface);
+  TargetFacts f = fit_target();
+  f.bitrate_bps = static_cast<std::uint32_t>(std::stoul(ini_value(dir + "80-llrr-can0.network", "BitRate")));
+  f.restart_ms = static_cast<std::uint32_t>(std::stoul(ini_value(dir + "80-llrr-can0.network", "RestartSec")));
+  f.tx_queue_len = std::stoi(ini_value(dir + "80-llrr-can0.link", "TransmitQueueLength"));
+  const TargetCheckReport r = judge_target(w, f);
+  EXPECT_TRUE(r.ok()) << format_report(r);
+  // The service asks for the priority the board's loop uses.
+  EXPECT_EQ(ini_value(dir + "llrr-controller@.service", "LimitRTPRIO"), std::to_string(w.fifo_priority));
 }
 
 TEST(TargetCheck, PlantBoardIsRefused) {
