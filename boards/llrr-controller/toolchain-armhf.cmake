@@ -1,6 +1,6 @@
 # Cross build for a BeagleBone-class armhf controller board with Debian's cross compiler
-# and multiarch libraries (g++-arm-linux-gnueabihf, lib*-dev:armhf, and yaml-cpp unpacked into
-# /opt/llrr-cross/armhf the way .ci/install-deps does it for arm64; not installed by default).
+# and multiarch libraries (`.ci/install-deps --cross` installs them: g++-arm-linux-gnueabihf,
+# lib*-dev:armhf, and yaml-cpp's development files unpacked into /opt/llrr-cross/armhf).
 # Tests run under qemu-user: ctest prefixes every test command with the emulator.
 set(CMAKE_SYSTEM_NAME Linux)
 set(CMAKE_SYSTEM_PROCESSOR armv7l)

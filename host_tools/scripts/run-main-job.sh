@@ -3,17 +3,19 @@
 # a summary line each, and where the plots are.
 #   host_tools/scripts/run-main-job.sh [OUT_DIR]      (default: <repo>/out)
 #   LLRR_BIN_DIR=build/debug/bin host_tools/scripts/run-main-job.sh
-# Binaries come from build/release/bin (`cmake --workflow --preset release`) unless
-# LLRR_BIN_DIR says otherwise.
+# Binaries come from build/main-job/bin (`cmake --workflow --preset main-job`: only the
+# programs this job runs), else build/release/bin, unless LLRR_BIN_DIR says otherwise.
 set -euo pipefail
 
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
-bin_dir="${LLRR_BIN_DIR:-$repo/build/release/bin}"
+default_bin="$repo/build/main-job/bin"
+[[ -x $default_bin/llrr-sim ]] || default_bin="$repo/build/release/bin"
+bin_dir="${LLRR_BIN_DIR:-$default_bin}"
 out_dir="${1:-$repo/out}"
 
 llrr_sim="$bin_dir/llrr-sim"
 if [[ ! -x "$llrr_sim" ]]; then
-  echo "run-main-job: $llrr_sim not found; build first: cmake --workflow --preset release" >&2
+  echo "run-main-job: $llrr_sim not found; build first: cmake --workflow --preset main-job" >&2
   echo "  (or point LLRR_BIN_DIR at another build's bin/ folder)" >&2
   exit 1
 fi
@@ -38,7 +40,7 @@ printf '   %s\n' "${plots[@]}"
 # its amplitude that the paper's drives carry with that leg (the full gait is refused).
 llrr_firmware="$bin_dir/llrr-firmware"
 if [[ ! -x "$llrr_firmware" ]]; then
-  echo "run-main-job: $llrr_firmware not found; build first: cmake --workflow --preset release" >&2
+  echo "run-main-job: $llrr_firmware not found; build first: cmake --workflow --preset main-job" >&2
   exit 1
 fi
 fw_plots=()
