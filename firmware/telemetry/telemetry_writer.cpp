@@ -30,13 +30,34 @@ TelemetryWriter::~TelemetryWriter() { stop(); }
 std::string TelemetryWriter::start() {
   if (running_.exchange(true)) return {};
   thread_ = std::thread([this] { run(); });
-  if (options_.writer_fifo_priority <= 0) return {};
+  std::string warning;
+  if (options_.avoid_cpu >= 0) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    if (sched_getaffinity(0, sizeof(set), &set) == 0 && CPU_ISSET(options_.avoid_cpu, &set) && CPU_COUNT(&set) > 1) {
+      CPU_CLR(options_.avoid_cpu, &set);
+      if (const int err = pthread_setaffinity_np(thread_.native_handle(), sizeof(set), &set); err != 0) {
+        warning = std::string("telemetry writer: keeping it off CPU ") + std::to_string(options_.avoid_cpu) +
+                  " refused (" + std::strerror(err) + ")";
+      }
+    }
+  }
+  if (options_.writer_fifo_priority <= 0) return warning;
   sched_param sp{};
   sp.sched_priority = options_.writer_fifo_priority;
   const int err = pthread_setschedparam(thread_.native_handle(), SCHED_FIFO, &sp);
-  if (err == 0) return {};
-  return std::string("telemetry writer: SCHED_FIFO ") + std::to_string(options_.writer_fifo_priority) +
-         " refused (" + std::strerror(err) + "); it competes with every other process for the CPU";
+  if (err == 0) return warning;
+  return (warning.empty() ? "" : warning + "; ") + "telemetry writer: SCHED_FIFO " +
+         std::to_string(options_.writer_fifo_priority) + " refused (" + std::strerror(err) +
+         "); it competes with every other process for the CPU";
+}
+
+bool TelemetryWriter::writer_may_run_on(int cpu) noexcept {
+  if (!thread_.joinable() || cpu < 0) return false;
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (pthread_getaffinity_np(thread_.native_handle(), sizeof(set), &set) != 0) return false;
+  return CPU_ISSET(cpu, &set);
 }
 
 bool TelemetryWriter::push(const TelemetryRecord& r) noexcept {

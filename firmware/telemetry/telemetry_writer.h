@@ -39,6 +39,9 @@ struct TelemetryOptions {
   std::size_t expected_records = 0;  // reserve for the in-memory copy
   bool wait_when_full = false;  // virtual time: push() waits for room instead of dropping
   int writer_fifo_priority = 0;  // > 0: the writer thread asks for SCHED_FIFO at this priority
+  // >= 0: the loop's CPU; the writer runs on every other online CPU (when there is one), so
+  // its disk writes never compete with the loop for its CPU.
+  int avoid_cpu = -1;
   FaultWindowOptions fault_window;
 };
 
@@ -64,8 +67,10 @@ class TelemetryWriter {
   TelemetryWriter& operator=(const TelemetryWriter&) = delete;
 
   // Non-real-time: starts the consumer thread. Returns a warning when the requested
-  // SCHED_FIFO priority was refused (empty otherwise).
+  // SCHED_FIFO priority or CPU placement was refused (empty otherwise).
   std::string start();
+  // Non-real-time: whether the running writer thread may be scheduled on `cpu`.
+  bool writer_may_run_on(int cpu) noexcept;
   // Real-time, loop thread only, no allocation. True when the record is in the ring. Never
   // blocks unless `wait_when_full` (virtual time), where it sleeps until there is room.
   bool push(const TelemetryRecord& r) noexcept;

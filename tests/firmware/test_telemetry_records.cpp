@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <sched.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -164,6 +165,38 @@ TEST(TelemetryWriter, VirtualTimeWaitsForTheWriterInsteadOfDropping) {
   EXPECT_EQ(w.written(), 5000u);
   EXPECT_EQ(ids(w.records()), range(0, 4999));
   EXPECT_TRUE(w.dropped_intervals().empty());
+}
+
+// The writer keeps off the loop's CPU wherever the process may use another one.
+TEST(TelemetryWriter, KeepsOffTheLoopsCpu) {
+  cpu_set_t mine;
+  CPU_ZERO(&mine);
+  ASSERT_EQ(sched_getaffinity(0, sizeof(mine), &mine), 0);
+  int loop_cpu = -1;
+  for (int c = 0; c < CPU_SETSIZE && loop_cpu < 0; ++c) {
+    if (CPU_ISSET(c, &mine)) loop_cpu = c;
+  }
+  ASSERT_GE(loop_cpu, 0);
+  TelemetryOptions o;
+  o.avoid_cpu = loop_cpu;
+  TelemetryWriter w(o);
+  EXPECT_EQ(w.start(), "");
+  if (CPU_COUNT(&mine) > 1) {
+    EXPECT_FALSE(w.writer_may_run_on(loop_cpu));
+    for (int c = loop_cpu + 1; c < CPU_SETSIZE; ++c) {
+      if (CPU_ISSET(c, &mine)) {
+        EXPECT_TRUE(w.writer_may_run_on(c)) << "cpu " << c;
+      }
+    }
+  } else {
+    EXPECT_TRUE(w.writer_may_run_on(loop_cpu));  // one CPU: nowhere else to go
+  }
+  w.stop();
+  // Without a loop CPU to avoid, it may run wherever the process may.
+  TelemetryWriter free_writer(TelemetryOptions{});
+  free_writer.start();
+  EXPECT_TRUE(free_writer.writer_may_run_on(loop_cpu));
+  free_writer.stop();
 }
 
 TEST(TelemetryWriter, RealTimeDropsCountsAndTimesWithoutWaiting) {
