@@ -21,6 +21,8 @@ set(LLRR_CROSS_SUITES
     can_codec_test can_dbc_test
     test_hal_plant test_hal_plant_world test_hal_plant_world_noalloc)
 
+set(LLRR_TEST_TIMEOUT_SCALE 1 CACHE STRING "Multiplier of every test's timeout (the coverage preset raises it)")
+
 function(llrr_add_test)
   cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   if(T_NAME IN_LIST LLRR_CROSS_SUITES)
@@ -32,6 +34,8 @@ function(llrr_add_test)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
+  # Timeouts only catch hangs; a slower build (Debug with --coverage) scales them.
+  math(EXPR T_TIMEOUT "${T_TIMEOUT} * ${LLRR_TEST_TIMEOUT_SCALE}")
   # Tests that run the built tools as processes: under qemu-user (cross builds) a test runs
   # emulated but the tools it starts would not, so the cross test presets leave these out.
   if("llrr_test_run_command" IN_LIST T_LIBS)

@@ -179,7 +179,9 @@ TEST(RealtimeRules, StalledTelemetryNeverBlocksTheLoopOnTheMonotonicClock) {
   o.realtime = true;
   o.edit_board = [](BoardConfig& b) {
     b.telemetry_ring_capacity = 16;
-    b.limits.max_consecutive_overruns = 1000;  // a loaded machine's own overruns are not the question
+    // A loaded machine's own overruns are not the question: neither overrun rule may end it.
+    b.limits.max_consecutive_overruns = 1000;
+    b.limits.max_overruns_in_window = b.limits.overrun_window_cycles;
   };
   o.stall_telemetry_consumer = true;
   const SessionResult stalled = run_session(o);

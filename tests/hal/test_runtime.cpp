@@ -88,7 +88,10 @@ TEST(ControlLoop, OverrunOnTheMonotonicClockIsCountedAndSkipsToTheNextPeriodBoun
   o.duration_s = 0.3;  // a hold: the stalls are all this test is about
   o.realtime = true;
   // A loaded machine may add overruns of its own; they must not end the session early.
-  o.edit_board = [](BoardConfig& b) { b.limits.max_consecutive_overruns = 1000; };
+  o.edit_board = [](BoardConfig& b) {
+    b.limits.max_consecutive_overruns = 1000;
+    b.limits.max_overruns_in_window = b.limits.overrun_window_cycles;
+  };
   o.test_hook = &hook;
   const SessionResult r = run_session(o);
   ASSERT_TRUE(r.realtime);
