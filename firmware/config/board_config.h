@@ -13,8 +13,8 @@
 #include "firmware/estimation/estimator_config.h"
 #include "firmware/referencing/homing_config.h"
 #include "firmware/safety/supervisor.h"
+#include "sim/params/plant_options.h"
 #include "sim/params/robot_params.h"
-#include "sim/plant/plant.h"
 #include "sim/yaml/config_reader.h"
 
 namespace llrr::firmware {

@@ -9,22 +9,11 @@
 
 #include "sim/drive/dc_drive.h"
 #include "sim/dynamics/rigid_model.h"
+#include "sim/params/plant_options.h"
 #include "sim/params/robot_params.h"
 #include "sim/plant/plant_environment.h"
 
 namespace llrr::sim {
-
-// Which parts of the model are active. The paper's scenarios switch these.
-// links=false: three independent bare drives, M = diag(Kg^2 Im) whatever rotor_inertia says
-// (a bare drive without its rotor has no inertia at all).
-struct PlantOptions {
-  bool links = true;          // rigid-body chain (M, C, G); false: three independent bare drives
-  bool gravity = true;        // G(q) (only with links)
-  bool rotor_inertia = true;  // Kg^2 Im added to the diagonal
-  bool friction = true;       // Coulomb + viscous + stiction
-  bool motors = true;         // motor circuits; false: i is held at 0 and no motor torque
-  double dt_s = 1e-4;         // RK4 step
-};
 
 struct PlantState {
   Vec3 q_rad = Vec3::Zero();
