@@ -4,7 +4,7 @@ list(FILTER _fw_sources EXCLUDE REGEX "/app/|/rtcheck/main\\.cpp$|/target_check/
 if(_fw_sources)
   add_library(llrr_firmware STATIC ${_fw_sources})
   target_include_directories(llrr_firmware PUBLIC ${LLRR_ROOT})
-  target_link_libraries(llrr_firmware PUBLIC llrr_hal llrr_sim Threads::Threads PRIVATE llrr_warnings)
+  target_link_libraries(llrr_firmware PUBLIC llrr_hal llrr_model llrr_files Threads::Threads PRIVATE llrr_warnings)
 endif()
 add_subdirectory(rtcheck)
 add_subdirectory(target_check)

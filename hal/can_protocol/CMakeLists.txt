@@ -6,4 +6,4 @@ add_library(llrr_can_protocol STATIC
   drive_protocol.cpp
   sdo.cpp)
 target_include_directories(llrr_can_protocol PUBLIC ${LLRR_ROOT})
-target_link_libraries(llrr_can_protocol PUBLIC llrr_hal llrr_sim PRIVATE llrr_warnings)
+target_link_libraries(llrr_can_protocol PUBLIC llrr_hal llrr_model PRIVATE llrr_warnings)

@@ -6,4 +6,4 @@ add_library(llrr_hal_socketcan STATIC
   socketcan_config.cpp
   socketcan_hardware.cpp)
 target_include_directories(llrr_hal_socketcan PUBLIC ${LLRR_ROOT})
-target_link_libraries(llrr_hal_socketcan PUBLIC llrr_hal llrr_can_protocol llrr_sim PRIVATE llrr_warnings)
+target_link_libraries(llrr_hal_socketcan PUBLIC llrr_hal llrr_can_protocol llrr_model PRIVATE llrr_warnings)

@@ -16,7 +16,7 @@ llrr_add_test(NAME test_controllers
 # Controllers against the simulated plant (1 kHz ZOH, 0.1 ms RK4): tuning figures.
 llrr_add_test(NAME test_control_closed_loop
   SOURCES test_control_closed_loop.cpp
-  LIBS llrr_firmware
+  LIBS llrr_firmware llrr_sim
   LABELS closed_loop firmware
   TIMEOUT 600)
 
