@@ -1,11 +1,13 @@
-# llrr_firmware: everything of the controller but its main() (which lives in app/).
+# llrr_firmware: everything of the controller but its main() (which lives in app/) and the
+# board-to-plant mapping (plant_backend/). It links the model (llrr_model), never the plant.
 file(GLOB_RECURSE _fw_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(FILTER _fw_sources EXCLUDE REGEX "/app/|/rtcheck/main\\.cpp$|/target_check/")
+list(FILTER _fw_sources EXCLUDE REGEX "/app/|/plant_backend/|/rtcheck/main\.cpp$|/target_check/")
 if(_fw_sources)
   add_library(llrr_firmware STATIC ${_fw_sources})
   target_include_directories(llrr_firmware PUBLIC ${LLRR_ROOT})
   target_link_libraries(llrr_firmware PUBLIC llrr_hal llrr_model llrr_files Threads::Threads PRIVATE llrr_warnings)
 endif()
+add_subdirectory(plant_backend)
 add_subdirectory(rtcheck)
 add_subdirectory(target_check)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/CMakeLists.txt)

@@ -14,7 +14,7 @@ add_library(llrr_firmware_app STATIC
   session_report.cpp)
 target_include_directories(llrr_firmware_app PUBLIC ${LLRR_ROOT})
 target_link_libraries(llrr_firmware_app
-  PUBLIC llrr_firmware llrr_hal_plant
+  PUBLIC llrr_firmware llrr_plant_backend
   PRIVATE llrr_cli llrr_files nlohmann_json::nlohmann_json llrr_warnings)
 # The SocketCAN backend slots in here: link llrr_hal_socketcan PRIVATE, define
 # LLRR_HAVE_SOCKETCAN=1 and fill its branch in backend_factory.cpp. Nothing else changes:

@@ -22,8 +22,6 @@ constexpr double kJointSensorNoiseMax_s = 3600.0;
   throw std::invalid_argument(option + " '" + spec + "': " + what + "; expected " + forms);
 }
 
-constexpr const char* kJointName[] = {"hip", "knee", "ankle"};
-
 int parse_joint(const std::string& s) {
   if (s == "hip") return 0;
   if (s == "knee") return 1;
@@ -146,23 +144,6 @@ Injection parse_injection(const std::string& spec) {
   inj.joint = parse_joint(arg);
   if (inj.joint < 0) bad(opt, spec, "joint '" + arg + "' is not hip, knee or ankle", kInjectForms);
   return inj;
-}
-
-std::array<double, 3> parse_start_q_deg(const std::string& text) {
-  constexpr const char* kForm = "H,K,A (model angles of hip, knee and ankle in degrees, each within +-360, e.g. -20,-30,90)";
-  const std::string opt = "--start-q-deg";
-  std::array<double, 3> q{};
-  std::size_t begin = 0;
-  for (std::size_t j = 0; j < 3; ++j) {
-    const auto comma = text.find(',', begin);
-    if ((j < 2) != (comma != std::string::npos)) bad(opt, text, "not three comma-separated angles", kForm);
-    const std::string part = text.substr(begin, j < 2 ? comma - begin : std::string::npos);
-    const std::string what = std::string(kJointName[j]) + " angle";
-    q[j] = number(opt, text, what.c_str(), part, kForm);
-    if (std::fabs(q[j]) > 360.0) bad(opt, text, what + " '" + part + "' is not within +-360 deg", kForm);
-    begin = comma + 1;
-  }
-  return q;
 }
 
 PatientTorque parse_patient_torque(const std::string& spec) {

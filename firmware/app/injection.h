@@ -38,8 +38,6 @@ struct PatientTorque {
 };
 
 Injection parse_injection(const std::string& spec);
-// --start-q-deg H,K,A: three finite model angles in degrees, each within +-360.
-std::array<double, 3> parse_start_q_deg(const std::string& text);
 PatientTorque parse_patient_torque(const std::string& spec);
 const char* injection_kind_name(InjectionKind k) noexcept;
 

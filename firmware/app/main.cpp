@@ -17,6 +17,7 @@
 #include "firmware/app/report_tool.h"
 #include "firmware/app/session.h"
 #include "firmware/app/session_report.h"
+#include "firmware/plant_backend/plant_backend.h"
 
 namespace {
 

@@ -3,7 +3,7 @@
 add_library(llrr_drive_emu STATIC emulated_drives.cpp emulator_config.cpp emulator_runner.cpp fault_plan.cpp)
 target_include_directories(llrr_drive_emu PUBLIC ${LLRR_ROOT})
 target_link_libraries(llrr_drive_emu PUBLIC llrr_hal_plant llrr_can_protocol llrr_hal_socketcan
-                      PRIVATE llrr_firmware_app llrr_cli llrr_warnings)
+                      PRIVATE llrr_plant_backend llrr_cli llrr_warnings)
 
 add_executable(llrr-drive-emu main.cpp)
-target_link_libraries(llrr-drive-emu PRIVATE llrr_drive_emu llrr_firmware_app llrr_cli llrr_warnings)
+target_link_libraries(llrr-drive-emu PRIVATE llrr_drive_emu llrr_plant_backend llrr_cli llrr_warnings)

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "firmware/app/backend_factory.h"
 #include "firmware/config/board_config.h"
+#include "firmware/plant_backend/plant_backend.h"
 
 namespace llrr::tools {
 

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "firmware/app/backend_factory.h"
-#include "firmware/app/injection.h"
+#include "firmware/config/backend_error.h"
+#include "firmware/plant_backend/plant_backend.h"
 #include "hal/plant/plant_hardware.h"
 #include "sim/cli/checks.h"
 #include "host_tools/drive_emu/emulator_config.h"

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "firmware/app/injection.h"
+#include "firmware/plant_backend/plant_backend.h"
 #include "host_tools/faultcampaign/campaign_plan.h"
 #include "host_tools/faultcampaign/session_check.h"
 
