@@ -61,6 +61,12 @@ std::string board_with_ring(const fs::path& dir, std::size_t ring) {
   const auto at = text.find(from);
   EXPECT_NE(at, std::string::npos);
   text.replace(at, from.size(), "ring_capacity: " + std::to_string(ring));
+  // On the real clock a loaded (or instrumented, slower) build overruns; the records are the
+  // question here, the overrun rules have their own tests, so neither may end the session.
+  const std::string overruns = "max_consecutive_overruns: 5";
+  const auto o_at = text.find(overruns);
+  EXPECT_NE(o_at, std::string::npos);
+  text.replace(o_at, overruns.size(), "max_consecutive_overruns: 100\n  max_overruns_in_window: 1000");
   std::ofstream(dir / "board.yaml") << text;
   return (dir / "board.yaml").string();
 }
@@ -70,7 +76,12 @@ SessionOptions stalled_ring_of_two(const std::string& exercise) {
   o.board_path = kBoard;
   o.exercise = exercise;
   o.plots = false;
-  o.edit_board = [](BoardConfig& b) { b.telemetry_ring_capacity = 2; };
+  o.edit_board = [](BoardConfig& b) {
+    b.telemetry_ring_capacity = 2;
+    // Real-clock runs: a loaded machine's overruns are not the question (see board_with_ring).
+    b.limits.max_consecutive_overruns = 1000;
+    b.limits.max_overruns_in_window = b.limits.overrun_window_cycles;
+  };
   o.stall_telemetry_consumer = true;
   return o;
 }
