@@ -41,7 +41,12 @@ void enable_all(hal::SocketcanHardware& hw, hal::Feedback& fb, hal::Command& cmd
 
 TEST(SocketcanBackend, StartsWhenAllThreeDrivesAreHealthyAndStopsThemCleanly) {
   bench::EmulatorThread emu(bench::bench_emulator_config());
-  hal::SocketcanHardware hw(backend_config());
+  // Every read here expects its answers: wait for them as long as a slow machine needs (an
+  // instrumented build under emulation in a loaded VM took more than 20 ms once). A read
+  // returns as soon as the answers are in, so this costs nothing where they are prompt.
+  hal::SocketcanConfig config = backend_config();
+  config.feedback_wait_ns = 1'000'000'000;
+  hal::SocketcanHardware hw(config);
   ASSERT_TRUE(hw.start()) << hw.error();
   hal::Feedback fb;
   EXPECT_EQ(hw.read(0, fb), hal::IoStatus::kOk);
