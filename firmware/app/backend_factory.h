@@ -1,12 +1,12 @@
 #pragma once
-// Board file -> hal::RobotHardware. The one place that knows the backends; the loop and the
+// Board file -> hal::RobotHardware for llrr-firmware and the tests: the simulated plant
+// (hal::PlantHardware) or the robot's own backend (robot_backend.h). The loop and the
 // controller only ever see the hal::RobotHardware interface. Not real-time.
 #include <memory>
 
-#include "firmware/config/backend_error.h"
+#include "firmware/app/robot_backend.h"
 #include "firmware/config/board_config.h"
 #include "firmware/plant_backend/plant_backend.h"
-#include "firmware/safety/supervisor.h"
 #include "hal/plant/plant_hardware.h"
 #include "hal/robot_hardware.h"
 
@@ -18,14 +18,8 @@ struct Backend {
   hal::PlantHardware* plant = nullptr;
 };
 
-// What the supervisor needs of the drive train: encoder counts per joint radian, and the
-// motor model behind the frozen-encoder back-EMF cross-check.
-JointGeometry joint_geometry(const BoardConfig& board);
-
-// backend.type plant -> PlantHardware; socketcan -> the SocketCAN backend when this binary
-// was built with it, else BackendError "backend not built". start() is not called.
-// `loop_on_wall_clock`: the session runs on the monotonic clock (--realtime), so received
-// frames' arrival times can be put on the loop's clock (the SocketCAN sample times).
+// backend.type plant -> PlantHardware; anything else -> make_robot_backend() (robot_backend.h).
+// start() is not called.
 Backend make_backend(const BoardConfig& board, bool loop_on_wall_clock = false);
 
 }  // namespace llrr::firmware

@@ -2,8 +2,8 @@
 # against the plant with one injected fault (tests/closed_loop/fault_support.h).
 foreach(_f encoder_jump encoder_freeze drive_fault overcurrent estop overruns tracking_error limit_breach)
   llrr_add_test(NAME test_closed_loop_fault_${_f} SOURCES ${CMAKE_CURRENT_LIST_DIR}/fault_${_f}.cpp
-                LIBS llrr_firmware_app LABELS closed_loop TIMEOUT 300)
+                LIBS llrr_session_sim LABELS closed_loop TIMEOUT 300)
 endforeach()
 # Stop categories and scope: per-joint cuts and holds against the plant's truth.
 llrr_add_test(NAME test_closed_loop_fault_reactions SOURCES ${CMAKE_CURRENT_LIST_DIR}/fault_reactions.cpp
-              LIBS llrr_firmware_app LABELS closed_loop TIMEOUT 300)
+              LIBS llrr_session_sim LABELS closed_loop TIMEOUT 300)

@@ -2,5 +2,5 @@
 # start poses, model mismatch in every shipped world, the patient's own torques.
 foreach(_t world_random_starts world_mismatch world_patient_effort)
   llrr_add_test(NAME test_closed_loop_${_t} SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_${_t}.cpp
-                LIBS llrr_firmware_app LABELS closed_loop TIMEOUT 600)
+                LIBS llrr_session_sim LABELS closed_loop TIMEOUT 600)
 endforeach()

@@ -21,7 +21,7 @@ llrr_add_test(NAME llrr_cli_number_tests SOURCES number_text_test.cpp LIBS llrr_
 # llrr-faultcampaign: its draws and judge, and the tool run as users run it (a 200-session
 # campaign on the shipped board).
 llrr_add_test(NAME faultcampaign_plan_tests SOURCES faultcampaign_plan_test.cpp
-              LIBS llrr_faultcampaign llrr_firmware_app nlohmann_json::nlohmann_json LABELS host_tools safety)
+              LIBS llrr_faultcampaign llrr_session_sim nlohmann_json::nlohmann_json LABELS host_tools safety)
 
 # llrr-report: the page from summary.json, and the tool on a real session folder.
 llrr_add_test(NAME llrr_report_tests SOURCES report_test.cpp

@@ -7,5 +7,5 @@ foreach(_t test_supervisor_faults test_supervisor_state_machine test_fault_log_a
 endforeach()
 target_link_libraries(test_supervisor_realtime PRIVATE llrr_test_allocation_counter)
 # The frozen-encoder cases run against the plant (plant_rig.h): the sim board and its backend.
-target_link_libraries(test_frozen_encoder PRIVATE llrr_firmware_app)
-target_link_libraries(test_supervisor_faults PRIVATE llrr_firmware_app)
+target_link_libraries(test_frozen_encoder PRIVATE llrr_session_sim)
+target_link_libraries(test_supervisor_faults PRIVATE llrr_session_sim)

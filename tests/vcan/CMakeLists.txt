@@ -8,7 +8,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/bench.cmake)  # h-socketcan: backend, emulat
 # The backend on a misbehaving bus (vcan1: full TX path, error frames, foreign formats).
 llrr_add_test(NAME can_bus_test SOURCES can_bus_test.cpp LIBS llrr_hal_socketcan llrr_drive_emu LABELS vcan TIMEOUT 120)
 llrr_add_test(NAME can_session_test SOURCES can_session_test.cpp
-              LIBS llrr_firmware_app llrr_hal_socketcan llrr_drive_emu nlohmann_json::nlohmann_json LABELS vcan TIMEOUT 180)
+              LIBS llrr_session_sim llrr_hal_socketcan llrr_drive_emu nlohmann_json::nlohmann_json LABELS vcan TIMEOUT 180)
 
 # The inner ctest must not share Testing/ with the outer one, which is writing its
 # LastTest.log in the build root at the same moment; this folder pulls in every test of

@@ -1,4 +1,4 @@
-#include "firmware/app/session.h"
+#include "firmware/app/session_core.h"
 
 #include <cmath>
 #include <cstdio>
@@ -6,8 +6,9 @@
 #include <filesystem>
 #include <numbers>
 
-#include "firmware/app/backend_factory.h"
+#include "firmware/app/robot_backend.h"
 #include "firmware/app/option_checks.h"
+#include "firmware/app/session_extension.h"
 #include "firmware/app/session_records.h"
 #include "firmware/app/session_report.h"
 #include "firmware/config/session_bounds.h"
@@ -30,116 +31,32 @@ namespace llrr::firmware {
 namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
-constexpr double kEncoderJumpRad = 10.0 * std::numbers::pi / 180.0;
 
-// Applies the injections and patient torques at their times, and charges the stalls of
-// `overruns:N@T`. Runs in the cycle: only pre-sized storage, no allocation.
-class SessionHook final : public CycleHook {
+// The core's own part of every cycle: the operator's stop signals, then the extension's hook.
+// Runs in the cycle: no allocation.
+class CoreHook final : public CycleHook {
  public:
-  SessionHook(const SessionOptions& o, const BoardConfig& board, hal::PlantHardware* plant, VirtualClock* vclock,
-              hal::TimeNs period_ns, Supervisor* supervisor, ControlCycle* cycle)
-      : board_(board), plant_(plant), vclock_(vclock), period_ns_(period_ns), user_(o.test_hook),
-        probe_(o.probe), supervisor_(supervisor), cycle_(cycle), stop_signals_(o.stop_signals) {
-    for (const Injection& i : o.injections) injections_.push_back({i, false, 0.0});
-    for (const PatientTorque& p : o.patient_torques) torques_.push_back({p, false});
-  }
+  CoreHook(const std::atomic<int>* stop_signals, ControlCycle* cycle) : stop_signals_(stop_signals), cycle_(cycle) {}
+  void set_next(CycleHook* next) { next_ = next; }
 
   void before_cycle(std::uint64_t index, double t_s) noexcept override {
-    t_s_ = t_s;
     if (stop_signals_ != nullptr) {
       const int n = stop_signals_->load(std::memory_order_relaxed);
       if (n > 0) cycle_->request_operator_stop(n >= 2);
     }
-    if (user_ != nullptr) user_->before_cycle(index, t_s);
-    for (auto& p : injections_) {
-      if (p.applied || t_s + 1e-9 < p.injection.t_s) continue;
-      p.applied = true;
-      p.t_applied_s = t_s;
-      apply(p.injection);
-    }
-    for (auto& p : torques_) {
-      if (p.applied || t_s + 1e-9 < p.torque.t_s) continue;
-      p.applied = true;
-      if (plant_ != nullptr) plant_->set_external_torque(static_cast<std::size_t>(p.torque.joint), p.torque.torque_Nm);
-    }
+    if (next_ != nullptr) next_->before_cycle(index, t_s);
   }
-
   void after_cycle(std::uint64_t index) noexcept override {
-    if (stall_cycles_ > 0 || long_stall_ns_ > 0) {
-      const hal::TimeNs stall = long_stall_ns_ > 0 ? long_stall_ns_ : period_ns_ + period_ns_ / 2;
-      if (long_stall_ns_ > 0) {
-        long_stall_ns_ = 0;
-      } else {
-        --stall_cycles_;
-      }
-      if (vclock_ != nullptr) {
-        vclock_->advance(stall);
-      } else {
-        const hal::TimeNs until = wall_.now() + stall;
-        while (wall_.now() < until) {
-        }
-      }
-    }
-    if (user_ != nullptr) user_->after_cycle(index);
+    if (next_ != nullptr) next_->after_cycle(index);
   }
-
   void cycle_done(std::uint64_t index) noexcept override {
-    if (user_ != nullptr) user_->cycle_done(index);
-    if (probe_ != nullptr) probe_->cycle_done(index, t_s_, *supervisor_, plant_);
+    if (next_ != nullptr) next_->cycle_done(index);
   }
-
-  struct Pending {
-    Injection injection;
-    bool applied;
-    double t_applied_s;
-  };
-  const std::vector<Pending>& injections() const { return injections_; }
 
  private:
-  void apply(const Injection& i) noexcept {
-    const auto j = static_cast<std::size_t>(i.joint);
-    switch (i.kind) {
-      case InjectionKind::kEncoderJump: {
-        const double per_rad = static_cast<double>(board_.encoders.counts_per_motor_rev) *
-                               board_.robot.drives[j].gear_ratio / (2.0 * std::numbers::pi);
-        plant_->inject_encoder_offset(j, static_cast<std::int32_t>(std::lround(kEncoderJumpRad * per_rad)));
-        break;
-      }
-      case InjectionKind::kEncoderFreeze: plant_->freeze_encoder(j, true); break;
-      case InjectionKind::kDriveFault: plant_->set_drive_fault(j, hal::drive_fault::kInternal); break;
-      case InjectionKind::kOvercurrent:
-        plant_->force_current_reading(j, 1.5 * board_.limits.joints[j].current_max_A);
-        break;
-      case InjectionKind::kEstop: plant_->set_estop(true); break;
-      case InjectionKind::kOverruns: stall_cycles_ += i.count; break;
-      case InjectionKind::kStall: long_stall_ns_ = static_cast<hal::TimeNs>(std::llround(i.value_deg * 1e6)); break;
-      case InjectionKind::kJointSensorStuck: plant_->joint_sensor_stuck(j); break;
-      case InjectionKind::kJointSensorJump: plant_->joint_sensor_jump(j, i.value_deg / kRadToDeg); break;
-      case InjectionKind::kJointSensorNoise:
-        plant_->joint_sensor_noise_burst(j, i.value_deg / kRadToDeg, i.duration_s);
-        break;
-    }
-  }
-
-  struct PendingTorque {
-    PatientTorque torque;
-    bool applied;
-  };
-  const BoardConfig& board_;
-  hal::PlantHardware* plant_;
-  VirtualClock* vclock_;
-  hal::TimeNs period_ns_;
-  CycleHook* user_;
-  SessionProbe* probe_;
-  Supervisor* supervisor_;
-  ControlCycle* cycle_;
   const std::atomic<int>* stop_signals_;
-  double t_s_ = 0.0;  // this cycle's loop time, for the probe
-  MonotonicClock wall_;
-  std::vector<Pending> injections_;
-  std::vector<PendingTorque> torques_;
-  int stall_cycles_ = 0;
-  hal::TimeNs long_stall_ns_ = 0;  // stall:MS@T, once
+  ControlCycle* cycle_;
+  CycleHook* next_ = nullptr;
 };
 
 struct SessionLength {
@@ -148,7 +65,7 @@ struct SessionLength {
 };
 
 // Settle + exercise (soft start included), or --duration when it ends the session earlier.
-SessionLength session_length(const SessionOptions& o, double settle_s, const ExercisePlayer* player,
+SessionLength session_length(const SessionCoreOptions& o, double settle_s, const ExercisePlayer* player,
                              const std::string& exercise_name) {
   const double planned_s = settle_s + (player != nullptr ? player->duration_s() : 0.0);
   if (o.duration_s > 0.0 && (player == nullptr || o.duration_s < planned_s)) return {o.duration_s, "--duration"};
@@ -213,7 +130,10 @@ const char* session_end_name(SessionEnd e) noexcept {
   return "unknown";
 }
 
-SessionResult run_session(const SessionOptions& o) {
+SessionResult run_session_core(const SessionCoreOptions& o, SessionExtension* extension) {
+  SessionExtension none;
+  SessionExtension& ext = extension != nullptr ? *extension : none;
+  const std::string warning_prefix = o.program + ": warning: ";
   SessionResult r;
   r.exercise = o.exercise.empty() ? std::string("hold") : o.exercise;
   if (auto why = observe_after_fault_refusal(o.observe_after_fault_s)) return refused(r, *why);
@@ -223,17 +143,22 @@ SessionResult run_session(const SessionOptions& o) {
   try {
     board = load_board_config(o.board_path);
     if (!o.controller.empty()) board.controller.type = o.controller;
-    apply_plant_options(o.world, o.start_q_deg, board.backend.plant);
-    if (o.edit_board) o.edit_board(board);
+    ext.edit_board(board);
     if (auto why = inapplicable_option(o, board)) return refused(r, *why);
+    if (auto why = ext.inapplicable(board)) return refused(r, *why);
     if (o.guidance_percent) board.controller.impedance.guidance_percent = *o.guidance_percent;
   } catch (const std::exception& e) {
     return refused(r, std::string("board file refused: ") + e.what());
   }
+  if (board.backend.type != "socketcan" && !ext.provides_backend(board.backend.type)) {
+    return refused(r, board.file + ": backend.type: " + board.backend.type + ": not a backend of " + o.program +
+                          ", which runs the robot's SocketCAN backend only (backend.type: socketcan); "
+                          "llrr-firmware runs the simulated ones");
+  }
   r.board = board.board;
   r.controller = board.controller.type;
   r.backend = board.backend.type;
-  if (board.backend.type == "plant") r.world = board.backend.plant.world;
+  ext.describe(board, r);
   r.rate_hz = board.loop.rate_hz;
   r.realtime = o.realtime || board.loop.realtime;
   r.telemetry_ring_capacity = board.telemetry_ring_capacity;
@@ -276,10 +201,11 @@ SessionResult run_session(const SessionOptions& o) {
   } catch (const std::exception& e) {
     return refuse(std::string("controller refused: ") + e.what());
   }
-  Backend backend;
+  std::unique_ptr<hal::RobotHardware> hardware;
   try {
-    backend = make_backend(board, r.realtime);
-    if (o.wrap_backend) backend.hardware = o.wrap_backend(std::move(backend.hardware), board);
+    if (ext.provides_backend(board.backend.type)) hardware = ext.make_backend(board, r.realtime);
+    if (!hardware) hardware = make_robot_backend(board, r.realtime);
+    hardware = ext.wrap_backend(std::move(hardware), board);
   } catch (const std::exception& e) {
     return refuse(e.what());
   }
@@ -295,21 +221,21 @@ SessionResult run_session(const SessionOptions& o) {
     r.exercise = exercise->name;
   }
 
-  if (!backend.hardware->start()) return refuse(std::string("backend failed to start: ") + backend.hardware->error());
+  if (!hardware->start()) return refuse(std::string("backend failed to start: ") + hardware->error());
 
   VirtualClock vclock;
   MonotonicClock mclock;
   hal::Clock& clock = r.realtime ? static_cast<hal::Clock&>(mclock) : static_cast<hal::Clock&>(vclock);
 
   // Where the joints are, drives disabled: nothing is planned or enabled before.
-  const ReferencingOutcome referencing = reference_joints(board, *backend.hardware, clock, o.home, o.stop_signals);
+  const ReferencingOutcome referencing = reference_joints(board, *hardware, clock, o.home, o.stop_signals);
   r.referencing = ReferencingRecord{referencing.method, referencing.t_s, referencing.ok, referencing.failure,
                                     referencing.failure_joint};
   if (!referencing.ok) {
-    backend.hardware->stop();
+    hardware->stop();
     if (!referencing.moved) return refuse("not referenced (" + referencing.method + "): " + referencing.why);
     // Homing moved the joints before it failed: a fault, with what the limb really did.
-    if (backend.plant != nullptr) r.truth = plant_truth(*backend.plant, &board.limits);
+    ext.backend_stopped(board, r);
     const bool stopped = referencing.failure == homing_failure_name(HomingFailure::kOperatorStop);
     r.end = stopped ? SessionEnd::kStopped : SessionEnd::kFault;
     r.reason = (stopped ? "stopped by a signal during homing: " : "homing failed: ") + referencing.why;
@@ -318,8 +244,8 @@ SessionResult run_session(const SessionOptions& o) {
   }
   if (o.home && !exercise) {
     // --home alone: the joints are homed, nothing else is asked for.
-    backend.hardware->stop();
-    if (backend.plant != nullptr) r.truth = plant_truth(*backend.plant, &board.limits);
+    hardware->stop();
+    ext.backend_stopped(board, r);
     r.end = SessionEnd::kCompleted;
     if (!o.out_dir.empty()) write_session_files(o.out_dir, r);
     return r;
@@ -336,7 +262,7 @@ SessionResult run_session(const SessionOptions& o) {
       try {
         player = make_exercise_player(*exercise, *posture, exercise_limits(board, *posture), s0.q_rad);
       } catch (const std::exception& e) {
-        backend.hardware->stop();
+        hardware->stop();
         return refuse(std::string("exercise refused: ") + e.what());
       }
     }
@@ -344,7 +270,7 @@ SessionResult run_session(const SessionOptions& o) {
   // Before the checks below, whose cost grows with the session's length.
   const SessionLength length = session_length(o, CyclePlan{}.settle_s, player.get(), r.exercise);
   if (auto why = session_length_refusal(board, length.planned_s, length.origin)) {
-    backend.hardware->stop();
+    hardware->stop();
     return refuse(*why);
   }
   if (player) {
@@ -359,7 +285,7 @@ SessionResult run_session(const SessionOptions& o) {
         throw ExerciseRefused(*why);
       }
     } catch (const std::exception& e) {
-      backend.hardware->stop();
+      hardware->stop();
       return refuse(std::string("exercise refused: ") + e.what());
     }
   }
@@ -384,21 +310,22 @@ SessionResult run_session(const SessionOptions& o) {
 
   // A cap on the session's length, so a lifecycle that never ends cannot run forever.
   const double planned_s = session_length(o, plan.settle_s, player.get(), r.exercise).planned_s;
-  if (auto why = event_after_end(o, planned_s)) {
-    backend.hardware->stop();
+  if (auto why = ext.event_after_end(planned_s)) {
+    hardware->stop();
     return refuse(*why);
   }
   if (auto why = duration_beyond_end(o, planned_s)) {
-    std::fprintf(stderr, "llrr-firmware: warning: %s\n", why->c_str());
+    std::fprintf(stderr, "%s%s\n", warning_prefix.c_str(), why->c_str());
     r.warnings.push_back(*why);
   }
   // Room for a stop and the observation after a fault, whenever it comes.
   const double cap_s = planned_s + 5.0 + o.observe_after_fault_s;
   const auto max_cycles = static_cast<std::uint64_t>(std::ceil(cap_s * board.loop.rate_hz));
   if (!o.out_dir.empty()) {
-    const auto free_bytes = o.free_disk_bytes ? o.free_disk_bytes(o.out_dir) : free_disk_bytes(o.out_dir);
+    std::optional<std::uint64_t> free_bytes;
+    if (!ext.free_disk_bytes(o.out_dir, free_bytes)) free_bytes = free_disk_bytes(o.out_dir);
     if (auto why = telemetry_space_refusal(o.out_dir, max_cycles, free_bytes)) {
-      backend.hardware->stop();
+      hardware->stop();
       return refuse(*why);
     }
   }
@@ -418,46 +345,42 @@ SessionResult run_session(const SessionOptions& o) {
   r.telemetry_ring_capacity = telemetry->ring_capacity();
   if (r.realtime) {
     if (auto w = ring_sizing_warning(telemetry->ring_capacity(), board.loop.rate_hz)) {
-      std::fprintf(stderr, "llrr-firmware: warning: %s\n", w->c_str());
+      std::fprintf(stderr, "%s%s\n", warning_prefix.c_str(), w->c_str());
       r.warnings.push_back(*w);
     }
   }
-  if (o.stall_telemetry_consumer) telemetry->set_paused(true);
+  if (ext.stall_telemetry_consumer()) telemetry->set_paused(true);
 
   const hal::TimeNs period_ns = static_cast<hal::TimeNs>(std::llround(1e9 * period_s));
-  SessionHook hook(o, board, backend.plant, r.realtime ? nullptr : &vclock, period_ns, &supervisor, &cycle);
+  CoreHook hook(o.stop_signals, &cycle);
   LoopOptions lopt;
   lopt.rate_hz = board.loop.rate_hz;
   lopt.max_cycles = max_cycles;
   lopt.overrun_window_cycles = board.limits.overrun_window_cycles;
-  ControlLoop loop(lopt, clock, *backend.hardware, cycle, telemetry.get(), &hook);
+  ControlLoop loop(lopt, clock, *hardware, cycle, telemetry.get(), &hook);
 
   // The writer thread starts first so it does not inherit the loop's real-time priority.
   if (const std::string w = telemetry->start(); !w.empty()) {
-    std::fprintf(stderr, "llrr-firmware: warning: %s\n", w.c_str());
+    std::fprintf(stderr, "%s%s\n", warning_prefix.c_str(), w.c_str());
     r.warnings.push_back(w);
   }
-  // On the real clock, setting up took real time that the simulated limb would have spent
-  // falling with its drives off; put the simulated limb back at rest so the session starts
-  // where the exercise was planned from (the plant's time origin is the loop's first read).
-  // Not after homing: the restart would put the encoders back to their power-up counts.
-  if (backend.plant != nullptr && r.realtime && referencing.method != "homing") backend.plant->start();
   if (r.realtime) {
     RealtimeRequest rq;
     rq.fifo_priority = board.loop.fifo_priority;
     rq.cpu = board.loop.cpu;
     const RealtimeReport rep = apply_realtime(rq);
     if (!rep.warning.empty()) {
-      std::fprintf(stderr, "llrr-firmware: warning: %s\n", rep.warning.c_str());
+      std::fprintf(stderr, "%s%s\n", warning_prefix.c_str(), rep.warning.c_str());
       r.warnings.push_back(rep.warning);
     }
   }
-  if (o.probe != nullptr) o.probe->before_first_cycle(backend.plant);
+  hook.set_next(ext.cycle_hook(SessionLoopContext{board, supervisor, r.realtime ? nullptr : &vclock, period_ns,
+                                                   r.realtime, referencing.method}));
   const bool within_cap = loop.run();
   const hal::TimeNs end_ns = clock.now();
-  backend.hardware->stop();
-  if (hal::CanBusReport bus; backend.hardware->can_report(bus)) r.can = bus;
-  if (backend.plant != nullptr) r.truth = plant_truth(*backend.plant, &board.limits);
+  hardware->stop();
+  if (hal::CanBusReport bus; hardware->can_report(bus)) r.can = bus;
+  ext.backend_stopped(board, r);
   telemetry->set_paused(false);
   telemetry->stop();
 
@@ -481,20 +404,6 @@ SessionResult run_session(const SessionOptions& o) {
   for (std::size_t k = 0; k < supervisor.fault_count(); ++k) {
     const FaultRecord& f = supervisor.faults()[k];
     r.faults.push_back({f.code, f.joint, static_cast<double>(f.t_ns - loop.start_ns()) * 1e-9, f.value});
-  }
-  for (const auto& p : hook.injections()) {
-    InjectionOutcome out;
-    out.spec = p.injection.spec;
-    if (p.applied) {
-      out.t_inject_s = p.t_applied_s;
-      for (const SessionFault& f : r.faults) {
-        if (f.t_s + 1e-9 >= p.t_applied_s) {
-          out.t_detect_s = f.t_s;
-          break;
-        }
-      }
-    }
-    r.injections.push_back(out);
   }
   r.final_state = supervisor.state();
   r.telemetry_dropped = telemetry->dropped();
@@ -535,6 +444,7 @@ SessionResult run_session(const SessionOptions& o) {
       r.reason = "drive enable refused: " + describe_enable_block(cycle.start_refusal(), board.limits);
     }
   }
+  ext.finish(r);
   note_telemetry_loss(r);
   if (telemetry->write_failed()) {
     note_write_failure(r, telemetry->write_error());
