@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "firmware/loop/overrun_window.h"
+#include "hal/angle_counts.h"
 #include "sim/params/robot_params_yaml.h"
 
 namespace llrr::firmware {
@@ -403,8 +404,8 @@ double stall_current_A(const BoardConfig& board, std::size_t joint) noexcept {
 
 double joint_sensor_tolerance_floor_rad(const JointSensorBoardConfig& s, std::size_t joint,
                                         std::int64_t counts_per_motor_rev, double gear_ratio) noexcept {
-  const double sensor_rad = 2.0 * std::numbers::pi / static_cast<double>(std::int64_t{1} << s.bits[joint]);
-  const double motor_rad = 2.0 * std::numbers::pi / (static_cast<double>(counts_per_motor_rev) * gear_ratio);
+  const double sensor_rad = hal::rad_per_count(hal::joint_sensor_counts_per_rev(s.bits[joint]));
+  const double motor_rad = hal::encoder_rad_per_count(static_cast<double>(counts_per_motor_rev), gear_ratio);
   return s.backlash_rad + 2.0 * (sensor_rad + motor_rad);
 }
 

@@ -3,13 +3,14 @@
 #include <cmath>
 #include <limits>
 
+#include "hal/angle_counts.h"
+
 namespace llrr::firmware {
 
 JointEstimator::JointEstimator(const EstimatorConfig& config) noexcept : config_(config) {
-  constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
   for (std::size_t j = 0; j < hal::kJointCount; ++j) {
     const double dir = config_.direction[j] < 0 ? -1.0 : 1.0;
-    rad_per_count_[j] = dir * kTwoPi / (config_.counts_per_motor_rev * config_.gear_ratio[j]);
+    rad_per_count_[j] = dir * hal::encoder_rad_per_count(config_.counts_per_motor_rev, config_.gear_ratio[j]);
     torque_per_amp_[j] = dir * config_.gear_ratio[j] * config_.torque_constant_Nm_A[j];
     observer_[j].configure(config_.velocity_bandwidth_Hz, config_.velocity_damping);
   }

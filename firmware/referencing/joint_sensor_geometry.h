@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <numbers>
 
+#include "hal/angle_counts.h"
 #include "hal/types.h"
 
 namespace llrr::firmware {
@@ -34,7 +35,7 @@ struct JointSensorGeometry {
 // Model angle (rad) of a raw reading. Real-time.
 inline double joint_sensor_angle_rad(const JointSensorJoint& g, std::uint16_t raw) noexcept {
   const std::int64_t n = std::int64_t{1} << g.bits;
-  const double rad_per_count = 2.0 * std::numbers::pi / static_cast<double>(n);
+  const double rad_per_count = hal::rad_per_count(static_cast<double>(n));
   const std::int64_t delta = static_cast<std::int64_t>(raw) - static_cast<std::int64_t>(g.zero_offset_counts);
   double q = static_cast<double>(g.direction) * static_cast<double>(delta) * rad_per_count;
   // Into [centre - pi, centre + pi): one revolution around the hard range.
@@ -47,8 +48,7 @@ inline double joint_sensor_angle_rad(const JointSensorJoint& g, std::uint16_t ra
 // For tests and for checking a board's zero offsets; real-time safe.
 inline std::uint16_t joint_sensor_raw(const JointSensorJoint& g, double q_rad) noexcept {
   const std::int64_t n = std::int64_t{1} << g.bits;
-  const double counts_per_rad = static_cast<double>(n) / (2.0 * std::numbers::pi);
-  const auto c = static_cast<std::int64_t>(std::llround(q_rad * counts_per_rad));
+  const auto c = static_cast<std::int64_t>(std::llround(q_rad * hal::counts_per_rad(static_cast<double>(n))));
   std::int64_t raw = (static_cast<std::int64_t>(g.zero_offset_counts) + g.direction * c) % n;
   if (raw < 0) raw += n;
   return static_cast<std::uint16_t>(raw);
@@ -56,7 +56,7 @@ inline std::uint16_t joint_sensor_raw(const JointSensorJoint& g, double q_rad) n
 
 // One count of the sensor, rad.
 inline double joint_sensor_resolution_rad(const JointSensorJoint& g) noexcept {
-  return 2.0 * std::numbers::pi / static_cast<double>(std::int64_t{1} << g.bits);
+  return hal::rad_per_count(hal::joint_sensor_counts_per_rev(g.bits));
 }
 
 }  // namespace llrr::firmware

@@ -3,13 +3,15 @@
 #include <cmath>
 #include <numbers>
 
+#include "hal/angle_counts.h"
+
 namespace llrr::firmware {
 
 void JointSensorReferencer::configure(const JointSensorGeometry& geometry, const EstimatorConfig& estimator) noexcept {
   geometry_ = geometry;
   for (std::size_t j = 0; j < hal::kJointCount; ++j) {
     const double dir = estimator.direction[j] < 0 ? -1.0 : 1.0;
-    rad_per_count_[j] = dir * 2.0 * std::numbers::pi / (estimator.counts_per_motor_rev * estimator.gear_ratio[j]);
+    rad_per_count_[j] = dir * hal::encoder_rad_per_count(estimator.counts_per_motor_rev, estimator.gear_ratio[j]);
     zero_[j] = estimator.zero_offset_counts[j];
   }
   referenced_ = {};

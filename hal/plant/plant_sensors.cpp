@@ -3,10 +3,11 @@
 #include <cmath>
 #include <numbers>
 
+#include "hal/angle_counts.h"
 namespace llrr::hal::plant {
 
 std::int32_t encoder_counts(const EncoderModel& e, double q_rad) noexcept {
-  const double per_rad = e.gear_ratio * static_cast<double>(e.counts_per_motor_rev) / (2.0 * std::numbers::pi);
+  const double per_rad = encoder_counts_per_joint_rad(static_cast<double>(e.counts_per_motor_rev), e.gear_ratio);
   const auto steps = static_cast<std::int64_t>(std::llround(q_rad * per_rad));
   // Unsigned arithmetic wraps modulo 2^32 like the drive's counter; the cast back is
   // two's complement (well defined since C++20).
@@ -16,7 +17,7 @@ std::int32_t encoder_counts(const EncoderModel& e, double q_rad) noexcept {
 }
 
 double encoder_angle_rad(const EncoderModel& e, std::int32_t counts) noexcept {
-  const double per_rad = e.gear_ratio * static_cast<double>(e.counts_per_motor_rev) / (2.0 * std::numbers::pi);
+  const double per_rad = encoder_counts_per_joint_rad(static_cast<double>(e.counts_per_motor_rev), e.gear_ratio);
   const auto rel = static_cast<std::int32_t>(static_cast<std::uint32_t>(counts) -
                                              static_cast<std::uint32_t>(e.zero_offset_counts));
   return static_cast<double>(e.direction) * static_cast<double>(rel) / per_rad;
@@ -24,7 +25,7 @@ double encoder_angle_rad(const EncoderModel& e, std::int32_t counts) noexcept {
 
 std::uint16_t joint_sensor_raw(int bits, std::int32_t zero_offset_counts, int direction, double angle_rad) noexcept {
   const std::int64_t n = std::int64_t{1} << bits;
-  const std::int64_t steps = std::llround(angle_rad * static_cast<double>(n) / (2.0 * std::numbers::pi));
+  const std::int64_t steps = std::llround(angle_rad * counts_per_rad(static_cast<double>(n)));
   const std::int64_t v = (static_cast<std::int64_t>(zero_offset_counts) + direction * steps) % n;
   return static_cast<std::uint16_t>(v < 0 ? v + n : v);
 }

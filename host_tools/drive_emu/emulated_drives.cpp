@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "hal/angle_counts.h"
 #include "hal/can_protocol/emcy_codes.h"
 #include "hal/can_protocol/sequence.h"
 
@@ -211,8 +212,8 @@ void EmulatedDrives::apply_injections(double t_s, std::vector<hal::CanFrame>& ou
     std::int32_t counts = p.encoder_glitches[i].counts;
     if (counts == 0) {
       const auto& e = config_.plant.encoders[j];
-      const double per_rad = static_cast<double>(e.counts_per_motor_rev) * config_.plant.robot.drives[j].gear_ratio /
-                             (2.0 * std::numbers::pi);
+      const double per_rad = hal::encoder_counts_per_joint_rad(static_cast<double>(e.counts_per_motor_rev),
+                                                               config_.plant.robot.drives[j].gear_ratio);
       counts = static_cast<std::int32_t>(std::lround(kDefaultGlitchRad * per_rad));
     }
     plant_->inject_encoder_offset(j, counts);

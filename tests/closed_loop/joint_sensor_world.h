@@ -21,6 +21,7 @@
 #include "firmware/config/board_config.h"
 #include "hal/plant/plant_hardware.h"
 #include "hal/robot_hardware.h"
+#include "hal/angle_counts.h"
 
 namespace llrr::firmware::test {
 
@@ -30,7 +31,7 @@ inline void give_joint_sensors(BoardConfig& b, double tolerance_deg = 1.0) {
   JointSensorBoardConfig s;
   for (std::size_t j = 0; j < 3; ++j) {
     const double mid = 0.5 * (b.limits.joints[j].hard_min_rad + b.limits.joints[j].hard_max_rad);
-    s.zero_offset_counts[j] = static_cast<std::int32_t>(8192 - std::lround(mid * 16384.0 / (2.0 * std::numbers::pi)));
+    s.zero_offset_counts[j] = static_cast<std::int32_t>(8192 - std::lround(mid * hal::counts_per_rad(16384.0)));
   }
   // The knee's sensor is mounted the other way round with its zero left as for the others, so
   // its raw reading wraps inside the knee's range: the conversion must still give one angle.
@@ -49,8 +50,8 @@ class JointSensorWorld final : public hal::RobotHardware {
   JointSensorWorld(std::unique_ptr<hal::RobotHardware> inner, const BoardConfig& board,
                    std::array<std::int32_t, 3> start_counts)
       : inner_(std::move(inner)), plant_(dynamic_cast<hal::PlantHardware*>(inner_.get())), sensors_(*board.joint_sensors),
-        counts_per_rad_(static_cast<double>(board.encoders.counts_per_motor_rev) * board.robot.drives[0].gear_ratio /
-                        (2.0 * std::numbers::pi)),
+        counts_per_rad_(hal::encoder_counts_per_joint_rad(static_cast<double>(board.encoders.counts_per_motor_rev),
+                                                          board.robot.drives[0].gear_ratio)),
         start_counts_(start_counts) {}
 
   bool start() override { return inner_->start(); }
@@ -133,14 +134,14 @@ class JointSensorWorld final : public hal::RobotHardware {
 
   std::uint16_t raw_of(std::size_t j, double q_rad) const {
     const std::int64_t n = std::int64_t{1} << sensors_.bits[j];
-    const auto c = static_cast<std::int64_t>(std::llround(q_rad * static_cast<double>(n) / (2.0 * std::numbers::pi)));
+    const auto c = static_cast<std::int64_t>(std::llround(q_rad * hal::counts_per_rad(static_cast<double>(n))));
     const std::int64_t raw = ((sensors_.zero_offset_counts[j] + sensors_.direction[j] * c) % n + n) % n;
     return static_cast<std::uint16_t>(raw);
   }
   // The nearest angle to the truth that reads `raw` (for the "shows" bookkeeping only).
   double angle_of(std::size_t j, std::uint16_t raw) const {
     const double n = static_cast<double>(std::int64_t{1} << sensors_.bits[j]);
-    double q = sensors_.direction[j] * (static_cast<double>(raw) - sensors_.zero_offset_counts[j]) * 2.0 * std::numbers::pi / n;
+    double q = sensors_.direction[j] * (static_cast<double>(raw) - sensors_.zero_offset_counts[j]) * hal::rad_per_count(n);
     const double truth = true_q(j);
     while (q - truth > std::numbers::pi) q -= 2.0 * std::numbers::pi;
     while (q - truth < -std::numbers::pi) q += 2.0 * std::numbers::pi;

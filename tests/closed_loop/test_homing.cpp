@@ -36,6 +36,7 @@
 #include "firmware/config/board_config.h"
 #include "tests/closed_loop/world_support.h"
 #include "tests/support/run_command.h"
+#include "hal/angle_counts.h"
 
 namespace llrr::firmware {
 namespace {
@@ -100,7 +101,7 @@ std::array<JointBounds, 3> joint_bounds(const BoardConfig& b) {
     JointBounds& jb = out[j];
     const auto& d = b.robot.drives[j];
     const HomingJointConfig& h = b.homing->joints[j];
-    jb.count_rad = 2.0 * std::numbers::pi / (static_cast<double>(b.encoders.counts_per_motor_rev) * d.gear_ratio);
+    jb.count_rad = hal::encoder_rad_per_count(static_cast<double>(b.encoders.counts_per_motor_rev), d.gear_ratio);
     // Links j.. carried by the joint; distances along the straight chain bound every pose's.
     double lever_kg_m = 0.0, inertia = 0.0, along = 0.0;
     for (std::size_t i = j; i < 3; ++i) {

@@ -16,6 +16,7 @@
 #include "firmware/config/board_config.h"
 #include "tests/closed_loop/joint_sensor_world.h"
 #include "tests/closed_loop/world_support.h"
+#include "hal/angle_counts.h"
 
 namespace llrr::firmware {
 namespace {
@@ -42,7 +43,7 @@ class Probe final : public SessionProbe {
 // What quantisation can hide of a difference between the two angles: two sensor counts and
 // two motor counts at the joint (the referencing sample's and the compared one's).
 double quantisation_rad() {
-  return 2.0 * (2.0 * std::numbers::pi / 16384.0) + 2.0 * (2.0 * std::numbers::pi / (4096.0 * 19.0));
+  return 2.0 * hal::rad_per_count(16384.0) + 2.0 * hal::encoder_rad_per_count(4096.0, 19.0);
 }
 
 struct Rig {
@@ -94,7 +95,7 @@ TEST(Referencing, FindsTheJointsFromAnArbitraryEncoderCountAndTheSessionComplete
   EXPECT_TRUE(r.faults.empty());
   // The estimate is the truth to half a sensor count (the referencing sample's rounding)
   // plus one motor count, in every cycle.
-  const double bound = 0.5 * 2.0 * std::numbers::pi / 16384.0 + 2.0 * std::numbers::pi / (4096.0 * 19.0) + 1e-12;
+  const double bound = 0.5 * hal::rad_per_count(16384.0) + hal::encoder_rad_per_count(4096.0, 19.0) + 1e-12;
   ASSERT_EQ(rig.probe.truth.size(), r.telemetry.size());
   double worst = 0.0;
   for (std::size_t k = 0; k < r.telemetry.size(); ++k) {

@@ -7,3 +7,4 @@ llrr_add_test(NAME test_hal_plant_world_noalloc SOURCES test_plant_world_noalloc
               LIBS llrr_hal_plant llrr_test_allocation_counter LABELS hal)
 llrr_add_test(NAME test_can_bus_classes SOURCES test_can_bus_classes.cpp
               LIBS llrr_hal_socketcan llrr_session_sim nlohmann_json::nlohmann_json LABELS hal socketcan)
+llrr_add_test(NAME test_angle_counts SOURCES test_angle_counts.cpp LIBS llrr_session llrr_hal_plant LABELS hal unit)

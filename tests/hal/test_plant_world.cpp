@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "hal/plant/plant_hardware.h"
+#include "hal/angle_counts.h"
 
 namespace llrr::hal {
 namespace {
@@ -50,7 +51,7 @@ Command all(bool enable, float duty) {
 
 // Counts per joint radian, from the board's encoder geometry and the gear (not the backend's).
 double counts_per_rad(const PlantHardwareConfig& c, std::size_t j) {
-  return static_cast<double>(c.encoders[j].counts_per_motor_rev) * c.robot.drives[j].gear_ratio / kTwoPi;
+  return encoder_counts_per_joint_rad(static_cast<double>(c.encoders[j].counts_per_motor_rev), c.robot.drives[j].gear_ratio);
 }
 
 // The sensor formula written out independently: zero + dir * round(a * 2^bits / 2pi) mod 2^bits.
@@ -198,7 +199,7 @@ TEST(PlantWorld, JointSensorNoiseHasTheConfiguredStatistics) {
   }
   PlantHardware hw(config_for(w));
   const int n = 4000;
-  const double per_count = 16384.0 / kTwoPi;
+  const double per_count = hal::counts_per_rad(joint_sensor_counts_per_rev(14));
   double sum = 0.0, sum2 = 0.0;
   Feedback fb;
   for (int k = 0; k < n + 2; ++k) {

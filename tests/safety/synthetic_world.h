@@ -9,13 +9,14 @@
 
 #include "firmware/safety/supervisor.h"
 #include "hal/types.h"
+#include "hal/angle_counts.h"
 
 namespace llrr::firmware::test {
 
 inline constexpr hal::TimeNs kPeriod_ns = 1'000'000;  // 1 kHz
 inline constexpr double kPeriod_s = 1e-3;
 // 4096 counts per motor revolution through a 19:1 gearbox.
-inline constexpr double kCountsPerRad = 4096.0 * 19.0 / (2.0 * 3.14159265358979323846);
+inline constexpr double kCountsPerRad = hal::encoder_counts_per_joint_rad(4096.0, 19.0);
 
 // The drive train of sim::DriveParams' defaults.
 inline MotorModel test_motor() {

@@ -8,6 +8,7 @@
 
 #include "firmware/safety/frozen_encoder.h"
 #include "tests/safety/plant_rig.h"
+#include "hal/angle_counts.h"
 
 namespace llrr::firmware {
 namespace {
@@ -143,7 +144,7 @@ TEST(FrozenEncoder, APlusMinusOneDitherOfAFrozenEncoderIsCaught) {
 // sample; a standing joint whose count dithers shows no back-EMF travel.
 TEST(FrozenEncoder, TheDitherBandDoesNotCatchARealSlowMotionOrAStandingJoint) {
   const MotorModel m = test::PlantRig().motor(1);
-  const double qd = 2.0 * 3.14159265358979 / (4096.0 * m.gear_ratio) / kDt;  // one count per cycle
+  const double qd = hal::encoder_rad_per_count(4096.0, m.gear_ratio) / kDt;  // one count per cycle
   FrozenEncoderDetector slow = detector(m);
   slow.update(true, 100, qd, 0.0, std::nan(""), kDt);
   for (int k = 1; k <= 200; ++k) {

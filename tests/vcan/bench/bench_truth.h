@@ -19,6 +19,7 @@
 #include "hal/can_protocol/drive_protocol.h"
 #include "hal/plant/plant_hardware.h"
 #include "host_tools/drive_emu/emulated_drives.h"
+#include "hal/angle_counts.h"
 
 namespace llrr::bench {
 
@@ -106,9 +107,9 @@ inline std::array<double, 3> referenced_estimate_bound_deg(const tools::Emulator
     double motion = 0.0;
     for (std::size_t c = 4; c < q.size(); ++c) motion = std::max(motion, std::fabs(q[c] - q[c - 4]));
     const int bits = cfg.plant.world ? cfg.plant.world->joint_sensors[j].bits : 14;
-    const double sensor_rad = 2.0 * std::numbers::pi / static_cast<double>(1 << bits);
-    const double count_rad = 2.0 * std::numbers::pi / (static_cast<double>(cfg.plant.encoders[j].counts_per_motor_rev) *
-                                                       cfg.plant.robot.drives[j].gear_ratio);
+    const double sensor_rad = hal::rad_per_count(hal::joint_sensor_counts_per_rev(bits));
+    const double count_rad = hal::encoder_rad_per_count(static_cast<double>(cfg.plant.encoders[j].counts_per_motor_rev),
+                                                        cfg.plant.robot.drives[j].gear_ratio);
     b[j] = (0.5 * sensor_rad + count_rad + motion) * kDegPerRad + 1e-9;
   }
   return b;

@@ -18,6 +18,7 @@
 #include "tests/vcan/bench/bench_describe.h"
 #include "tests/vcan/bench/bench_support.h"
 #include "tests/vcan/bench/bench_truth.h"
+#include "hal/angle_counts.h"
 
 namespace llrr {
 namespace {
@@ -81,9 +82,8 @@ TEST(BenchWorld, OffNeutralStartAndCountersAnywhereReferenceOverCanAndTrackTheTr
   }
   // The knee's counter did cross the wire's 24-bit wrap: it started 608 counts below it and
   // the knee extended (counts up) by more than that.
-  const double knee_counts_per_rad = static_cast<double>(cfg.plant.encoders[1].counts_per_motor_rev) *
-                                     cfg.plant.robot.drives[1].gear_ratio /
-                                     (2.0 * std::numbers::pi);
+  const double knee_counts_per_rad = hal::encoder_counts_per_joint_rad(
+      static_cast<double>(cfg.plant.encoders[1].counts_per_motor_rev), cfg.plant.robot.drives[1].gear_ratio);
   double knee_max_rad = cmds.front().q_true_rad[1];
   for (const auto& c : cmds) knee_max_rad = std::max(knee_max_rad, c.q_true_rad[1]);
   EXPECT_GT((knee_max_rad - q0_deg[1] / bench::kDegPerRad) * knee_counts_per_rad, 608.0);
