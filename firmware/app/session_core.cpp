@@ -20,6 +20,7 @@
 #include "firmware/exercise/feasibility.h"
 #include "firmware/exercise/posture.h"
 #include "firmware/exercise/validation.h"
+#include "firmware/loop/control_loop.h"
 #include "firmware/loop/monotonic_clock.h"
 #include "firmware/loop/realtime_setup.h"
 #include "firmware/loop/virtual_clock.h"

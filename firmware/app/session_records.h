@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-#include "firmware/app/session.h"
+#include "firmware/app/session_core.h"
 #include "firmware/config/board_config.h"
 #include "firmware/telemetry/telemetry_writer.h"
 

@@ -4,7 +4,7 @@
 // Not real-time.
 #include <string>
 
-#include "firmware/app/session.h"
+#include "firmware/app/session_core.h"
 
 namespace llrr::firmware {
 

@@ -9,7 +9,7 @@
 # be given its layer here.
 
 set(LLRR_LAYERS model files cli plant hal hal_plant firmware plant_backend firmware_app
-    firmware_app_sim drive_emu host_tools)
+    firmware_app_sim controller drive_emu host_tools)
 
 # What sim/, hal/ and firmware/ share: the YAML reader, the robot's parameters, rigid-body
 # dynamics and kinematics, anthropometry (llrr_model). A leaf.
@@ -37,31 +37,39 @@ set(LLRR_LAYER_firmware_MAY firmware hal model files cli)
 # (llrr_plant_backend).
 set(LLRR_LAYER_plant_backend_PATHS firmware/plant_backend/)
 set(LLRR_LAYER_plant_backend_MAY plant_backend firmware hal hal_plant plant model files cli)
-# llrr-firmware's session (llrr_firmware_app). It includes its simulation add-on's headers,
-# but only the add-on includes the plant.
+# The session core (llrr_session) and the command line both programs share (llrr_session_cli):
+# backend-agnostic, never the simulation add-on, the plant backend or the plant.
 set(LLRR_LAYER_firmware_app_PATHS firmware/app/)
-set(LLRR_LAYER_firmware_app_MAY firmware_app firmware_app_sim plant_backend firmware hal model files cli)
+set(LLRR_LAYER_firmware_app_MAY firmware_app firmware hal model files cli)
 # The simulation add-on of firmware/app/: the files of it that may include hal/plant/ and the
 # plant. Listed one by one; a new add-on file or folder goes here.
 set(LLRR_LAYER_firmware_app_sim_PATHS
     firmware/app/backend_factory.h firmware/app/backend_factory.cpp
-    firmware/app/plant_truth.h firmware/app/plant_truth.cpp)
+    firmware/app/plant_truth.cpp
+    firmware/app/injection.h firmware/app/injection.cpp
+    firmware/app/report_tool.h firmware/app/report_tool.cpp
+    firmware/app/session.h firmware/app/session_sim.cpp
+    firmware/app/main.cpp)
 set(LLRR_LAYER_firmware_app_sim_MAY
     firmware_app_sim firmware_app plant_backend firmware hal hal_plant plant model files cli)
+# llrr-controller, the robot program: the session core alone.
+set(LLRR_LAYER_controller_PATHS firmware/controller/)
+set(LLRR_LAYER_controller_MAY controller firmware_app firmware hal model files cli)
 # llrr-drive-emu: the drives and the plant on a CAN bus; the plant built as llrr-firmware's
 # is (plant_backend), never firmware/app/.
 set(LLRR_LAYER_drive_emu_PATHS host_tools/drive_emu/)
 set(LLRR_LAYER_drive_emu_MAY drive_emu plant_backend firmware hal hal_plant plant model files cli)
 # The other host tools: on top, they may include every layer.
 set(LLRR_LAYER_host_tools_PATHS host_tools/)
-set(LLRR_LAYER_host_tools_MAY host_tools drive_emu firmware_app firmware_app_sim plant_backend firmware
+set(LLRR_LAYER_host_tools_MAY host_tools drive_emu controller firmware_app firmware_app_sim plant_backend firmware
     hal hal_plant plant model files cli)
 
 # Libraries: the layer(s) their sources must lie in, the project libraries their link
 # closure (everything they link, directly or not) may contain (_MAY) and must (_MUST). Targets absent from a build
 # (llrr_hal_socketcan off Linux) are skipped.
 set(LLRR_LAYER_TARGETS llrr_model llrr_files llrr_cli llrr_sim llrr_hal llrr_can_protocol
-    llrr_hal_socketcan llrr_hal_plant llrr_firmware llrr_plant_backend llrr_drive_emu llrr-drive-emu)
+    llrr_hal_socketcan llrr_hal_plant llrr_firmware llrr_plant_backend llrr_session llrr_session_cli
+    llrr_session_sim llrr-firmware llrr-controller llrr_drive_emu llrr-drive-emu)
 set(_no_plant llrr_hal llrr_can_protocol llrr_hal_socketcan llrr_model llrr_files llrr_cli)
 set(LLRR_TARGET_llrr_model_LAYERS model)
 set(LLRR_TARGET_llrr_model_MAY "")
@@ -83,6 +91,18 @@ set(LLRR_TARGET_llrr_firmware_LAYERS firmware)
 set(LLRR_TARGET_llrr_firmware_MAY ${_no_plant})
 set(LLRR_TARGET_llrr_plant_backend_LAYERS plant_backend)
 set(LLRR_TARGET_llrr_plant_backend_MAY llrr_firmware llrr_hal_plant llrr_sim ${_no_plant})
+# The session core and the robot program link no simulation; llrr-firmware's session does.
+set(LLRR_TARGET_llrr_session_LAYERS firmware_app)
+set(LLRR_TARGET_llrr_session_MAY llrr_firmware ${_no_plant})
+set(LLRR_TARGET_llrr_session_cli_LAYERS firmware_app)
+set(LLRR_TARGET_llrr_session_cli_MAY llrr_session llrr_firmware ${_no_plant})
+set(LLRR_TARGET_llrr_session_sim_LAYERS firmware_app_sim)
+set(LLRR_TARGET_llrr_session_sim_MAY llrr_session llrr_plant_backend llrr_firmware llrr_hal_plant llrr_sim ${_no_plant})
+set(LLRR_TARGET_llrr-firmware_LAYERS firmware_app_sim)
+set(LLRR_TARGET_llrr-firmware_MAY llrr_session_sim llrr_session_cli llrr_session llrr_plant_backend llrr_firmware
+    llrr_hal_plant llrr_sim ${_no_plant})
+set(LLRR_TARGET_llrr-controller_LAYERS controller)
+set(LLRR_TARGET_llrr-controller_MAY llrr_session_cli llrr_session llrr_firmware ${_no_plant})
 set(LLRR_TARGET_llrr_drive_emu_LAYERS drive_emu)
 set(LLRR_TARGET_llrr_drive_emu_MAY llrr_plant_backend llrr_firmware llrr_hal_plant llrr_sim ${_no_plant})
 set(LLRR_TARGET_llrr-drive-emu_LAYERS drive_emu)

@@ -6,4 +6,4 @@
 #include "sim/drive/friction.h"
 #include "hal/plant/plant_hardware.h"
 #include "host_tools/plot/plot.h"
-#include "firmware/app/session.h"
+#include "firmware/app/session_core.h"
