@@ -54,7 +54,7 @@ endfunction()
 
 if(LLRR_BUILD_TESTS)
   add_subdirectory(support)
-  foreach(_dir sim host_tools hal firmware safety closed_loop can vcan layering)
+  foreach(_dir sim host_tools hal firmware safety closed_loop can vcan layering package)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_dir}/CMakeLists.txt)
       add_subdirectory(${_dir})
     endif()

@@ -34,7 +34,8 @@ SessionCli add_session_options(CLI::App& app, SessionCoreOptions& o, const Sessi
   app.add_option("--board", o.board_path, "board file, e.g. boards/sim/board.yaml")->required()->check(cli::non_empty());
   c.exercise = app.add_option("--exercise", o.exercise, "built-in exercise (cpm-knee, gait, ...) or an exercise YAML file")
                    ->check(cli::non_empty());
-  app.add_option("--out", o.out_dir, text.out_help)->required()->check(cli::non_empty());
+  c.out = app.add_option("--out", o.out_dir, text.out_help)->check(cli::non_empty());
+  if (text.out_required) c.out->required();
   app.add_option("--duration", o.duration_s, "end the session (with a soft stop) after S seconds")
       ->check(cli::finite_in(0.001, 86400.0));
   app.add_option("--observe-after-fault", o.observe_after_fault_s,

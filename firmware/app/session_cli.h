@@ -13,6 +13,7 @@ namespace llrr::firmware {
 // What the shared options leave to be applied after parsing.
 struct SessionCli {
   CLI::Option* exercise = nullptr;
+  CLI::Option* out = nullptr;
   CLI::Option* guidance = nullptr;
   double guidance_percent = 0.0;
 };
@@ -20,6 +21,7 @@ struct SessionCli {
 struct SessionCliText {
   const char* out_help;       // --out: what the directory receives
   bool realtime_default_on;   // the robot: --realtime is the default, --no-realtime for a bench in virtual time
+  bool out_required = true;   // false: the program has another way to name it (llrr-controller --sessions-dir)
 };
 
 // --board, --exercise, --patient, --controller, --guidance, --duration, --out, --realtime,

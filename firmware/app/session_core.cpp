@@ -339,6 +339,8 @@ SessionResult run_session_core(const SessionCoreOptions& o, SessionExtension* ex
     t.keep_in_memory = o.keep_telemetry;
     t.expected_records = o.keep_telemetry ? static_cast<std::size_t>(max_cycles) : 0;
     configure_records(t, board, r.realtime);
+    // In real time the writer keeps off the loop's CPU (the loop thread is pinned there).
+    if (r.realtime) t.avoid_cpu = board.loop.cpu;
     telemetry = std::make_unique<TelemetryWriter>(t);
   } catch (const std::exception& e) {
     return refuse(e.what());
@@ -365,19 +367,24 @@ SessionResult run_session_core(const SessionCoreOptions& o, SessionExtension* ex
     std::fprintf(stderr, "%s%s\n", warning_prefix.c_str(), w.c_str());
     r.warnings.push_back(w);
   }
+  hook.set_next(ext.cycle_hook(SessionLoopContext{board, supervisor, r.realtime ? nullptr : &vclock, period_ns,
+                                                   r.realtime, referencing.method}));
+  bool within_cap = false;
   if (r.realtime) {
+    // The loop gets a thread of its own, created with SCHED_FIFO on the board's CPU, its stack
+    // prefaulted and memory locked before the first cycle; this thread and the writer stay at
+    // normal priority elsewhere.
     RealtimeRequest rq;
     rq.fifo_priority = board.loop.fifo_priority;
     rq.cpu = board.loop.cpu;
-    const RealtimeReport rep = apply_realtime(rq);
+    const RealtimeReport rep = run_realtime_thread(rq, [&] { within_cap = loop.run(); });
     if (!rep.warning.empty()) {
       std::fprintf(stderr, "%s%s\n", warning_prefix.c_str(), rep.warning.c_str());
       r.warnings.push_back(rep.warning);
     }
+  } else {
+    within_cap = loop.run();
   }
-  hook.set_next(ext.cycle_hook(SessionLoopContext{board, supervisor, r.realtime ? nullptr : &vclock, period_ns,
-                                                   r.realtime, referencing.method}));
-  const bool within_cap = loop.run();
   const hal::TimeNs end_ns = clock.now();
   hardware->stop();
   if (hal::CanBusReport bus; hardware->can_report(bus)) r.can = bus;
