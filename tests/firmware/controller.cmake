@@ -13,3 +13,9 @@ add_test(NAME controller_links_no_simulation
          COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DCLEAN=$<TARGET_FILE:llrr-controller>
                  -DCONTROL=$<TARGET_FILE:llrr-firmware> -P ${CMAKE_CURRENT_SOURCE_DIR}/scripts/no_simulation_symbols.cmake)
 set_tests_properties(controller_links_no_simulation PROPERTIES LABELS "firmware")
+
+# --sessions-dir: one new folder per session, named by its UTC start.
+llrr_add_test(NAME test_session_dir
+  SOURCES test_session_dir.cpp
+  LIBS llrr_session_dir
+  LABELS unit firmware)

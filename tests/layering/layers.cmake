@@ -69,7 +69,7 @@ set(LLRR_LAYER_host_tools_MAY host_tools drive_emu controller firmware_app firmw
 # (llrr_hal_socketcan off Linux) are skipped.
 set(LLRR_LAYER_TARGETS llrr_model llrr_files llrr_cli llrr_sim llrr_hal llrr_can_protocol
     llrr_hal_socketcan llrr_hal_plant llrr_firmware llrr_plant_backend llrr_session llrr_session_cli
-    llrr_session_sim llrr-firmware llrr-controller llrr_target_check llrr_drive_emu llrr-drive-emu)
+    llrr_session_sim llrr-firmware llrr-controller llrr_target_check llrr_session_dir llrr_drive_emu llrr-drive-emu)
 set(_no_plant llrr_hal llrr_can_protocol llrr_hal_socketcan llrr_model llrr_files llrr_cli)
 set(LLRR_TARGET_llrr_model_LAYERS model)
 set(LLRR_TARGET_llrr_model_MAY "")
@@ -102,7 +102,10 @@ set(LLRR_TARGET_llrr-firmware_LAYERS firmware_app_sim)
 set(LLRR_TARGET_llrr-firmware_MAY llrr_session_sim llrr_session_cli llrr_session llrr_plant_backend llrr_firmware
     llrr_hal_plant llrr_sim ${_no_plant})
 set(LLRR_TARGET_llrr-controller_LAYERS controller)
-set(LLRR_TARGET_llrr-controller_MAY llrr_session_cli llrr_session llrr_target_check llrr_firmware ${_no_plant})
+set(LLRR_TARGET_llrr-controller_MAY llrr_session_cli llrr_session llrr_target_check llrr_session_dir llrr_firmware
+    ${_no_plant})
+set(LLRR_TARGET_llrr_session_dir_LAYERS controller)
+set(LLRR_TARGET_llrr_session_dir_MAY "")
 # The robot's target check (--check): firmware on the SocketCAN side, no simulation.
 set(LLRR_TARGET_llrr_target_check_LAYERS firmware)
 set(LLRR_TARGET_llrr_target_check_MAY llrr_firmware ${_no_plant})
