@@ -1,14 +1,15 @@
 # The robot's Debian package, llrr-controller_<version>_<arch>.deb (CPack DEB): the robot
 # program, the robot board's files as conffiles under /etc/llrr, the session service, the CAN
-# bring-up and the service account. Only llrr-controller is installed: host tools, tests and
-# the simulator never reach the robot. `cmake --workflow --preset package-amd64` (or
+# bring-up and the service account. Only llrr-controller and llrr-rtcheck are installed: host
+# tools, tests and the simulator never reach the robot. `cmake --workflow --preset package-amd64` (or
 # package-arm64, package-armhf) builds it into build/package-<arch>/.
 if(NOT TARGET llrr-controller)
   return()
 endif()
 
 set(_board ${LLRR_ROOT}/boards/llrr-controller)
-install(TARGETS llrr-controller RUNTIME DESTINATION bin)
+# llrr-rtcheck: the loop's pacing with an empty cycle, to judge the robot's kernel (firmware/rtcheck/).
+install(TARGETS llrr-controller llrr-rtcheck RUNTIME DESTINATION bin)
 # Absolute destinations: the package's own layout, whatever the install prefix.
 install(FILES ${_board}/board.yaml ${_board}/robot.yaml ${_board}/can.yaml ${_board}/llrr.dbc
         DESTINATION /etc/llrr)

@@ -23,7 +23,7 @@ deb="$work/out/llrr-controller_${version}_amd64.deb"
 
 # Contents: the program, the board as conffiles, the service, the CAN bring-up, the account.
 contents=$(dpkg-deb --contents "$deb" | awk '{print $NF}' | sed 's#^\./#/#')
-for f in /usr/bin/llrr-controller /etc/llrr/board.yaml /etc/llrr/robot.yaml /etc/llrr/can.yaml \
+for f in /usr/bin/llrr-controller /usr/bin/llrr-rtcheck /etc/llrr/board.yaml /etc/llrr/robot.yaml /etc/llrr/can.yaml \
          /etc/llrr/llrr.dbc /etc/llrr/patient.yaml /lib/systemd/system/llrr-controller@.service \
          /lib/systemd/network/80-llrr-can0.network /lib/systemd/network/80-llrr-can0.link \
          /usr/lib/sysusers.d/llrr.conf /usr/share/doc/llrr-controller/copyright; do
