@@ -38,6 +38,11 @@ SessionCli add_session_options(CLI::App& app, SessionCoreOptions& o, const Sessi
   if (text.out_required) c.out->required();
   app.add_option("--duration", o.duration_s, "end the session (with a soft stop) after S seconds")
       ->check(cli::finite_in(0.001, 86400.0));
+  app.add_option("--observe-after-end", o.observe_after_end_s,
+                 "keep the loop running S seconds once the drives went off at the end of a session (after the rest "
+                 "move and the lowering), so the record (and on the plant summary.json's truth) shows what the leg "
+                 "does then; [0, 30], default 0")
+      ->check(cli::finite_in(0.0, 30.0));
   app.add_option("--observe-after-fault", o.observe_after_fault_s,
                  "keep the loop running S seconds once a fault has latched (after its controlled stop), the drives as "
                  "the reaction leaves them, so the record shows the aftermath; (0, 30], default 0.2")

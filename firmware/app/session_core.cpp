@@ -11,6 +11,7 @@
 #include "firmware/app/session_extension.h"
 #include "firmware/app/session_records.h"
 #include "firmware/app/session_report.h"
+#include "firmware/config/rest_pose.h"
 #include "firmware/config/session_bounds.h"
 #include "firmware/control/controller_factory.h"
 #include "firmware/estimation/joint_estimator.h"
@@ -138,6 +139,9 @@ SessionResult run_session_core(const SessionCoreOptions& o, SessionExtension* ex
   SessionResult r;
   r.exercise = o.exercise.empty() ? std::string("hold") : o.exercise;
   if (auto why = observe_after_fault_refusal(o.observe_after_fault_s)) return refused(r, *why);
+  if (!(o.observe_after_end_s >= 0.0 && o.observe_after_end_s <= 30.0)) {
+    return refused(r, "--observe-after-end " + std::to_string(o.observe_after_end_s) + ": must be in [0, 30] s");
+  }
 
   // --- everything that can be refused, before anything is powered ---
   BoardConfig board;
@@ -291,6 +295,13 @@ SessionResult run_session_core(const SessionCoreOptions& o, SessionExtension* ex
     }
   }
 
+  // Where the session will end: checked with the exercise, before anything is enabled.
+  Vec3 rest_pose_rad = Vec3::Zero();
+  if (auto why = resolve_rest_pose(board, r.patient ? &*r.patient : nullptr, model, rest_pose_rad)) {
+    backend.hardware->stop();
+    return refuse("rest pose refused: " + *why);
+  }
+
   Supervisor supervisor;
   JointGeometry geometry = joint_geometry(board);
   geometry.joint_sensors = joint_sensor_geometry(board);
@@ -306,6 +317,11 @@ SessionResult run_session_core(const SessionCoreOptions& o, SessionExtension* ex
   plan.duration_s = o.duration_s;
   plan.epilogue_s = o.observe_after_fault_s;
   plan.joint_sensors = geometry.joint_sensors;
+  plan.end.enabled = board.session_end.enabled;
+  plan.end.rest_pose_rad = rest_pose_rad;
+  plan.end.speed_rad_s = board.session_end.speed_rad_s;
+  plan.end.lower_time_s = board.session_end.lower_time_s;
+  plan.observe_after_end_s = o.observe_after_end_s;
   JointEstimator estimator(board.estimator);
   ControlCycle cycle(plan, estimator, *controller, supervisor, player.get());
 
@@ -320,7 +336,13 @@ SessionResult run_session_core(const SessionCoreOptions& o, SessionExtension* ex
     r.warnings.push_back(*why);
   }
   // Room for a stop and the observation after a fault, whenever it comes.
-  const double cap_s = planned_s + 5.0 + o.observe_after_fault_s;
+  Vec3 soft_lo, soft_hi;
+  for (Eigen::Index j = 0; j < 3; ++j) {
+    soft_lo[j] = board.limits.joints[static_cast<std::size_t>(j)].soft_min_rad;
+    soft_hi[j] = board.limits.joints[static_cast<std::size_t>(j)].soft_max_rad;
+  }
+  const double cap_s = planned_s + 5.0 + o.observe_after_fault_s +
+                       end_sequence_bound_s(plan.end, soft_lo, soft_hi) + o.observe_after_end_s;
   const auto max_cycles = static_cast<std::uint64_t>(std::ceil(cap_s * board.loop.rate_hz));
   if (!o.out_dir.empty()) {
     std::optional<std::uint64_t> free_bytes;

@@ -42,6 +42,10 @@ struct SessionCoreOptions {
   // controlled stop: once it is over), the drives as the reaction leaves them (off, or
   // holding), so telemetry and truth show the aftermath. In (0, 30] s; anything else is refused.
   double observe_after_fault_s = 0.2;
+  // --observe-after-end: how long the loop keeps running once the drives went off at the end
+  // of a session (after the end sequence), so telemetry and truth show what the leg does then.
+  // In [0, 30] s; anything else is refused.
+  double observe_after_end_s = 0.0;
   std::optional<double> guidance_percent;  // impedance controller only (refused with another one)
   bool realtime = false;           // pace on the monotonic clock (also when the board says so)
   // --home: home the joints against their end stops first (a commissioning board without

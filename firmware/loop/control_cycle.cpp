@@ -18,6 +18,8 @@ const char* lifecycle_phase_name(LifecyclePhase p) noexcept {
     case LifecyclePhase::kDone: return "done";
     case LifecyclePhase::kFault: return "fault";
     case LifecyclePhase::kRefused: return "refused";
+    case LifecyclePhase::kResting: return "resting";
+    case LifecyclePhase::kLowering: return "lowering";
   }
   return "unknown";
 }
@@ -26,6 +28,22 @@ ControlCycle::ControlCycle(const CyclePlan& plan, JointEstimator& estimator, Joi
                            Supervisor& supervisor, ReferenceSource* exercise) noexcept
     : plan_(plan), estimator_(estimator), controller_(controller), supervisor_(supervisor), exercise_(exercise) {
   joint_sensor_rad_.fill(std::numeric_limits<double>::quiet_NaN());
+  end_.configure(plan_.end);
+}
+
+void ControlCycle::begin_end(double t_s) noexcept {
+  if (!plan_.end.enabled) {
+    if (supervisor_.request_disable()) {
+      end_off_s_ = t_s;
+      phase_ = LifecyclePhase::kDisabling;
+      phase_t0_s_ = t_s;
+    }
+    return;
+  }
+  // From where the reference rests now: the hold the stop (or the catch) ended in.
+  end_.begin(t_s + plan_.period_s, ref_.q_rad);
+  phase_ = LifecyclePhase::kResting;
+  phase_t0_s_ = t_s;
 }
 
 Reference ControlCycle::hold_reference(double t_s) const noexcept {
@@ -49,7 +67,12 @@ void ControlCycle::step(double t_s, hal::TimeNs now_ns, double dt_s, int consecu
   // through the enable delay takes the reference along, so nothing jumps when the output
   // passes), then a hold where they came on, then the exercise, whose soft start is planned
   // again from that hold when it begins.
-  if (exercise_ != nullptr && run_t0_s_ >= 0.0) {
+  // The end sequence, once begun, owns the reference and the output's scale to the end (a
+  // fault takes over from it: the supervisor's reaction, its hold, at full output).
+  const bool ending = end_.stage() != EndSequence::Stage::kIdle && phase_ != LifecyclePhase::kFault;
+  if (ending) {
+    ref_ = end_.reference(t_s);
+  } else if (exercise_ != nullptr && run_t0_s_ >= 0.0) {
     ref_ = exercise_->sample(t_s - run_t0_s_);
   } else {
     if (phase_ == LifecyclePhase::kStarting || phase_ == LifecyclePhase::kEnabling) hold_q_rad_ = state_.q_rad;
@@ -100,7 +123,11 @@ void ControlCycle::step(double t_s, hal::TimeNs now_ns, double dt_s, int consecu
   // Nothing reaches the drives while disarmed, so keep the controller reset at the measured
   // state: it starts bumpless, with no integral wound up while the limb was loose.
   if (!armed) controller_.reset(seen);
-  const ControlOutput out = controller_.update(seen, ref_, dt_s);
+  ControlOutput out = controller_.update(seen, ref_, dt_s);
+  // Lowering: the holding torque goes to zero along a ramp while the bridges stay on; zero
+  // duty shorts the windings, the braking a disabled drive gives, so the leg settles onto
+  // what carries it before anything is switched off.
+  if (ending) out.voltage_V *= end_.output_scale(t_s);
 
   SupervisorInput in;
   in.now_ns = now_ns;
@@ -166,6 +193,7 @@ void ControlCycle::advance_lifecycle(double t_s, const SupervisorVerdict& v, con
     phase_ = p;
     phase_t0_s_ = t_s;
   };
+  last_t_s_ = t_s;
   if (v.state == SafetyState::kFault && phase_ == LifecyclePhase::kStarting) {
     // A fault before anything was enabled (a drive fault or an over-current reading at
     // power-up, the e-stop...): recorded by the supervisor, and the start is refused for it.
@@ -227,7 +255,8 @@ void ControlCycle::advance_lifecycle(double t_s, const SupervisorVerdict& v, con
       break;
     case LifecyclePhase::kHolding:
       if (duration_over || (exercise_ == nullptr && plan_.duration_s <= 0.0)) {
-        if (supervisor_.request_disable()) enter(LifecyclePhase::kDisabling);
+        // Not before the catch has brought the limb to rest: the end starts from a hold.
+        if (t_s - catch_t0_s_ >= catch_.duration_s()) begin_end(t_s);
       } else if (exercise_ != nullptr && t_s - phase_t0_s_ >= plan_.settle_s &&
                  t_s - catch_t0_s_ >= catch_.duration_s()) {
         if (supervisor_.request_run()) {
@@ -239,8 +268,8 @@ void ControlCycle::advance_lifecycle(double t_s, const SupervisorVerdict& v, con
       break;
     case LifecyclePhase::kRunning:
       if (v.state == SafetyState::kEnabled) {
-        // The supervisor ended the run on its own (a stop it completed): hold and finish.
-        if (supervisor_.request_disable()) enter(LifecyclePhase::kDisabling);
+        // The supervisor ended the run on its own (a stop it completed): end from that hold.
+        begin_end(t_s);
       } else if (v.state == SafetyState::kStopping) {
         enter(LifecyclePhase::kStopping);
       } else if (duration_over || exercise_->finished(t_s + plan_.period_s - run_t0_s_)) {
@@ -248,8 +277,21 @@ void ControlCycle::advance_lifecycle(double t_s, const SupervisorVerdict& v, con
       }
       break;
     case LifecyclePhase::kStopping:
-      if (v.state == SafetyState::kEnabled || v.state == SafetyState::kDisabled) {
+      if (v.state == SafetyState::kEnabled) {
+        begin_end(t_s);
+      } else if (v.state == SafetyState::kDisabled) {
         if (supervisor_.request_disable()) enter(LifecyclePhase::kDisabling);
+      }
+      break;
+    case LifecyclePhase::kResting:
+    case LifecyclePhase::kLowering:
+      if (end_.update(t_s, state_.qd_rad_s)) {
+        if (supervisor_.request_disable()) {
+          end_off_s_ = t_s;
+          enter(LifecyclePhase::kDisabling);
+        }
+      } else if (end_.stage() == EndSequence::Stage::kLowering && phase_ != LifecyclePhase::kLowering) {
+        enter(LifecyclePhase::kLowering);
       }
       break;
     case LifecyclePhase::kDisabling: {

@@ -3,8 +3,10 @@
 //   estimate -> reference -> controller -> supervisor -> command (+ telemetry record).
 // The lifecycle it drives through the supervisor's requests:
 //   DISABLED -> enable sequence (polled) -> ENABLED, holding the pose reached -> RUNNING the
-//   exercise -> its end (or the session's duration) -> controlled stop -> ENABLED -> disable
-//   -> done. Any fault latches FAULT; the cycle keeps running (the drives as the reaction
+//   exercise -> its end (or the session's duration) -> controlled stop -> ENABLED -> the end
+//   sequence (a slow move to the rest pose, then the lowering: output ramped to zero while the
+//   drives brake, until the leg stands still; firmware/loop/end_sequence.h) -> disable -> done.
+//   Any fault latches FAULT; the cycle keeps running (the drives as the reaction
 //   leaves them: off, or holding) for an observation epilogue so telemetry and truth show
 //   the aftermath, then powers off any joint still holding and reports done.
 // Real-time: step() never allocates, locks, blocks or throws; the only virtual calls are the
@@ -14,6 +16,7 @@
 
 #include "firmware/control/joint_controller.h"
 #include "firmware/estimation/joint_estimator.h"
+#include "firmware/loop/end_sequence.h"
 #include "firmware/exercise/reference_source.h"
 #include "firmware/referencing/joint_sensor_geometry.h"
 #include "firmware/trajectory/soft_stop.h"
@@ -43,10 +46,17 @@ struct CyclePlan {
   double catch_deceleration_rad_s2 = 20.0;
   // The first stretch of the session over which start_step_rad() looks for a jump.
   double start_window_s = 1.0;
+  // How the session ends once the exercise (or the hold) is over and the leg is at rest.
+  EndSequenceSettings end{};
+  // Keep cycling this long once the drives are off at a normal end, so the record (and the
+  // plant's truth) shows what the leg does then (SessionOptions::observe_after_end_s).
+  double observe_after_end_s = 0.0;
 };
 
 enum class LifecyclePhase : std::uint8_t {
   kStarting, kEnabling, kHolding, kRunning, kStopping, kDisabling, kDone, kFault, kRefused,
+  kResting,   // the end sequence: moving slowly to the rest pose, then a settle there
+  kLowering,  // the end sequence: the output ramped to zero, the drives braking, until standstill
 };
 const char* lifecycle_phase_name(LifecyclePhase p) noexcept;
 
@@ -75,7 +85,8 @@ class ControlCycle {
 
   LifecyclePhase phase() const noexcept { return phase_; }
   bool done() const noexcept {
-    return phase_ == LifecyclePhase::kDone || phase_ == LifecyclePhase::kRefused ||
+    return (phase_ == LifecyclePhase::kDone && last_t_s_ - phase_t0_s_ >= plan_.observe_after_end_s - 1e-9) ||
+           phase_ == LifecyclePhase::kRefused ||
            (phase_ == LifecyclePhase::kFault && fault_epilogue_over_);
   }
   // An operator's stop (SIGINT/SIGTERM), taken at the next step(): the first ends the session
@@ -96,12 +107,17 @@ class ControlCycle {
   double run_started_s() const noexcept { return run_t0_s_; }
   const JointState& state() const noexcept { return state_; }
   const Reference& reference() const noexcept { return ref_; }
+  // The end sequence: when the drives were commanded off after it (< 0: not yet).
+  double end_power_off_s() const noexcept { return end_off_s_; }
+  const EndSequence& end_sequence() const noexcept { return end_; }
   // Largest |q_ref(k) - q_ref(k-1)| per joint over the cycles of the first start_window_s.
   const std::array<double, hal::kJointCount>& start_step_rad() const noexcept { return start_step_rad_; }
 
  private:
   void advance_lifecycle(double t_s, const SupervisorVerdict& v, const hal::Feedback& fb) noexcept;
   Reference hold_reference(double t_s) const noexcept;
+  // From a hold at rest in ENABLED: the end sequence, or a disable when it is off.
+  void begin_end(double t_s) noexcept;
 
   CyclePlan plan_;
   JointEstimator& estimator_;
@@ -132,6 +148,9 @@ class ControlCycle {
   Vec3 prev_ref_q_rad_ = Vec3::Zero();
   bool have_prev_ref_ = false;
   std::array<double, hal::kJointCount> joint_sensor_rad_{};  // last converted reading (NaN: none)
+  EndSequence end_{};
+  double end_off_s_ = -1.0;
+  double last_t_s_ = 0.0;
 };
 
 }  // namespace llrr::firmware
