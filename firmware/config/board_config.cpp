@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <numbers>
 
+#include "firmware/config/posture_check.h"
 #include "firmware/loop/overrun_window.h"
 #include "hal/angle_counts.h"
 #include "sim/params/robot_params_yaml.h"
@@ -330,6 +331,22 @@ void visit_motor_thermal(ConfigReader r, WindingThermalSettings& w) {
   r.finish();
 }
 
+void visit_session_end(ConfigReader r, const SafetyLimits& limits, SessionEndBoardConfig& c) {
+  if (r.has("rest_pose_deg")) {
+    std::array<double, 3> deg{};
+    r.required_numbers("rest_pose_deg", deg, -180.0, 180.0, "deg");
+    c.rest_pose_rad = std::array<double, 3>{deg[0] * kDeg, deg[1] * kDeg, deg[2] * kDeg};
+  }
+  // Slow enough to be gentle on the way down; never above the slowest joint's velocity limit.
+  double slowest_deg_s = 90.0;
+  for (const JointSafetyLimits& l : limits.joints) slowest_deg_s = std::fmin(slowest_deg_s, l.velocity_max_rad_s / kDeg);
+  double speed = c.speed_rad_s / kDeg;
+  r.number("speed_deg_s", speed, 1.0, slowest_deg_s, "deg/s");
+  c.speed_rad_s = speed * kDeg;
+  r.number("lower_time_s", c.lower_time_s, 0.1, 10.0, "s");
+  r.finish();
+}
+
 void visit_estimator(ConfigReader r, EstimatorConfig& c) {
   r.number("velocity_bandwidth_Hz", c.velocity_bandwidth_Hz, 1.0, 400.0, "Hz");
   r.number("velocity_damping", c.velocity_damping, 0.3, 3.0);
@@ -369,6 +386,8 @@ void visit_board_config(ConfigReader& r, const std::string& base_dir, BoardConfi
   visit_estimator(r.child("estimator"), c.estimator);
   visit_limits(r.required_child("limits"), c);
   visit_motor_thermal(r.child("motor_thermal"), c.limits.winding);
+  visit_session_end(r.child("session_end"), c.limits, c.session_end);
+  check_posture_consistency(r.child("limits"), r.child("session_end"), c);
   if (r.has("homing")) {
     c.homing.emplace();
     visit_homing_config(r.child("homing"), c.limits, *c.homing);

@@ -102,6 +102,19 @@ struct SafetyCeilings {
   static constexpr double kWindingLimit_C = 180.0;
 };
 
+// session_end: how a session ends (firmware/safety/README.md, "Ending a session"): a slow
+// move to the rest pose, then the lowering (the holding torque ramped to zero while the drives
+// brake), and only then the drives off.
+struct SessionEndBoardConfig {
+  // Model angles (rad), inside the soft limits (checked on load, and again with the patient's
+  // range). Absent: the posture's default (firmware/config/rest_pose.h).
+  std::optional<std::array<double, 3>> rest_pose_rad;
+  double speed_rad_s = 10.0 * 3.14159265358979323846 / 180.0;  // the rest move's mean speed
+  double lower_time_s = 1.0;                                    // the holding torque's ramp
+  // Not a board key: false disables straight from the hold (tests show what that does).
+  bool enabled = true;
+};
+
 struct BoardConfig {
   std::string file;        // path as given
   std::string board;       // board name
@@ -123,6 +136,7 @@ struct BoardConfig {
   double current_resolution_A = 0.01;
   EstimatorConfig estimator{};  // geometry filled from encoders + robot
   SafetyLimits limits{};
+  SessionEndBoardConfig session_end{};
   ControllerConfig controller{};  // controller.type selects it; supply_V is the board's
   std::size_t telemetry_ring_capacity = 8192;
 };

@@ -64,6 +64,9 @@ constexpr const char* kReferenceYaml = R"yaml(# The reference patient: the defau
 # VA) that every shipped board can reach, and speed caps at the boards' own velocity limit.
 # Schema: firmware/README.md, "Patient profile". Angles are ANATOMICAL degrees: hip
 # flexion +, knee flexion +, ankle dorsiflexion + (plantarflexion -).
+# The ankle's range reaches 50 deg of plantarflexion (Merck 0-50): standing or seated, the
+# relaxed foot hangs near there whenever its drive lets go (the end of a session, a cut), and
+# the session ends with the foot there (firmware/safety/README.md, "Ending a session").
 name: reference
 height_m: 1.75
 mass_kg: 75
@@ -71,7 +74,7 @@ sex: male              # female | male: selects de Leva's segment table
 side: right            # left | right: the leg strapped to the robot
 hip:   {rom_deg: {min: -10, max: 90},  velocity_max_deg_s: 250}
 knee:  {rom_deg: {min: -2,  max: 120}, velocity_max_deg_s: 250}
-ankle: {rom_deg: {min: -30, max: 20},  velocity_max_deg_s: 250}
+ankle: {rom_deg: {min: -50, max: 20},  velocity_max_deg_s: 250}
 )yaml";
 
 PatientProfile read_profile(ConfigReader r, const std::string& file) {
@@ -87,6 +90,17 @@ PatientProfile read_profile(ConfigReader r, const std::string& file) {
   if (!r.has("side")) r.fail("side", "<missing>", "required: left or right");
   r.choice("side", p.side, {"left", "right"});
   for (std::size_t j = 0; j < 3; ++j) visit_joint(r.required_child(kJointKeys[j]), j, p);
+  {
+    ConfigReader rest = r.child("rest_pose_deg");
+    const char* postures[] = {"supine", "seated", "standing"};  // Posture::Kind order
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (!rest.has(postures[k])) continue;
+      std::array<double, 3> deg{};
+      rest.required_numbers(postures[k], deg, -180.0, 180.0, "deg");
+      p.rest_pose_anatomical_rad[k] = std::array<double, 3>{deg[0] * kDeg, deg[1] * kDeg, deg[2] * kDeg};
+    }
+    rest.finish();
+  }
   r.finish();
   return p;
 }

@@ -33,6 +33,10 @@ struct PatientProfile {
   // limits.<joint>.torque_max_Nm / acceleration_max_deg_s2, never raise them.
   std::array<double, 3> torque_max_Nm{OutputCaps::kNone, OutputCaps::kNone, OutputCaps::kNone};
   std::array<double, 3> acceleration_max_rad_s2{OutputCaps::kNone, OutputCaps::kNone, OutputCaps::kNone};
+  // rest_pose_deg.<posture>: where this patient's session ends in that posture (anatomical;
+  // indexed supine, seated, standing as Posture::Kind), overriding the board's
+  // session_end.rest_pose_deg; it must lie inside the soft limits with this patient's range.
+  std::array<std::optional<std::array<double, 3>>, 3> rest_pose_anatomical_rad{};
 };
 
 // Plausibility bounds of the file's values (firmware/README.md gives their sources).
