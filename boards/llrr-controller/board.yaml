@@ -50,6 +50,13 @@ estimator:
   velocity_damping: 1.0
 
 # Standing model angles: hip q1 = hip flexion - 90, knee q2 = -knee flexion, ankle q3 = 90 + dorsiflexion.
+# Anatomically (the loader's posture check, firmware/README.md "Posture consistency"): hip
+# extension 10..flexion 90 (hard 15..95), knee 2 past straight..flexion 120, ankle
+# plantarflexion 50 (Merck 0-50)..dorsiflexion 20 (Merck, VA: 0-20), all inside the normal
+# range of motion. The ankle's hard minimum, plantarflexion 55, contains where the relaxed foot
+# hangs once its drive lets go (its ~1.5 N m of gravity beats the 0.9 N m of friction down to
+# the end of its passive range: 54.6 deg, CDC men 20-44), so a cut ankle comes to rest inside
+# the hard limits and off the end stop.
 limits:
   hip:   {soft_min_deg: -100, soft_max_deg: 0,   hard_min_deg: -105, hard_max_deg: 5,
           velocity_max_deg_s: 250, current_max_A: 19, tracking_error_max_deg: 5,
@@ -57,7 +64,7 @@ limits:
   knee:  {soft_min_deg: -120, soft_max_deg: 2,   hard_min_deg: -125, hard_max_deg: 7,
           velocity_max_deg_s: 250, current_max_A: 15, tracking_error_max_deg: 5,
           torque_max_Nm: 21.6, acceleration_max_deg_s2: 1500}
-  ankle: {soft_min_deg: 60,   soft_max_deg: 120, hard_min_deg: 55,   hard_max_deg: 125,
+  ankle: {soft_min_deg: 40,   soft_max_deg: 110, hard_min_deg: 35,   hard_max_deg: 125,
           velocity_max_deg_s: 250, current_max_A: 10, tracking_error_max_deg: 5,
           torque_max_Nm: 14.4, acceleration_max_deg_s2: 1500}
   # Counts unchanged this long while the reference moves AND the motor's back-EMF says the
@@ -67,6 +74,17 @@ limits:
   stale_timeout_ms: 3
   enable_timeout_ms: 200
   stop_time_s: 0.3
+
+# How a session ends (firmware/safety/README.md, "Ending a session"): a slow move to the rest
+# pose, then the holding torque ramped to zero while the drives brake, then the drives off.
+# Standing, the rest pose is the hanging leg: hip 0 (gravity along the thigh), knee 3 deg
+# flexed (off its extension end, where the tissue pushes it by more than the friction holds),
+# the foot at 48 deg of plantarflexion, near the end of its passive range where the tissue and
+# the friction carry it (the foot held at a right angle would sink ~45 deg once let go).
+session_end:
+  rest_pose_deg: [-90, -3, 42]  # model angles
+  speed_deg_s: 10               # the rest move's mean speed (joint with the longest way)
+  lower_time_s: 1.0             # the holding torque's ramp to zero
 
 # The winding temperature each motor is estimated at, from its measured current alone: a
 # first-order model (firmware/safety/winding_thermal.h) with the motor's resistance from the

@@ -8,4 +8,4 @@ sex: female
 side: right
 hip:   {rom_deg: {min: -10, max: 90},  velocity_max_deg_s: 250}
 knee:  {rom_deg: {min: 10,  max: 50},  velocity_max_deg_s: 40}
-ankle: {rom_deg: {min: -30, max: 20},  velocity_max_deg_s: 250}
+ankle: {rom_deg: {min: -50, max: 20},  velocity_max_deg_s: 250}

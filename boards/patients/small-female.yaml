@@ -7,4 +7,4 @@ sex: female
 side: left
 hip:   {rom_deg: {min: -5,  max: 80},  velocity_max_deg_s: 150}
 knee:  {rom_deg: {min: -2,  max: 110}, velocity_max_deg_s: 150}
-ankle: {rom_deg: {min: -25, max: 15},  velocity_max_deg_s: 100}
+ankle: {rom_deg: {min: -50, max: 15},  velocity_max_deg_s: 100}

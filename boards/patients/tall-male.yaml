@@ -7,4 +7,4 @@ sex: male
 side: right
 hip:   {rom_deg: {min: -10, max: 90},  velocity_max_deg_s: 200}
 knee:  {rom_deg: {min: -2,  max: 120}, velocity_max_deg_s: 200}
-ankle: {rom_deg: {min: -30, max: 20},  velocity_max_deg_s: 200}
+ankle: {rom_deg: {min: -50, max: 20},  velocity_max_deg_s: 200}

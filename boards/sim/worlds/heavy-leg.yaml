@@ -28,12 +28,12 @@ patient:
     ankle: {rom_min_deg: 35,   rom_max_deg: 103, edge_torque_Nm: 3, edge_width_deg: 5, damping_Nm_s_rad: 0.1}
 
 # 3 deg beyond each hard limit of boards/sim/board.yaml (hip -105..5, knee -125..7, ankle
-# 55..125). 3000 N m/rad stops a runaway at 24 V stall torque (~29 N m) within 0.6 deg;
+# 35..125, wide enough for the relaxed foot's passive hang). 3000 N m/rad stops a runaway at 24 V stall torque (~29 N m) within 0.6 deg;
 # 30 N m s/rad damps the knee's contact oscillation (10 Hz with the leg) to zeta ~0.3.
 end_stops:
   hip:   {min_deg: -108, max_deg: 8,   stiffness_Nm_rad: 3000, damping_Nm_s_rad: 30}
   knee:  {min_deg: -128, max_deg: 10,  stiffness_Nm_rad: 3000, damping_Nm_s_rad: 30}
-  ankle: {min_deg: 52,   max_deg: 128, stiffness_Nm_rad: 3000, damping_Nm_s_rad: 30}
+  ankle: {min_deg: 32,   max_deg: 128, stiffness_Nm_rad: 3000, damping_Nm_s_rad: 30}
 
 # One node per winding. R_th = 3.0 K/W is the total winding-to-ambient resistance of the
 # two-node fit of the Open Source Leg thermal model (1.07 winding-case + 1.94 case-ambient);
