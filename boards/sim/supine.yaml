@@ -66,7 +66,7 @@ limits:
   knee:  {soft_min_deg: -120, soft_max_deg: 2,   hard_min_deg: -125, hard_max_deg: 7,
           velocity_max_deg_s: 250, current_max_A: 15, tracking_error_max_deg: 8,
           torque_max_Nm: 21.6, acceleration_max_deg_s2: 1500}
-  ankle: {soft_min_deg: 60,   soft_max_deg: 120, hard_min_deg: 55,   hard_max_deg: 125,
+  ankle: {soft_min_deg: 40,   soft_max_deg: 110, hard_min_deg: 35,   hard_max_deg: 125,
           velocity_max_deg_s: 250, current_max_A: 10, tracking_error_max_deg: 8,
           torque_max_Nm: 14.4, acceleration_max_deg_s2: 1500}
   # Counts unchanged this long while the reference moves AND the motor's back-EMF says the

@@ -8,11 +8,11 @@ description: robot alone, lying, stops 3 deg beyond the supine board's hard limi
 robot: ../robot.yaml        # relative to this file: the true robot is the described one
 
 # 3 deg beyond each hard limit of boards/sim/supine.yaml (hip -15..105, knee -125..7, ankle
-# 55..125), as stiff as the nominal world's.
+# 35..125), as stiff as the nominal world's.
 end_stops:
   hip:   {min_deg: -18,  max_deg: 108, stiffness_Nm_rad: 3000, damping_Nm_s_rad: 30}
   knee:  {min_deg: -128, max_deg: 10,  stiffness_Nm_rad: 3000, damping_Nm_s_rad: 30}
-  ankle: {min_deg: 52,   max_deg: 128, stiffness_Nm_rad: 3000, damping_Nm_s_rad: 30}
+  ankle: {min_deg: 32,   max_deg: 128, stiffness_Nm_rad: 3000, damping_Nm_s_rad: 30}
 
 # The same motors and sensors as the nominal world.
 thermal:
