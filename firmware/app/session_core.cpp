@@ -321,6 +321,10 @@ SessionResult run_session_core(const SessionCoreOptions& o, SessionExtension* ex
   plan.end.rest_pose_rad = rest_pose_rad;
   plan.end.speed_rad_s = board.session_end.speed_rad_s;
   plan.end.lower_time_s = board.session_end.lower_time_s;
+  if (board.controller.type == "impedance" && board.controller.impedance.guidance_rate_percent_s > 0.0) {
+    plan.end.lead_in_s =
+        (100.0 - board.controller.impedance.guidance_percent) / board.controller.impedance.guidance_rate_percent_s;
+  }
   plan.observe_after_end_s = o.observe_after_end_s;
   JointEstimator estimator(board.estimator);
   ControlCycle cycle(plan, estimator, *controller, supervisor, player.get());

@@ -31,6 +31,7 @@ class ImpedanceController final : public JointController {
   void set_guidance(double percent) noexcept { guidance_.set_target(percent); }
   double guidance_percent() const noexcept { return guidance_.value_percent(); }
   double guidance_target_percent() const noexcept { return guidance_.target_percent(); }
+  void lead_fully() noexcept override { set_guidance(100.0); }
 
   const Vec3& torque_Nm() const noexcept { return tau_Nm_; }
   const ImpedanceConfig& config() const noexcept { return config_; }

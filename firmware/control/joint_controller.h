@@ -17,6 +17,9 @@ class JointController {
   // volts with ControlOutput::non_finite set and the controller's state is left untouched;
   // the safety supervisor turns that into a fault. The output is otherwise always finite.
   virtual ControlOutput update(const JointState& state, const Reference& ref, double dt_s) noexcept = 0;
+  // Real-time. The end of a session: from now on the robot leads, not the patient (a
+  // compliant controller stiffens to full guidance); the others are unchanged.
+  virtual void lead_fully() noexcept {}
 };
 
 }  // namespace llrr::firmware

@@ -41,6 +41,7 @@ void ControlCycle::begin_end(double t_s) noexcept {
     return;
   }
   // From where the reference rests now: the hold the stop (or the catch) ended in.
+  controller_.lead_fully();
   end_.begin(t_s + plan_.period_s, ref_.q_rad);
   phase_ = LifecyclePhase::kResting;
   phase_t0_s_ = t_s;

@@ -10,7 +10,7 @@ double end_sequence_bound_s(const EndSequenceSettings& s, const Vec3& lo_rad, co
   for (Eigen::Index j = 0; j < 3; ++j) {
     move_s = std::fmax(move_s, min_jerk_duration_for_mean_speed(hi_rad[j] - lo_rad[j], s.speed_rad_s));
   }
-  return move_s + s.settle_s + s.lower_time_s + s.standstill_timeout_s + s.standstill_s;
+  return s.lead_in_s + move_s + s.settle_s + s.lower_time_s + s.standstill_timeout_s + s.standstill_s;
 }
 
 void EndSequence::begin(double t_s, const Vec3& from_q_rad) noexcept {
@@ -24,7 +24,7 @@ void EndSequence::begin(double t_s, const Vec3& from_q_rad) noexcept {
     move_[j] = move_s_ > 0.0 ? Quintic::min_jerk(from_q_rad[e], s_.rest_pose_rad[e], move_s_)
                              : Quintic::hold(s_.rest_pose_rad[e], 0.0);
   }
-  t0_s_ = t_s;
+  t0_s_ = t_s + s_.lead_in_s;
   lower_t0_s_ = -1.0;
   still_since_s_ = -1.0;
   stage_ = Stage::kResting;
@@ -36,7 +36,7 @@ Reference EndSequence::reference(double t_s) const noexcept {
   const bool moving = stage_ == Stage::kResting && t_s - t0_s_ < move_s_;
   for (std::size_t j = 0; j < hal::kJointCount; ++j) {
     const auto e = static_cast<Eigen::Index>(j);
-    const Sample1 p = move_[j].eval(tau);
+    const Sample1 p = move_[j].eval(tau);  // tau clamped at 0: the lead-in's hold
     r.q_rad[e] = moving ? p.pos : s_.rest_pose_rad[e];
     r.qd_rad_s[e] = moving ? p.vel : 0.0;
     r.qdd_rad_s2[e] = moving ? p.acc : 0.0;

@@ -21,6 +21,9 @@ struct EndSequenceSettings {
   bool enabled = true;
   Vec3 rest_pose_rad = Vec3::Zero();  // model angles, inside the soft limits (checked on load)
   double speed_rad_s = 0.17453292519943295;  // 10 deg/s: the rest move's mean speed, per joint
+  // Hold where the stop ended this long before the rest move: a compliant controller's way to
+  // full guidance (the impedance controller's ramp), so the move is led, not left to the leg.
+  double lead_in_s = 0.0;
   double settle_s = 0.3;       // hold at the rest pose before the lowering
   double lower_time_s = 1.0;   // the holding torque's ramp to zero
   // At zero output the drives stay enabled (braking) until every joint's estimated speed has

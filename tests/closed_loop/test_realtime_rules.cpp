@@ -192,10 +192,11 @@ TEST(RealtimeRules, StalledTelemetryNeverBlocksTheLoopOnTheMonotonicClock) {
   EXPECT_EQ(stalled.telemetry_dropped, stalled.cycles - 16u);
   ASSERT_EQ(stalled.telemetry.size(), 16u);
   for (std::size_t k = 0; k < 16; ++k) EXPECT_LT(stalled.telemetry[k].t_s, 0.1) << "the oldest are kept";
-  // Loop time, from the first cycle to the last, is the hold plus the enable and disable
-  // sequences: never the writer's (unbounded) stall.
-  EXPECT_GE(stalled.duration_s, 0.5);
-  EXPECT_LT(stalled.duration_s, 2.0);
+  // Loop time, from the first cycle to the last, is the hold plus the enable sequence, the end
+  // sequence (the rest move of the ankle's 48 deg at 10 deg/s, 4.8 s, + 0.3 s settle + 1 s ramp
+  // + 0.3 s standstill: 6.4 s) and the disable: never the writer's (unbounded) stall.
+  EXPECT_GE(stalled.duration_s, 0.5 + 6.0);
+  EXPECT_LT(stalled.duration_s, 0.5 + 6.4 + 1.5);
 }
 
 }  // namespace

@@ -378,10 +378,12 @@ TEST(SessionRefusals, TelemetryLargerThanTheFreeDiskSpaceIsRefused) {
   const SessionResult r = run_session(o);
   EXPECT_EQ(r.end, SessionEnd::kRefused);
   EXPECT_EQ(r.cycles, 0u);
-  // 5.2 s planned + the 5 s time cap + the 0.2 s observation after a fault at 1 kHz: 10 400
-  // rows at most.
+  // 5.2 s planned + the 5 s time cap + the 0.2 s observation after a fault + the end
+  // sequence's bound (a rest move across the knee's whole 122 deg soft range at 10 deg/s,
+  // 12.2 s, + 0.3 s settle + 1 s ramp + 3 s standstill timeout + 0.3 s standstill: 16.8 s) at
+  // 1 kHz: 27 200 rows at most.
   EXPECT_NE(r.reason.find("the session's records would need up to "), std::string::npos) << r.reason;
-  EXPECT_NE(r.reason.find("(10400 rows of telemetry.csv x at most " + std::to_string(telemetry_row_bytes_bound()) +
+  EXPECT_NE(r.reason.find("(27200 rows of telemetry.csv x at most " + std::to_string(telemetry_row_bytes_bound()) +
                           " bytes"),
             std::string::npos)
       << r.reason;
@@ -401,7 +403,8 @@ TEST(SessionRefusals, TheTelemetryEstimateBoundsWhatASessionWrites) {
   std::uint64_t estimate = 0;
   // Exactly the estimate free: accepted (the estimate is all a session may need).
   o.free_disk_bytes = [&estimate](const std::string&) -> std::optional<std::uint64_t> {
-    estimate = telemetry_size_estimate_bytes(8200);  // (3 s + the 5 s cap + 0.2 s observation) at 1 kHz
+    // (3 s + the 5 s cap + 0.2 s observation + the end sequence's 16.8 s bound) at 1 kHz
+    estimate = telemetry_size_estimate_bytes(25000);
     return estimate;
   };
   const SessionResult r = run_session(o);

@@ -58,6 +58,7 @@ struct EndRun {
 struct Case {
   std::string board, exercise, controller, world;
   double duration_s = 0.0;  // > 0: the session ends then (--duration), mid-exercise
+  std::optional<double> guidance_percent{};  // impedance only
 };
 
 EndRun run_to_the_end(const Case& c, bool end_sequence = true, std::optional<std::array<double, 3>> start_q_deg = {}) {
@@ -70,6 +71,7 @@ EndRun run_to_the_end(const Case& c, bool end_sequence = true, std::optional<std
   if (!c.world.empty()) o.world = kBoards + "worlds/" + c.world;
   o.start_q_deg = start_q_deg;
   o.duration_s = c.duration_s;
+  o.guidance_percent = c.guidance_percent;
   o.plots = false;
   o.keep_telemetry = false;
   o.observe_after_end_s = kObserve_s;
@@ -179,6 +181,19 @@ INSTANTIATE_TEST_SUITE_P(Seat, SeatedEnd,
                          ::testing::Values(Case{"seated.yaml", "cpm-knee", "computed-torque", ""},
                                            Case{"seated.yaml", "cpm-knee", "pid", ""},
                                            Case{"seated.yaml", "cpm-ankle", "computed-torque", "", 8.0}));
+
+// A compliant controller (impedance at 30 % guidance, the patient leading) first stiffens to
+// full guidance, then leads the rest move: without that the foot, left to its weight, fell
+// behind the move by more than the 5 deg tracking limit (a tracking-error fault at the end).
+TEST(SessionEnd, TheImpedanceControllerLeadsTheRestMoveAtFullGuidance) {
+  const Case c{"board.yaml", "cpm-knee", "impedance", "nominal.yaml", 1.0, 30.0};
+  const EndRun r = run_to_the_end(c);
+  report(c, r);
+  expect_still_after_power_off(c, r);
+  // A compliant controller's static error against the drive's friction (2.3 deg measured at the
+  // ankle): within the board's 5 deg tracking-error limit, the supervisor's own bound.
+  EXPECT_NEAR(r.q_off_deg[2], 42.0, 5.0);
+}
 
 // The old ending, disabling straight from the hold the exercise's stop ended in (cpm-knee
 // ends with the leg hanging and the foot at a right angle): the foot sinks, braked, by more

@@ -5,6 +5,7 @@
 // recorded fault (summary.json's faults), never cleared unseen by the enable.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -180,7 +181,10 @@ TEST(SessionStart, LimbOutsideItsSoftLimitsRefusesTheEnableNamingTheJoint) {
   SessionOptions o;
   o.board_path = kBoard;
   o.duration_s = 0.5;  // hold only
-  o.edit_board = [](BoardConfig& b) { b.limits.joints[1].soft_max_rad = -0.2; };
+  o.edit_board = [](BoardConfig& b) {
+    b.limits.joints[1].soft_max_rad = -0.2;
+    b.session_end.rest_pose_rad = std::array<double, 3>{-1.5708, -0.3, 0.733};  // inside, so the start decides
+  };
   const SessionResult r = run_session(o);
   EXPECT_EQ(r.end, SessionEnd::kRefused) << r.reason;
   EXPECT_EQ(r.reason.rfind("drive enable refused: the knee is outside its soft limits: ", 0), 0u) << r.reason;
