@@ -7,6 +7,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -114,11 +116,29 @@ TEST(OperatorStop, BeforeTheDrivesAreOnNothingIsEnabled) {
 
 // The binary: a real SIGINT to a real-time session (coreutils `timeout` sends it after 1 s and
 // passes the exit status on; --foreground: to the child only, not again to its process group).
+// The session then ends as every session does, with the ~6 s rest move and lowering on the real
+// clock: on a copy of the board whose overrun rules a loaded machine cannot trip (the overruns
+// are not the question here).
 TEST(OperatorStop, SigintToLlrrFirmwareExits4AndTheSummarySaysStopped) {
   const auto out = std::filesystem::path(::testing::TempDir()) / "llrr_operator_sigint";
   std::filesystem::remove_all(out);
+  std::string text;
+  {
+    std::ifstream in(kBoard);
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const std::string src = std::string(LLRR_SOURCE_DIR) + "/boards/sim/";
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"robot: robot.yaml", "robot: " + src + "robot.yaml"},
+                                 {"world: worlds/", "world: " + src + "worlds/"},
+                                 {"max_consecutive_overruns: 5 ", "max_consecutive_overruns: 100\n  max_overruns_in_window: 1000\n "}}) {
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  }
+  const auto board = std::filesystem::path(::testing::TempDir()) / "llrr_operator_sigint_board.yaml";
+  std::ofstream(board) << text;
   const auto r = llrr::test::run_command("timeout --foreground --preserve-status -s INT 1 " + std::string(LLRR_BIN_DIR) +
-                                         "/llrr-firmware --board " + kBoard +
+                                         "/llrr-firmware --board " + board.string() +
                                          " --exercise cpm-knee --realtime --no-plots --out " + out.string());
   EXPECT_EQ(r.exit_code, 4) << r.out << r.err;
   EXPECT_NE(r.err.find("session stopped: stopped by a signal"), std::string::npos) << r.err;

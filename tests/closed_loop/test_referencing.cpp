@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <functional>
+#include <array>
 #include <numbers>
 #include <random>
 #include <string>
@@ -305,7 +306,11 @@ SessionResult hold_with_frozen_knee(double push_Nm, FreezeAndPush& probe, bool r
   Rig rig("");
   if (robot_alone) {
     rig.o.world = world_test::derived_world("nominal", "robot_alone", {{"  present: true", "  present: false"}});
-    rig.more_edits = [](BoardConfig& b) { b.commissioning = true; };
+    rig.more_edits = [](BoardConfig& b) {
+      b.commissioning = true;
+      // The session ends where it holds (the world's start pose), so the knee is never moved.
+      b.session_end.rest_pose_rad = std::array<double, 3>{-0.5 * std::numbers::pi, 0.0, 0.5 * std::numbers::pi};
+    };
   }
   rig.o.duration_s = 3.0;
   rig.o.probe = &probe;

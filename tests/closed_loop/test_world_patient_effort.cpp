@@ -90,7 +90,11 @@ TEST(PatientEffort, ACatchBeyondTheDriveEndsInALatchedFaultInsideTheHardLimits) 
 
 TEST(PatientEffort, AHelpingPatientCompletesWithLessKneeCurrent) {
   const WorldRun& nominal = nominal_run();
-  const WorldRun w = run_in_world(world_file("nominal"), "cpm-knee", "computed-torque", 0.0, {"knee:-2@0"});
+  // The patient stops helping as the exercise ends (at 5 s, on its way back to 0): a push kept
+  // up through the end sequence would move the knee the lowering hands over (a tracking-error
+  // fault).
+  const WorldRun w =
+      run_in_world(world_file("nominal"), "cpm-knee", "computed-torque", 0.0, {"knee:-2@0", "knee:0@5"});
   print_run("helping knee:-2", w);
   ASSERT_EQ(w.result.end, SessionEnd::kCompleted) << w.result.reason;
   EXPECT_TRUE(w.result.faults.empty());

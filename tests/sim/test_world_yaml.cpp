@@ -34,11 +34,11 @@ TEST(WorldYaml, EveryShippedWorldLoads) {
     const World w = load_world(entry.path().string());
     EXPECT_EQ(w.path, entry.path().string());
     EXPECT_FALSE(w.description.empty());
-    // Every world but the supine board's has the reference patient; lying, the robot alone.
-    EXPECT_EQ(w.patient.present, entry.path().stem() != "supine-robot");
+    // Every world but the supine and seated boards' has the reference patient; there the robot alone.
+    EXPECT_EQ(w.patient.present, entry.path().stem() != "supine-robot" && entry.path().stem() != "seated-robot");
     ++n;
   }
-  EXPECT_EQ(n, 9);  // nominal + the seven harder ones + supine-robot
+  EXPECT_EQ(n, 10);  // nominal + the seven harder ones + supine-robot + seated-robot
 }
 
 // The stops sit 3 deg beyond each hard limit of the sim board (read here from board.yaml).
