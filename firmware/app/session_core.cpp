@@ -298,7 +298,7 @@ SessionResult run_session_core(const SessionCoreOptions& o, SessionExtension* ex
   // Where the session will end: checked with the exercise, before anything is enabled.
   Vec3 rest_pose_rad = Vec3::Zero();
   if (auto why = resolve_rest_pose(board, r.patient ? &*r.patient : nullptr, model, rest_pose_rad)) {
-    backend.hardware->stop();
+    hardware->stop();
     return refuse("rest pose refused: " + *why);
   }
 
