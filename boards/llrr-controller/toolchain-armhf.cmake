@@ -12,3 +12,6 @@ set(CMAKE_CROSSCOMPILING_EMULATOR qemu-arm -L /usr/arm-linux-gnueabihf)
 # pkg-config (libsocketcan) must read the target's .pc files, never the host's.
 set(ENV{PKG_CONFIG_LIBDIR} /usr/lib/arm-linux-gnueabihf/pkgconfig:/usr/share/pkgconfig)
 set(ENV{PKG_CONFIG_PATH} "")
+# GCC 12 on 32-bit targets reports a false -Wrestrict inside libstdc++'s std::string at -O3
+# (GCC bug 105329, fixed in GCC 13): kept as a warning, not an error, for this compiler only.
+set(CMAKE_CXX_FLAGS_INIT "-Wno-error=restrict")

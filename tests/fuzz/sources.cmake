@@ -21,6 +21,8 @@ set(LLRR_FUZZ_SOURCES_can_loader ${_config_reader} hal/can_protocol/can_config.c
 set(LLRR_FUZZ_SOURCES_board_loader ${_config_reader}
   sim/params/robot_params_yaml.cpp
   firmware/config/board_config.cpp
+  firmware/config/posture_check.cpp
+  firmware/exercise/posture.cpp
   firmware/referencing/homing_config.cpp
   firmware/control/controller_config.cpp
   firmware/estimation/estimator_config.cpp
@@ -29,7 +31,6 @@ set(LLRR_FUZZ_SOURCES_board_loader ${_config_reader}
 # The profile loader's file also maps the profile onto a board (posture, the leg model).
 set(LLRR_FUZZ_SOURCES_patient_loader ${LLRR_FUZZ_SOURCES_board_loader}
   firmware/config/patient_profile.cpp
-  firmware/exercise/posture.cpp
   sim/anthropometry/leg_anthropometry.cpp)
 set(LLRR_FUZZ_SOURCES_exercise_loader ${_config_reader}
   firmware/exercise/exercise.cpp
