@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include "tests/support/board_text.h"
 #include "tests/support/sim_board_files.h"
 #include "firmware/app/session.h"
 #include "firmware/app/session_report.h"
@@ -53,20 +54,10 @@ void expect_no_temporaries(const fs::path& dir) {
 // The shipped sim board with another ring size, next to a copy of its robot description.
 std::string board_with_ring(const fs::path& dir, std::size_t ring) {
   llrr::test::copy_sim_board_files(dir);
-  std::ifstream in(kBoard);
-  std::stringstream s;
-  s << in.rdbuf();
-  std::string text = s.str();
-  const std::string from = "ring_capacity: 8192";
-  const auto at = text.find(from);
-  EXPECT_NE(at, std::string::npos);
-  text.replace(at, from.size(), "ring_capacity: " + std::to_string(ring));
   // On the real clock a loaded (or instrumented, slower) build overruns; the records are the
   // question here, the overrun rules have their own tests, so neither may end the session.
-  const std::string overruns = "max_consecutive_overruns: 5";
-  const auto o_at = text.find(overruns);
-  EXPECT_NE(o_at, std::string::npos);
-  text.replace(o_at, overruns.size(), "max_consecutive_overruns: 100\n  max_overruns_in_window: 1000");
+  const std::string text = llrr::test::without_overrun_faults(llrr::test::edited(
+      llrr::test::read_all(kBoard), "ring_capacity: 8192", "ring_capacity: " + std::to_string(ring)));
   std::ofstream(dir / "board.yaml") << text;
   return (dir / "board.yaml").string();
 }

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "tests/support/run_command.h"
+#include "tests/support/board_text.h"
 #include "tests/support/sim_board_files.h"
 
 namespace {
@@ -55,18 +56,8 @@ TEST(RecordsUnderLoad, ARealTimeSessionOfTheShippedBoardDropsNothingWithBothCore
   // The shipped board, but with overrun rules that a loaded (or instrumented, slower) build
   // cannot trip: the timing policy has its own tests; here the record is the question.
   llrr::test::copy_sim_board_files(dir / "board");
-  std::string text;
-  {
-    std::ifstream in(std::string(LLRR_SOURCE_DIR) + "/boards/sim/board.yaml");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    text = ss.str();
-  }
-  const std::string overruns = "max_consecutive_overruns: 5";
-  const auto at = text.find(overruns);
-  ASSERT_NE(at, std::string::npos);
-  text.replace(at, overruns.size(), "max_consecutive_overruns: 100\n  max_overruns_in_window: 1000");
-  std::ofstream(dir / "board" / "board.yaml") << text;
+  std::ofstream(dir / "board" / "board.yaml")
+      << llrr::test::without_overrun_faults(llrr::test::read_all(std::string(LLRR_SOURCE_DIR) + "/boards/sim/board.yaml"));
   const std::string board = (dir / "board" / "board.yaml").string();
   llrr::test::CommandResult r;
   {

@@ -12,6 +12,7 @@
 
 #include "firmware/config/board_config.h"
 #include "sim/yaml/config_reader.h"
+#include "tests/support/board_text.h"
 
 namespace llrr::firmware {
 namespace {
@@ -21,27 +22,8 @@ using ::testing::HasSubstr;
 
 const std::string kSrc = LLRR_SOURCE_DIR;
 
-std::string read_all(const std::string& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-// boards/sim/board.yaml with its robot named by absolute path, so the copy loads anywhere.
-std::string sim_board_text() {
-  std::string t = read_all(kSrc + "/boards/sim/board.yaml");
-  const std::string from = "robot: robot.yaml";
-  const auto at = t.find(from);
-  EXPECT_NE(at, std::string::npos);
-  t.replace(at, from.size(), "robot: " + kSrc + "/boards/sim/robot.yaml");
-  return t;
-}
-
-std::string edited(std::string text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << "not in the board: " << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
-}
+using test::edited;
+using test::sim_board_text;
 
 // Loads `text` from a file; returns the error ("" when it loads).
 std::string load_error(const std::string& text, const std::string& name) {

@@ -16,6 +16,7 @@
 #include "firmware/config/patient_profile.h"
 #include "firmware/config/rest_pose.h"
 #include "sim/yaml/config_reader.h"
+#include "tests/support/board_text.h"
 
 namespace llrr::firmware {
 namespace {
@@ -25,29 +26,11 @@ using ::testing::HasSubstr;
 
 const std::string kSrc = LLRR_SOURCE_DIR;
 
-std::string read_all(const std::string& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using test::edited;
+using test::read_all;
 
 // A shipped board with its robot and world named by absolute path, so the copy loads anywhere.
-std::string board_text(const std::string& name) {
-  std::string t = read_all(kSrc + "/boards/sim/" + name);
-  for (const auto& [from, to] : {std::pair<std::string, std::string>{"robot: robot.yaml", "robot: " + kSrc + "/boards/sim/robot.yaml"},
-                                 {"world: worlds/", "world: " + kSrc + "/boards/sim/worlds/"}}) {
-    const auto at = t.find(from);
-    EXPECT_NE(at, std::string::npos) << from;
-    if (at != std::string::npos) t.replace(at, from.size(), to);
-  }
-  return t;
-}
-
-std::string edited(std::string text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << "not in the board: " << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
-}
+std::string board_text(const std::string& name) { return test::sim_board_text(name); }
 
 std::string write(const std::string& text, const std::string& name) {
   const auto p = std::filesystem::path(::testing::TempDir()) / ("llrr_posture_" + name + ".yaml");
