@@ -37,8 +37,10 @@ backend:
     # Virtual time: how long (wall clock) a cycle may wait for the answers before a joint
     # counts as not fresh. Far above the VM's round trip (p99 ~2 ms) and its scheduling
     # hiccups (with candump writing over 9p, 20 ms was exceeded 3 cycles in a row in 1 of 4
-    # captures), so only a missing answer runs into it. Detection is counted in cycles.
-    feedback_wait_ms: 50
+    # captures, and 50 ms once on a host busy with a build beside the VM), so only a missing
+    # answer runs into it. A read returns as soon as the answers are in; detection is counted
+    # in cycles.
+    feedback_wait_ms: 200
   # The emulated drives' plant (llrr-drive-emu reads this section, the firmware does not):
   # the same as boards/sim/board.yaml, so the bench and the simulation drive the same limb.
   plant:
