@@ -7,8 +7,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
-#include <utility>
 #include <string>
 #include <vector>
 
@@ -16,6 +14,7 @@
 
 #include "firmware/app/session.h"
 #include "hal/plant/plant_hardware.h"
+#include "tests/support/board_text.h"
 #include "tests/support/run_command.h"
 
 namespace llrr::firmware {
@@ -122,19 +121,7 @@ TEST(OperatorStop, BeforeTheDrivesAreOnNothingIsEnabled) {
 TEST(OperatorStop, SigintToLlrrFirmwareExits4AndTheSummarySaysStopped) {
   const auto out = std::filesystem::path(::testing::TempDir()) / "llrr_operator_sigint";
   std::filesystem::remove_all(out);
-  std::string text;
-  {
-    std::ifstream in(kBoard);
-    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
-  const std::string src = std::string(LLRR_SOURCE_DIR) + "/boards/sim/";
-  for (const auto& [from, to] : {std::pair<std::string, std::string>{"robot: robot.yaml", "robot: " + src + "robot.yaml"},
-                                 {"world: worlds/", "world: " + src + "worlds/"},
-                                 {"max_consecutive_overruns: 5 ", "max_consecutive_overruns: 100\n  max_overruns_in_window: 1000\n "}}) {
-    const auto at = text.find(from);
-    ASSERT_NE(at, std::string::npos) << from;
-    text.replace(at, from.size(), to);
-  }
+  const std::string text = llrr::test::without_overrun_faults(llrr::test::sim_board_text());
   const auto board = std::filesystem::path(::testing::TempDir()) / "llrr_operator_sigint_board.yaml";
   std::ofstream(board) << text;
   const auto r = llrr::test::run_command("timeout --foreground --preserve-status -s INT 1 " + std::string(LLRR_BIN_DIR) +

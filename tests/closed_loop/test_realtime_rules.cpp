@@ -10,6 +10,7 @@
 #include "firmware/app/session.h"
 #include "tests/closed_loop/joint_sensor_world.h"
 #include "tests/support/allocation_counter.h"
+#include "tests/support/real_clock_board.h"
 
 namespace llrr::firmware {
 namespace {
@@ -180,8 +181,7 @@ TEST(RealtimeRules, StalledTelemetryNeverBlocksTheLoopOnTheMonotonicClock) {
   o.edit_board = [](BoardConfig& b) {
     b.telemetry_ring_capacity = 16;
     // A loaded machine's own overruns are not the question: neither overrun rule may end it.
-    b.limits.max_consecutive_overruns = 1000;
-    b.limits.max_overruns_in_window = b.limits.overrun_window_cycles;
+    llrr::test::relax_for_real_clock(b);
   };
   o.stall_telemetry_consumer = true;
   const SessionResult stalled = run_session(o);

@@ -18,6 +18,7 @@
 #include "firmware/app/session.h"
 #include "firmware/app/session_report.h"
 #include "tests/support/run_command.h"
+#include "tests/support/real_clock_board.h"
 
 namespace llrr::firmware {
 namespace {
@@ -70,8 +71,7 @@ SessionOptions stalled_ring_of_two(const std::string& exercise) {
   o.edit_board = [](BoardConfig& b) {
     b.telemetry_ring_capacity = 2;
     // Real-clock runs: a loaded machine's overruns are not the question (see board_with_ring).
-    b.limits.max_consecutive_overruns = 1000;
-    b.limits.max_overruns_in_window = b.limits.overrun_window_cycles;
+    llrr::test::relax_for_real_clock(b);
   };
   o.stall_telemetry_consumer = true;
   return o;

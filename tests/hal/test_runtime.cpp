@@ -17,6 +17,7 @@
 #include "firmware/loop/virtual_clock.h"
 #include "firmware/telemetry/spsc_ring.h"
 #include "firmware/telemetry/telemetry_csv.h"
+#include "tests/support/real_clock_board.h"
 
 namespace llrr::firmware {
 namespace {
@@ -89,8 +90,7 @@ TEST(ControlLoop, OverrunOnTheMonotonicClockIsCountedAndSkipsToTheNextPeriodBoun
   o.realtime = true;
   // A loaded machine may add overruns of its own; they must not end the session early.
   o.edit_board = [](BoardConfig& b) {
-    b.limits.max_consecutive_overruns = 1000;
-    b.limits.max_overruns_in_window = b.limits.overrun_window_cycles;
+    llrr::test::relax_for_real_clock(b);
   };
   o.test_hook = &hook;
   const SessionResult r = run_session(o);

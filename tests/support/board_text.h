@@ -31,11 +31,14 @@ inline std::string sim_board_text(const std::string& name = "board.yaml") {
   return t;
 }
 
-// A shipped board's overrun rules relaxed so that no loaded (or instrumented, slower) machine
-// can trip them: for real-clock tests whose question is not the timing policy.
+// A shipped sim board relaxed so that no loaded (or instrumented, slower) machine can end a
+// real-clock session on timing alone: the overrun rules, and the simulated drives' 5 ms
+// command watchdog (a stall of the loop past it trips drive-fault 30 on every joint, as the
+// real drives would). For real-clock tests whose question is not the timing policy; the
+// policy and the watchdog have their own virtual-clock tests.
 inline std::string without_overrun_faults(const std::string& board_text) {
-  return edited(board_text, "max_consecutive_overruns: 5",
-                "max_consecutive_overruns: 100\n  max_overruns_in_window: 1000");
+  return edited(edited(board_text, "max_consecutive_overruns: 5", "max_consecutive_overruns: 100\n  max_overruns_in_window: 1000"),
+                "    dt_s: 0.0001", "    command_timeout_ms: 1000\n    dt_s: 0.0001");
 }
 
 }  // namespace llrr::test
