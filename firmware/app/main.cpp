@@ -31,9 +31,6 @@ int run(int argc, char** argv) {
   bool no_plots = false;
   const SessionCli common =
       add_session_options(app, o, {"output directory: telemetry.csv, summary.json, PNG plots", false});
-  app.add_flag("--home", o.home,
-               "home the joints against their end stops first (a commissioning board without joint sensors, "
-               "incremental encoders); alone, without --exercise, the session ends once homed");
   app.add_option("--inject", injects,
                  "FAULT@T: encoder-jump:JOINT, encoder-freeze:JOINT, drive-fault:JOINT, overcurrent:JOINT, "
                  "estop, overruns:N, stall:MS, joint-sensor-stuck:JOINT, joint-sensor-jump:JOINT:DEG, "
@@ -50,7 +47,7 @@ int run(int argc, char** argv) {
     for (const std::string& s : injects) o.injections.push_back(parse_injection(s));
     for (const std::string& s : torques) o.patient_torques.push_back(parse_patient_torque(s));
     if (*start_q_opt) o.start_q_deg = parse_start_q_deg(start_q);
-    if (!*common.exercise && !o.home) throw CLI::RequiredError("--exercise (or --home alone, to home the joints)");
+    if (exercise_missing(common)) throw CLI::RequiredError("--exercise (or --home alone, to home the joints)");
   } catch (const CLI::ParseError& e) {
     return llrr::cli::exit_for(app, e, 1);
   } catch (const std::invalid_argument& e) {

@@ -63,6 +63,9 @@ SessionCli add_session_options(CLI::App& app, SessionCoreOptions& o, const Sessi
   } else {
     app.add_flag("--realtime", o.realtime, "pace on the monotonic clock (real time) instead of virtual time");
   }
+  c.home = app.add_flag("--home", o.home,
+                        "home the joints against their end stops first (a commissioning board without joint sensors, "
+                        "incremental encoders); alone, without --exercise, the session ends once homed");
   app.add_option("--patient", o.patient_path,
                  "patient profile (boards/patients/*.yaml); default: the reference patient (built in)")
       ->check(cli::non_empty());
@@ -78,6 +81,8 @@ SessionCli add_session_options(CLI::App& app, SessionCoreOptions& o, const Sessi
                "(--json: as JSON); takes no other option");
   return c;
 }
+
+bool exercise_missing(const SessionCli& c) { return !*c.exercise && !*c.home; }
 
 void apply_session_options(const SessionCli& c, SessionCoreOptions& o) {
   if (c.guidance != nullptr && *c.guidance) o.guidance_percent = c.guidance_percent;

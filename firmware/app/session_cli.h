@@ -15,6 +15,7 @@ struct SessionCli {
   CLI::Option* exercise = nullptr;
   CLI::Option* out = nullptr;
   CLI::Option* guidance = nullptr;
+  CLI::Option* home = nullptr;
   double guidance_percent = 0.0;
 };
 
@@ -24,11 +25,14 @@ struct SessionCliText {
   bool out_required = true;   // false: the program has another way to name it (llrr-controller --sessions-dir)
 };
 
-// --board, --exercise, --patient, --controller, --guidance, --duration, --out, --realtime,
-// --observe-after-fault and --list-faults (listed in --help; handled by list_faults() before
-// parsing), writing into `o`. --exercise is not required here (llrr-firmware's --home
-// alone needs none). Sets the footer to the exit codes.
+// --board, --exercise, --home, --patient, --controller, --guidance, --duration, --out,
+// --realtime, --observe-after-end, --observe-after-fault and --list-faults (listed in --help;
+// handled by list_faults() before parsing), writing into `o`. --exercise is not required
+// here (--home alone needs none: exercise_missing() after parsing). Sets the footer to the
+// exit codes.
 SessionCli add_session_options(CLI::App& app, SessionCoreOptions& o, const SessionCliText& text);
+// After a successful parse: neither --exercise nor --home was given (the message to raise).
+bool exercise_missing(const SessionCli& cli);
 // After a successful parse: --guidance into `o`.
 void apply_session_options(const SessionCli& cli, SessionCoreOptions& o);
 

@@ -60,8 +60,9 @@ int run(int argc, char** argv) {
       return 1;
     }
   }
-  if (o.exercise.empty()) {
-    std::fprintf(stderr, "%s: --exercise is required (a built-in name or an exercise file)\n", kProgram);
+  if (exercise_missing(common)) {
+    std::fprintf(stderr, "%s: --exercise is required (a built-in name or an exercise file), or --home alone\n",
+                 kProgram);
     return 1;
   }
   if (o.out_dir.empty() && sessions_dir.empty()) {

@@ -136,7 +136,7 @@ std::optional<std::string> homing_refusal(const BoardConfig& board, bool home) {
     if (!needs_homing) return std::nullopt;
     return "the board " + board.file +
            " has no joint_sensors and its encoders are incremental (encoders.absolute: false): its joints must be "
-           "homed against their end stops first, with llrr-firmware --home, on a commissioning board (commissioning: "
+           "homed against their end stops first, with --home, on a commissioning board (commissioning: "
            "true, no patient attached)";
   }
   if (board.joint_sensors) {

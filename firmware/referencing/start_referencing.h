@@ -6,7 +6,7 @@
 //                 at most joint_sensors.reference_timeout_ms; then the motor encoders' zero
 //                 offsets make the motor-derived angles equal the joint sensors'.
 //   absolute      encoders.absolute: the board's zero_offset_counts hold from power-up.
-//   homing        neither: with `home` (llrr-firmware --home, a commissioning board with a
+//   homing        neither: with `home` (--home, a commissioning board with a
 //                 homing: section) every joint is homed against its end stop
 //                 (firmware/referencing/homing.h), at the loop's rate with the drives on;
 //                 without, the session is refused.

@@ -28,9 +28,14 @@ std::vector<std::string> board_plant_mismatches(const std::string& board_path, c
       out.push_back(b + " says encoders.absolute: true, but the drives of " + w +
                     " count incrementally from power-up: the firmware would take their counts for the pose");
     }
-    if (!board.joint_sensors) {
+    bool mounted = false;
+    for (const sim::JointSensorParams& s : config.plant.world->joint_sensors) mounted = mounted || s.present;
+    // A world without sensors and a board without a joint_sensors section agree: such a robot
+    // is referenced by homing against its end stops (--home, a commissioning board).
+    if (!board.joint_sensors && mounted) {
       out.push_back(b + " has no joint_sensors section, but " + w +
-                    " mounts them: with incremental encoders the firmware cannot reference the joints");
+                    " mounts joint sensors: the firmware would not read them, and with incremental encoders it "
+                    "could reference the joints only by homing");
     }
     for (std::size_t j = 0; j < hal::kJointCount; ++j) {
       const sim::JointSensorParams& s = config.plant.world->joint_sensors[j];

@@ -41,7 +41,7 @@ TEST(ControllerCli, LlrrFirmwareRunsTheSameBoard) {
 
 TEST(ControllerCli, RefusesTheSimulationOptions) {
   for (const std::string option : {"--inject estop@1", "--patient-torque knee:2@1", "--world x.yaml",
-                                   "--start-q-deg 0,10,0", "--no-plots", "--home"}) {
+                                   "--start-q-deg 0,10,0", "--no-plots"}) {
     const auto r = test::run_command(kBin + "/llrr-controller --board " + kBenchBoard +
                                      " --exercise cpm-knee --out " + out_dir("options") + " " + option);
     EXPECT_EQ(r.exit_code, 1) << option << ": " << r.out << r.err;
@@ -55,6 +55,24 @@ TEST(ControllerCli, RequiresAnExercise) {
   const auto r = test::run_command(kBin + "/llrr-controller --board " + kBenchBoard + " --out " + out_dir("no-exercise"));
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   EXPECT_NE(r.err.find("--exercise"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--home"), std::string::npos) << r.err;  // the other way to start a session
+}
+
+// The robot's board references its joints with its joint sensors at every start: homing into
+// the end stops is refused there, by the shared referencing rules, before the bus (can0, not
+// on this machine) is opened.
+TEST(ControllerCli, HomeOnTheRobotsBoardIsRefusedAsNotApplicable) {
+  const std::string robot_board = std::string(LLRR_SOURCE_DIR) + "/boards/llrr-controller/board.yaml";
+  for (const std::string exercise : {"", " --exercise cpm-knee"}) {
+    const std::string dir = out_dir("home-robot");
+    const auto r = test::run_command(kBin + "/llrr-controller --board " + robot_board + " --home --no-realtime --out " +
+                                     dir + exercise);
+    EXPECT_EQ(r.exit_code, 1) << exercise << ": " << r.out << r.err;
+    EXPECT_NE(r.err.find("--home is not applicable"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("has joint_sensors"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("can0"), std::string::npos) << "the bus was not to be opened: " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/telemetry.csv"));
+  }
 }
 
 TEST(ControllerCli, SharesItsOptionsWithLlrrFirmware) {

@@ -7,6 +7,8 @@
 
 #include <atomic>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -15,6 +17,7 @@
 #include "hal/socketcan/socketcan_hardware.h"
 #include "host_tools/drive_emu/emulator_config.h"
 #include "host_tools/drive_emu/emulator_runner.h"
+#include "tests/support/board_text.h"
 
 namespace llrr::bench {
 
@@ -39,6 +42,25 @@ inline tools::EmulatorConfig bench_emulator_config() {
   tools::EmulatorConfig c = tools::emulator_config_from_board(kBenchBoard);
   c.command_timeout_ns = 2'000'000'000;
   return c;
+}
+
+// The homing tests' board (tests/closed_loop/homing/board.yaml: no joint sensors, incremental
+// encoders from arbitrary power-up counts, commissioning, a homing: section, the world of the
+// robot alone) with its plant moved behind the bench's SocketCAN bus: the emulated drives run
+// that world, llrr-controller sees only the bus.
+inline std::string homing_bench_board(const std::string& dir) {
+  const std::string src = LLRR_SOURCE_DIR;
+  const std::string homing = src + "/tests/closed_loop/homing/";
+  std::string t = llrr::test::read_all(homing + "board.yaml");
+  t = llrr::test::edited(t, "robot: ../../../boards/sim/robot.yaml", "robot: " + src + "/boards/sim/robot.yaml");
+  t = llrr::test::edited(t, "    world: robot-alone.yaml", "    world: " + homing + "robot-alone.yaml");
+  t = llrr::test::edited(t, "  type: plant\n  plant:",
+                   "  type: socketcan\n  socketcan:\n    iface: " + vcan_iface() + "\n    can: " + src +
+                       "/boards/vcan-bench/can.yaml\n    feedback_wait_ms: 200\n  plant:");
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/board.yaml";
+  std::ofstream(path) << t;
+  return path;
 }
 
 // The SocketCAN backend on the bench interface with the bench board's CAN map.

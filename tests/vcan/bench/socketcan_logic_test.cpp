@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <numbers>
 #include <sstream>
 #include <vector>
@@ -18,6 +19,7 @@
 #include "host_tools/drive_emu/emulator_config.h"
 #include "sim/world/world_yaml.h"
 #include "tests/closed_loop/world_support.h"
+#include "tests/vcan/bench/bench_support.h"
 
 namespace llrr {
 namespace {
@@ -745,6 +747,27 @@ TEST(EmulatorPlant, BoardAndPlantMismatchesAreNamed) {
       EXPECT_NE(b.front().find("the JOINT_SENSOR frame carries 14"), std::string::npos) << b.front();
     }
   }
+}
+
+// A robot without joint sensors (homed against its end stops) behind the bus: its board has
+// no joint_sensors section and its world mounts none, which agree; the same board in front of
+// a world that mounts sensors is named.
+TEST(EmulatorPlant, ABoardWithoutJointSensorsAgreesWithAWorldThatMountsNone) {
+  const std::string board = bench::homing_bench_board(::testing::TempDir() + "llrr_emu_homing_board");
+  const tools::EmulatorConfig none = tools::emulator_config_from_board(board);
+  ASSERT_NE(none.plant.world, nullptr);
+  for (const auto& s : none.plant.world->joint_sensors) ASSERT_FALSE(s.present);
+  const auto agree = tools::board_plant_mismatches(board, none);
+  EXPECT_TRUE(agree.empty()) << agree.front();
+  tools::EmulatorConfig mounted = none;
+  auto w = std::make_shared<sim::World>(*none.plant.world);
+  w->joint_sensors[2].present = true;
+  w->joint_sensors[2].bits = 14;
+  mounted.plant.world = w;
+  const auto m = tools::board_plant_mismatches(board, mounted);
+  ASSERT_EQ(m.size(), 1u);
+  EXPECT_NE(m[0].find("has no joint_sensors section"), std::string::npos) << m[0];
+  EXPECT_NE(m[0].find("mounts joint sensors"), std::string::npos) << m[0];
 }
 
 TEST(FaultPlan, RejectsMalformedSpecs) {
