@@ -32,6 +32,7 @@ class ImpedanceController final : public JointController {
   double guidance_percent() const noexcept { return guidance_.value_percent(); }
   double guidance_target_percent() const noexcept { return guidance_.target_percent(); }
   void lead_fully() noexcept override { set_guidance(100.0); }
+  double guidance_fraction() const noexcept override { return guidance_.value_percent() / 100.0; }
 
   const Vec3& torque_Nm() const noexcept { return tau_Nm_; }
   const ImpedanceConfig& config() const noexcept { return config_; }

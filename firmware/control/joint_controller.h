@@ -20,6 +20,11 @@ class JointController {
   // Real-time. The end of a session: from now on the robot leads, not the patient (a
   // compliant controller stiffens to full guidance); the others are unchanged.
   virtual void lead_fully() noexcept {}
+  // Real-time. How much the robot leads this cycle, in [0, 1]: the guidance level a compliant
+  // controller used in its last update() (1 = full guidance). The safety supervisor widens
+  // the tracking-error limit towards the board's corridor as it falls (firmware/safety/
+  // README.md, fault 13). A controller that always leads (PID, computed torque) says 1.
+  virtual double guidance_fraction() const noexcept { return 1.0; }
 };
 
 }  // namespace llrr::firmware

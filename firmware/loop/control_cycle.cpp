@@ -136,6 +136,7 @@ void ControlCycle::step(double t_s, hal::TimeNs now_ns, double dt_s, int consecu
   in.state = state_;
   in.reference = ref_;
   in.output = out;
+  in.guidance = controller_.guidance_fraction();
   in.consecutive_overruns = consecutive_overruns;
   in.overruns_in_window = overruns_in_window;
   in.stop_finished = exercise_ != nullptr ? (run_t0_s_ < 0.0 || exercise_->finished(t_s - run_t0_s_)) : true;

@@ -1,5 +1,6 @@
 #include "firmware/safety/supervisor.h"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <initializer_list>
@@ -69,6 +70,11 @@ hal::TimeNs seconds_to_ns(double s) noexcept {
 
 }  // namespace
 
+double tracking_limit_rad(const JointSafetyLimits& l, double guidance) noexcept {
+  const double g = std::isfinite(guidance) ? std::clamp(guidance, 0.0, 1.0) : 1.0;
+  return l.tracking_error_max_rad + (1.0 - g) * std::fmax(l.tracking_corridor_rad - l.tracking_error_max_rad, 0.0);
+}
+
 const char* safety_state_name(SafetyState s) noexcept {
   switch (s) {
     case SafetyState::kDisabled: return "disabled";
@@ -92,6 +98,7 @@ bool Supervisor::configure(const SafetyLimits& limits, const JointGeometry& geom
                          l.soft_max_rad < l.hard_max_rad;
     if (!ordered || !positive(l.velocity_max_rad_s) || !positive(l.current_max_A) ||
         !positive(l.tracking_error_max_rad) || !positive(l.encoder_jump_max_rad) ||
+        !(std::isfinite(l.tracking_corridor_rad) && l.tracking_corridor_rad >= 0.0) ||
         !(std::isfinite(l.brake_time_s) && l.brake_time_s >= 0.0) ||
         !positive(geometry.counts_per_joint_rad[j])) {
       return false;
@@ -405,9 +412,10 @@ void Supervisor::observe(const SupervisorInput& in) noexcept {
       }
       if (tracking_meaningful) {
         const double e = in.reference.q_rad[ji] - q;
-        if (std::fabs(e) > l.tracking_error_max_rad) {
+        const double limit = tracking_limit_rad(l, in.guidance);
+        if (std::fabs(e) > limit) {
           present(FC::kTrackingError, j, e);
-        } else if (std::fabs(e) > frac * l.tracking_error_max_rad) {
+        } else if (std::fabs(e) > frac * limit) {
           advisories_ |= advisory::kTrackingErrorNear;
         }
       }

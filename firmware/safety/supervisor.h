@@ -22,6 +22,13 @@ namespace llrr::firmware {
 // Whether reset() is refused while this code's condition is still present (README: "Reset").
 bool fault_blocks_reset(FaultCode code) noexcept;
 
+struct JointSafetyLimits;
+// The tracking-error limit (corridor half-width around the reference) of a joint at guidance
+// fraction g (1 = full guidance, the robot leads; 0 = transparent, the patient leads):
+//   e + (1 - g) * max(c - e, 0),  e = tracking_error_max_rad, c = tracking_corridor_rad,
+// g clamped to [0, 1] and a non-finite g read as 1 (the tightest). Real-time.
+double tracking_limit_rad(const JointSafetyLimits& limits, double guidance) noexcept;
+
 enum class SafetyState : std::uint8_t {
   kDisabled = 0,  // drives disabled, states readable, no commands
   kEnabled = 1,   // drives enabled, holding the current pose
@@ -37,6 +44,12 @@ struct JointSafetyLimits {
   double velocity_max_rad_s = 3.0;
   double current_max_A = 10.0;
   double tracking_error_max_rad = 0.1;
+  // Half-width of the corridor around the reference at 0 % guidance, where the patient leads
+  // (the impedance controller is transparent): the tracking-error limit widens linearly from
+  // tracking_error_max_rad at full guidance to this at none (tracking_limit_rad()). At or
+  // below tracking_error_max_rad (the default 0): no widening, the limit is the same at every
+  // guidance level.
+  double tracking_corridor_rad = 0.0;
   double encoder_jump_max_rad = 0.05;  // per sample; above this a step is implausible
   // Time constant of the joint coasting at zero duty with back-EMF braking (J / b): moving
   // towards a hard limit with q + qd * brake_time_s beyond it is a predicted breach.
@@ -92,6 +105,10 @@ struct SupervisorInput {
   int consecutive_overruns = 0;
   int overruns_in_window = 0;               // missed start times within the last W cycles
   bool estop = false;                       // OR-ed with feedback->estop_pressed
+  // The controller's guidance level this cycle as a fraction (JointController::
+  // guidance_fraction(): 1 for a controller that always leads): the tracking-error limit
+  // follows it (tracking_limit_rad()).
+  double guidance = 1.0;
   // The soft-stop reference has come to rest (ReferenceSource::finished): a controlled
   // stop may end before stop_time_s.
   bool stop_finished = false;

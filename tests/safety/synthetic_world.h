@@ -70,6 +70,7 @@ struct SyntheticWorld {
   std::uint8_t link_faults = 0;  // hal::link_fault bits the backend would report
   int consecutive_overruns = 0;
   bool stop_finished = false;
+  double guidance = 1.0;  // SupervisorInput::guidance
 
   hal::TimeNs now_ns = 0;
   long cycle = 0;
@@ -167,6 +168,7 @@ struct SyntheticWorld {
     in.consecutive_overruns = consecutive_overruns;
     in.estop = estop_input;
     in.stop_finished = stop_finished;
+    in.guidance = guidance;
     verdict = sup.update(in);
 
     // The drives act on the enable bits from the next cycle on.

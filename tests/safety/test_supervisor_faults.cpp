@@ -485,6 +485,105 @@ TEST(SupervisorFault, TrackingErrorFromAResistingPatientIsAProtectiveStop) {
   EXPECT_TRUE(w.sup.reset());
 }
 
+// The tracking limit against guidance, from firmware/safety/README.md (fault 13), written out:
+// e + (1 - g) (c - e); with e = 5 deg and c = 30 deg: 30 deg at 0 %, 23.75 at 25 %, 15 at
+// 60 %, 5 at 100 %.
+TEST(TrackingLimit, WidensLinearlyFromTheTrackingErrorAtFullGuidanceToTheCorridorAtNone) {
+  constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+  JointSafetyLimits l;
+  l.tracking_error_max_rad = 5.0 * kDegToRad;
+  l.tracking_corridor_rad = 30.0 * kDegToRad;
+  EXPECT_NEAR(tracking_limit_rad(l, 0.0), 30.0 * kDegToRad, 1e-12);
+  EXPECT_NEAR(tracking_limit_rad(l, 0.25), 23.75 * kDegToRad, 1e-12);
+  EXPECT_NEAR(tracking_limit_rad(l, 0.6), 15.0 * kDegToRad, 1e-12);
+  EXPECT_NEAR(tracking_limit_rad(l, 1.0), 5.0 * kDegToRad, 1e-12);
+  // Outside [0, 1] clamped; not a number: the tightest.
+  EXPECT_NEAR(tracking_limit_rad(l, -0.5), 30.0 * kDegToRad, 1e-12);
+  EXPECT_NEAR(tracking_limit_rad(l, 1.5), 5.0 * kDegToRad, 1e-12);
+  EXPECT_NEAR(tracking_limit_rad(l, std::nan("")), 5.0 * kDegToRad, 1e-12);
+  EXPECT_NEAR(tracking_limit_rad(l, std::numeric_limits<double>::infinity()), 5.0 * kDegToRad, 1e-12);
+  // No corridor (the default), or one below the tracking error: no widening.
+  l.tracking_corridor_rad = 0.0;
+  EXPECT_NEAR(tracking_limit_rad(l, 0.0), 5.0 * kDegToRad, 1e-12);
+  l.tracking_corridor_rad = 3.0 * kDegToRad;
+  EXPECT_NEAR(tracking_limit_rad(l, 0.0), 5.0 * kDegToRad, 1e-12);
+}
+
+// The same growing error (0.3 mrad per cycle on the knee) trips at the guidance's limit:
+// 0.1 rad at full guidance, 0.1 + 0.4 x 0.4 = 0.26 rad at 60 %, the corridor's 0.5 rad at 0 %.
+TEST(SupervisorFault, TheTrackingLimitFollowsTheGuidanceLevel) {
+  SafetyLimits limits;
+  for (auto& j : limits.joints) j.tracking_corridor_rad = 0.5;
+  for (const auto& [g, limit_rad] : {std::pair{1.0, 0.1}, std::pair{0.6, 0.26}, std::pair{0.0, 0.5}}) {
+    SCOPED_TRACE(g);
+    SyntheticWorld w(limits);
+    ASSERT_TRUE(w.configured);
+    ASSERT_TRUE(w.run());
+    w.guidance = g;
+    w.reference_is_truth = false;
+    w.reference.q_rad = w.q_rad;
+    w.reference.qd_rad_s << 0.0, 0.4, 0.0;
+    w.qd_rad_s << 0.0, 0.1, 0.0;
+    int n = -1;
+    bool near_seen = false;
+    for (int i = 1; i < 5000 && n < 0; ++i) {
+      w.reference.q_rad[1] += 0.4 * test::kPeriod_s;
+      if (w.step().new_fault) n = i;
+      // The advisory comes at advisory_fraction of the same limit, not of tracking_error_max.
+      const double e = w.reference.q_rad[1] - w.q_rad[1];
+      if (n < 0 && e < 0.75 * limit_rad) {
+        EXPECT_EQ(w.sup.advisories() & advisory::kTrackingErrorNear, 0u) << i;
+      }
+      if (n < 0 && e > 0.85 * limit_rad) near_seen = near_seen || (w.sup.advisories() & advisory::kTrackingErrorNear) != 0;
+    }
+    ASSERT_GT(n, 0);
+    EXPECT_TRUE(near_seen);
+    const int expected = static_cast<int>(std::floor(limit_rad / (0.3 * test::kPeriod_s))) + 1;
+    EXPECT_NEAR(n, expected, 1);
+    expect_controlled_stop(w.verdict, FaultCode::kTrackingError);
+    EXPECT_TRUE(w.verdict.stop_from_measured);
+    EXPECT_EQ(w.sup.first_fault().joint, 1);
+    EXPECT_GT(w.sup.first_fault().value, limit_rad);
+    EXPECT_LT(w.sup.first_fault().value, limit_rad + 0.3 * test::kPeriod_s + 1e-9);
+  }
+}
+
+// Soft limits still apply inside a wide corridor: a knee led past its soft limit at 0 %
+// guidance is a soft-limit fault, not excused by the corridor.
+TEST(SupervisorFault, AWideCorridorDoesNotExcuseTheSoftLimit) {
+  SafetyLimits limits;
+  for (auto& j : limits.joints) j.tracking_corridor_rad = 0.5;
+  SyntheticWorld w(limits);
+  ASSERT_TRUE(w.run());
+  w.guidance = 0.0;
+  w.reference_is_truth = false;
+  // The patient leads the knee ahead of the reference (0.6 against 0.5 rad/s) to its soft
+  // maximum (1 rad): 0.17 rad ahead there, beyond the 0.1 rad of full guidance.
+  w.reference.q_rad = w.q_rad;
+  w.reference.qd_rad_s << 0.0, 0.5, 0.0;
+  w.qd_rad_s << 0.0, 0.6, 0.0;
+  int n = -1;
+  for (int i = 1; i < 5000 && n < 0; ++i) {
+    w.reference.q_rad[1] += 0.5 * test::kPeriod_s;
+    if (w.step().new_fault) n = i;
+  }
+  ASSERT_GT(n, 0);
+  EXPECT_EQ(w.verdict.fault, FaultCode::kSoftLimit) << fault_name(w.verdict.fault);
+  EXPECT_GT(w.sup.first_fault().value, limits.joints[1].soft_max_rad);
+  EXPECT_GT(w.q_rad[1] - w.reference.q_rad[1], limits.joints[1].tracking_error_max_rad) << "beyond full guidance's limit";
+  EXPECT_LT(w.q_rad[1] - w.reference.q_rad[1], 0.5) << "still inside the corridor";
+}
+
+// A corridor that is not a number, or negative, is refused like any bad limit.
+TEST(SupervisorFault, ConfigureRefusesABadCorridor) {
+  for (const double c : {std::nan(""), -0.1, std::numeric_limits<double>::infinity()}) {
+    SafetyLimits limits;
+    limits.joints[2].tracking_corridor_rad = c;
+    Supervisor s;
+    EXPECT_FALSE(s.configure(limits, test::test_geometry(true))) << c;
+  }
+}
+
 TEST(SupervisorFault, AJointHeldStillAgainstAMovingReferenceIsATrackingErrorNotAFrozenEncoder) {
   // Stiction or a patient holding the knee: the counts do not change, but neither does the
   // back-EMF (U = R i), so the encoder is believed and the tracking error grows instead.
