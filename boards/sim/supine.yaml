@@ -61,13 +61,13 @@ estimator:
 # Supine model angles: hip q1 = hip flexion, knee q2 = -knee flexion, ankle q3 = 90 + dorsiflexion.
 limits:
   hip:   {soft_min_deg: -10,  soft_max_deg: 100, hard_min_deg: -15,  hard_max_deg: 105,
-          velocity_max_deg_s: 250, current_max_A: 19.5, tracking_error_max_deg: 8,
+          velocity_max_deg_s: 250, current_max_A: 19.5, tracking_error_max_deg: 8, tracking_corridor_deg: 30,
           torque_max_Nm: 27.4, acceleration_max_deg_s2: 1500}
   knee:  {soft_min_deg: -120, soft_max_deg: 2,   hard_min_deg: -125, hard_max_deg: 7,
-          velocity_max_deg_s: 250, current_max_A: 15, tracking_error_max_deg: 8,
+          velocity_max_deg_s: 250, current_max_A: 15, tracking_error_max_deg: 8, tracking_corridor_deg: 30,
           torque_max_Nm: 21.6, acceleration_max_deg_s2: 1500}
   ankle: {soft_min_deg: 40,   soft_max_deg: 110, hard_min_deg: 35,   hard_max_deg: 125,
-          velocity_max_deg_s: 250, current_max_A: 10, tracking_error_max_deg: 8,
+          velocity_max_deg_s: 250, current_max_A: 10, tracking_error_max_deg: 8, tracking_corridor_deg: 30,
           torque_max_Nm: 14.4, acceleration_max_deg_s2: 1500}
   # Counts unchanged this long while the reference moves AND the motor's back-EMF says the
   # joint moved: a dead encoder (stiction alone does not trip it; firmware/safety/README.md).

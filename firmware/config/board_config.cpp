@@ -226,6 +226,19 @@ void visit_joint_limits(ConfigReader r, std::size_t j, BoardConfig& board) {
   deg("tracking_error_max_deg", l.tracking_error_max_rad, 0.1, 90.0, "deg");
   ceiling(r, "tracking_error_max_deg", l.tracking_error_max_rad / kDeg, C::kTrackingErrorMax_deg, "deg",
           "beyond it the robot and the leg disagree by more than a CPM device's tolerance allows");
+  // Optional: without it the limit does not widen with falling guidance.
+  if (r.has("tracking_corridor_deg")) {
+    deg("tracking_corridor_deg", l.tracking_corridor_rad, 0.1, 90.0, "deg");
+    ceiling(r, "tracking_corridor_deg", l.tracking_corridor_rad / kDeg, C::kTrackingCorridor_deg, "deg",
+            "a leading patient must not take the limb further off the path the exercise was checked along "
+            "(its torques, its posture) before the robot stops");
+    if (l.tracking_corridor_rad < l.tracking_error_max_rad * (1.0 - 1e-12)) {
+      r.fail("tracking_corridor_deg", num(l.tracking_corridor_rad / kDeg),
+             std::string("below tracking_error_max_deg (").append(num(l.tracking_error_max_rad / kDeg))
+                 .append(" deg): the corridor at 0 % guidance is where the tracking limit widens to, never "
+                         "tighter than at full guidance"));
+    }
+  }
   double jump = l.encoder_jump_max_rad / kDeg;
   r.number("encoder_jump_max_deg", jump, 0.01, 90.0, "deg");
   ceiling(r, "encoder_jump_max_deg", jump, C::kEncoderJumpMax_deg, "deg",

@@ -88,6 +88,7 @@ inline constexpr double kMaxSessionCeiling_s = 24.0 * 3600.0;
 struct SafetyCeilings {
   static constexpr double kVelocityMax_deg_s = 250.0;
   static constexpr double kTrackingErrorMax_deg = 10.0;
+  static constexpr double kTrackingCorridor_deg = 40.0;  // the tracking limit at 0 % guidance
   static constexpr double kEncoderJumpMax_deg = 10.0;
   static constexpr double kSoftToHardGap_deg = 15.0;    // each side, soft limit to hard limit
   static constexpr double kHardSpan_deg = 180.0;        // hard_max - hard_min

@@ -46,6 +46,11 @@ void visit_joint(ConfigReader r, std::size_t j, PatientProfile& p) {
     r.required_number("torque_max_Nm", p.torque_max_Nm[j], PatientBounds::kTorqueCapMin_Nm,
                       PatientBounds::kTorqueCapMax_Nm, "N m");
   }
+  if (r.has("tracking_corridor_deg")) {
+    double c = 0.0;
+    r.required_number("tracking_corridor_deg", c, 0.1, SafetyCeilings::kTrackingCorridor_deg, "deg");
+    p.tracking_corridor_rad[j] = c * kDeg;
+  }
   if (r.has("acceleration_max_deg_s2")) {
     double a = 0.0;
     r.required_number("acceleration_max_deg_s2", a, PatientBounds::kAccelerationCapMin_deg_s2,
@@ -164,6 +169,8 @@ std::optional<std::string> apply_patient_limits(const PatientProfile& p, BoardCo
     l.velocity_max_rad_s = std::min(l.velocity_max_rad_s, p.velocity_max_rad_s[j]);
     caps.torque_max_Nm[j] = std::min(caps.torque_max_Nm[j], p.torque_max_Nm[j]);
     caps.acceleration_max_rad_s2[j] = std::min(caps.acceleration_max_rad_s2[j], p.acceleration_max_rad_s2[j]);
+    // At or below the board's tracking_error_max the widening is off (tracking_limit_rad()).
+    l.tracking_corridor_rad = std::min(l.tracking_corridor_rad, p.tracking_corridor_rad[j]);
   }
   board.limits = limits;
   board.controller.caps = caps;

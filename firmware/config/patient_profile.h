@@ -33,6 +33,9 @@ struct PatientProfile {
   // limits.<joint>.torque_max_Nm / acceleration_max_deg_s2, never raise them.
   std::array<double, 3> torque_max_Nm{OutputCaps::kNone, OutputCaps::kNone, OutputCaps::kNone};
   std::array<double, 3> acceleration_max_rad_s2{OutputCaps::kNone, OutputCaps::kNone, OutputCaps::kNone};
+  // Optional tracking_corridor_deg (infinity: the board's): lowers the board's limits.<joint>.
+  // tracking_corridor_deg, the tracking-error limit at 0 % guidance; never raises it.
+  std::array<double, 3> tracking_corridor_rad{OutputCaps::kNone, OutputCaps::kNone, OutputCaps::kNone};
   // rest_pose_deg.<posture>: where this patient's session ends in that posture (anatomical;
   // indexed supine, seated, standing as Posture::Kind), overriding the board's
   // session_end.rest_pose_deg; it must lie inside the soft limits with this patient's range.
@@ -64,9 +67,9 @@ sim::RobotParams controller_model(const BoardConfig& board, const PatientProfile
 
 // Tightens the board's soft limits to the profile's range of motion (mapped to model angles
 // through the board's posture), its velocity limits to the speed caps and its torque and
-// acceleration caps to the profile's (the lower of the two; never raised). Returns the
-// refusal (naming the joint, the value and the hard limits) when the range lies outside the
-// board's hard limits or leaves no room inside its soft limits; the board is then unchanged.
+// acceleration caps and its tracking corridors to the profile's (the lower of the two; never
+// raised). Returns the refusal (naming the joint, the value and the hard limits) when the
+// range lies outside the board's hard limits or leaves no room inside its soft limits; the board is then unchanged.
 std::optional<std::string> apply_patient_limits(const PatientProfile& patient, BoardConfig& board);
 
 }  // namespace llrr::firmware

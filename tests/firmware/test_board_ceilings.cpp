@@ -54,6 +54,10 @@ const Case kCases[] = {
      "limits.hip.current_max_A = 20", "stall current of 20 A (supply_V 24 V / resistance_Ohm 1.2 Ohm)"},
     {"tracking", "current_max_A: 15, tracking_error_max_deg: 5", "current_max_A: 15, tracking_error_max_deg: 10.5",
      "current_max_A: 15, tracking_error_max_deg: 10", "limits.knee.tracking_error_max_deg = 10.5", "ceiling of 10 deg"},
+    {"corridor", "current_max_A: 15, tracking_error_max_deg: 5, tracking_corridor_deg: 30",
+     "current_max_A: 15, tracking_error_max_deg: 5, tracking_corridor_deg: 41",
+     "current_max_A: 15, tracking_error_max_deg: 5, tracking_corridor_deg: 40", "limits.knee.tracking_corridor_deg = 41",
+     "ceiling of 40 deg"},
     {"encoder_jump", "current_max_A: 10, tracking_error_max_deg: 5",
      "current_max_A: 10, tracking_error_max_deg: 5, encoder_jump_max_deg: 11",
      "current_max_A: 10, tracking_error_max_deg: 5, encoder_jump_max_deg: 10", "limits.ankle.encoder_jump_max_deg = 11",
@@ -107,6 +111,28 @@ TEST(BoardCeilings, EachKeyPastItsCeilingIsRefusedNamingFileKeyValueAndCeiling) 
       EXPECT_EQ(load_error(edited(base, c.from, c.at), std::string(c.name) + "_at"), "") << c.name;
     }
   }
+}
+
+// The corridor is where the tracking limit widens to at 0 % guidance: one narrower than the
+// tracking error at full guidance is refused; equal, it loads (no widening); absent, it is 0
+// (no widening either).
+TEST(BoardCeilings, TrackingCorridorBelowTheTrackingErrorIsRefused) {
+  const std::string base = sim_board_text();
+  const std::string err = load_error(edited(base, "current_max_A: 10, tracking_error_max_deg: 5, tracking_corridor_deg: 30",
+                                            "current_max_A: 10, tracking_error_max_deg: 5, tracking_corridor_deg: 4.5"),
+                                     "corridor_below");
+  EXPECT_THAT(err, AllOf(HasSubstr("llrr_ceiling_corridor_below.yaml:"), HasSubstr("limits.ankle.tracking_corridor_deg = 4.5"),
+                         HasSubstr("below tracking_error_max_deg (5 deg)")));
+  EXPECT_EQ(load_error(edited(base, "current_max_A: 10, tracking_error_max_deg: 5, tracking_corridor_deg: 30",
+                              "current_max_A: 10, tracking_error_max_deg: 5, tracking_corridor_deg: 5"),
+                       "corridor_equal"),
+            "");
+  const auto p = std::filesystem::path(::testing::TempDir()) / "llrr_ceiling_corridor_absent.yaml";
+  std::ofstream(p) << edited(base, "current_max_A: 10, tracking_error_max_deg: 5, tracking_corridor_deg: 30,",
+                             "current_max_A: 10, tracking_error_max_deg: 5,");
+  const BoardConfig b = load_board_config(p.string());
+  EXPECT_EQ(b.limits.joints[2].tracking_corridor_rad, 0.0);
+  EXPECT_NEAR(b.limits.joints[1].tracking_corridor_rad, 30.0 * 3.14159265358979323846 / 180.0, 1e-12);
 }
 
 // The stall current follows the supply: at 12 V the hip's is 10 A, and its 19 A limit is refused.

@@ -12,6 +12,7 @@
 #include "firmware/config/board_config.h"
 #include "firmware/config/patient_profile.h"
 #include "firmware/exercise/posture.h"
+#include "firmware/safety/supervisor.h"
 #include "sim/dynamics/rigid_model.h"
 #include "sim/yaml/config_reader.h"
 
@@ -147,6 +148,26 @@ TEST(PatientProfile, NeverWidensTheBoardsLimits) {
   EXPECT_EQ(board.limits.joints[1].soft_min_rad, before.limits.joints[1].soft_min_rad);
   EXPECT_EQ(board.limits.joints[1].soft_max_rad, before.limits.joints[1].soft_max_rad);
   EXPECT_NEAR(board.limits.joints[0].velocity_max_rad_s, 100.0 * kDeg, 1e-12);
+}
+
+// tracking_corridor_deg (the tracking limit at 0 % guidance) lowers the board's, never raises
+// it; out of its range it is refused naming the key, value and range.
+TEST(PatientProfile, TrackingCorridorLowersTheBoardsNeverRaisesIt) {
+  const std::string text = replaced(replaced(kGood, "velocity_max_deg_s: 60}", "velocity_max_deg_s: 60, tracking_corridor_deg: 12}"),
+                                    "velocity_max_deg_s: 100}", "velocity_max_deg_s: 100, tracking_corridor_deg: 35}");
+  const PatientProfile p = load_patient_profile(write_profile("corridor", text));
+  EXPECT_NEAR(p.tracking_corridor_rad[1], 12.0 * kDeg, 1e-12);
+  EXPECT_EQ(p.tracking_corridor_rad[2], OutputCaps::kNone);
+  BoardConfig board = load_board_config(kBoard);
+  ASSERT_NEAR(board.limits.joints[0].tracking_corridor_rad, 30.0 * kDeg, 1e-12);  // boards/sim/board.yaml
+  ASSERT_EQ(apply_patient_limits(p, board), std::nullopt);
+  EXPECT_NEAR(board.limits.joints[0].tracking_corridor_rad, 30.0 * kDeg, 1e-12) << "35 does not raise the board's 30";
+  EXPECT_NEAR(board.limits.joints[1].tracking_corridor_rad, 12.0 * kDeg, 1e-12);
+  EXPECT_NEAR(board.limits.joints[2].tracking_corridor_rad, 30.0 * kDeg, 1e-12);
+  EXPECT_NEAR(tracking_limit_rad(board.limits.joints[1], 0.0), 12.0 * kDeg, 1e-12);
+  const std::string bad = error_of(replaced(kGood, "velocity_max_deg_s: 60}", "velocity_max_deg_s: 60, tracking_corridor_deg: 41}"));
+  EXPECT_NE(bad.find("knee.tracking_corridor_deg = 41"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("[0.1, 40]"), std::string::npos) << bad;
 }
 
 TEST(PatientProfile, RangeOutsideTheHardLimitsIsRefusedNamingTheJointAndValue) {

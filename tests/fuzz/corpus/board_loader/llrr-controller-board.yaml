@@ -52,13 +52,13 @@ estimator:
 # Standing model angles: hip q1 = hip flexion - 90, knee q2 = -knee flexion, ankle q3 = 90 + dorsiflexion.
 limits:
   hip:   {soft_min_deg: -100, soft_max_deg: 0,   hard_min_deg: -105, hard_max_deg: 5,
-          velocity_max_deg_s: 250, current_max_A: 19, tracking_error_max_deg: 5,
+          velocity_max_deg_s: 250, current_max_A: 19, tracking_error_max_deg: 5, tracking_corridor_deg: 30,
           torque_max_Nm: 27.4, acceleration_max_deg_s2: 1500}
   knee:  {soft_min_deg: -120, soft_max_deg: 2,   hard_min_deg: -125, hard_max_deg: 7,
-          velocity_max_deg_s: 250, current_max_A: 15, tracking_error_max_deg: 5,
+          velocity_max_deg_s: 250, current_max_A: 15, tracking_error_max_deg: 5, tracking_corridor_deg: 30,
           torque_max_Nm: 21.6, acceleration_max_deg_s2: 1500}
   ankle: {soft_min_deg: 60,   soft_max_deg: 120, hard_min_deg: 55,   hard_max_deg: 125,
-          velocity_max_deg_s: 250, current_max_A: 10, tracking_error_max_deg: 5,
+          velocity_max_deg_s: 250, current_max_A: 10, tracking_error_max_deg: 5, tracking_corridor_deg: 30,
           torque_max_Nm: 14.4, acceleration_max_deg_s2: 1500}
   # Counts unchanged this long while the reference moves AND the motor's back-EMF says the
   # joint moved: a dead encoder (stiction alone does not trip it; firmware/safety/README.md).
