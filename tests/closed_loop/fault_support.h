@@ -28,11 +28,14 @@ struct CycleTruth {
   SafetyState state = SafetyState::kDisabled;
   bool latched = false;
   std::array<double, 3> q_true_rad{};
+  std::array<double, 3> i_true_A{};  // the winding currents, at the cycle's sampling instant
   std::array<bool, 3> bridge_on{};
 };
 
 struct Scenario {
   std::string exercise = "cpm-knee";
+  std::string world;       // SessionOptions::world (empty: the board's)
+  std::string controller;  // SessionOptions::controller (empty: the board's)
   std::vector<std::string> injections;
   std::vector<std::string> patient_torques;
   double duration_s = 0.0;
@@ -77,6 +80,7 @@ class FaultProbe final : public SessionProbe {
       c.latched = sup.latched();
       for (std::size_t j = 0; j < 3; ++j) {
         c.q_true_rad[j] = plant->plant().state().q_rad[static_cast<Eigen::Index>(j)];
+        c.i_true_A[j] = plant->plant().state().i_A[static_cast<Eigen::Index>(j)];
         c.bridge_on[j] = plant->bridge_on(j);
       }
       truth.push_back(c);
@@ -119,6 +123,8 @@ inline FaultRun run_scenario(const Scenario& s) {
   SessionOptions o;
   o.board_path = kBoard;
   o.exercise = s.exercise;
+  o.world = s.world;
+  o.controller = s.controller;
   o.duration_s = s.duration_s;
   o.observe_after_fault_s = s.observe_after_fault_s;
   o.plots = false;
