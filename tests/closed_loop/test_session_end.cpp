@@ -184,7 +184,8 @@ INSTANTIATE_TEST_SUITE_P(Seat, SeatedEnd,
 
 // A compliant controller (impedance at 30 % guidance, the patient leading) first stiffens to
 // full guidance, then leads the rest move: without that the foot, left to its weight, fell
-// behind the move by more than the 5 deg tracking limit (a tracking-error fault at the end).
+// behind the move by more than the 5 deg tracking limit of full guidance (a tracking-error
+// fault at the end, when the limit had narrowed back from the corridor with the guidance).
 TEST(SessionEnd, TheImpedanceControllerLeadsTheRestMoveAtFullGuidance) {
   const Case c{"board.yaml", "cpm-knee", "impedance", "nominal.yaml", 1.0, 30.0};
   const EndRun r = run_to_the_end(c);

@@ -106,7 +106,7 @@ TEST(ControlLoop, OverrunOnTheMonotonicClockIsCountedAndSkipsToTheNextPeriodBoun
   EXPECT_GE(r.overruns, 2u);
   const double eps = 1e-9;
   for (std::size_t i = 0; i < hook.stall_at_.size(); ++i) {
-    const std::size_t k = hook.stall_at_[i];
+    const auto k = static_cast<std::size_t>(hook.stall_at_[i]);
     const double end = hook.stall_end_s_[i];
     EXPECT_TRUE(r.telemetry[k].overrun) << "stalled cycle " << k;
     EXPECT_GE(end - hook.t_s_[k], 2.5 * period_s - eps);

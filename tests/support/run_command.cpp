@@ -84,4 +84,26 @@ CommandResult run_command(const std::string& command) {
   return r;
 }
 
+pid_t spawn_process(const std::vector<std::string>& argv, const std::string& stdout_file) {
+  std::vector<char*> a;  // built before the fork: the child only execs
+  for (const auto& s : argv) a.push_back(const_cast<char*>(s.c_str()));
+  a.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (!stdout_file.empty()) {
+      const int fd = ::open(stdout_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (fd < 0 || ::dup2(fd, 1) < 0) ::_exit(126);
+    }
+    ::execvp(a[0], a.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  if (::waitpid(pid, &status, 0) != pid) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
 }  // namespace llrr::test

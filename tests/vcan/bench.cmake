@@ -15,12 +15,12 @@ llrr_add_test(NAME bench_closed_loop_test SOURCES ${_bench}/bench_closed_loop_te
 llrr_add_test(NAME bench_world_test SOURCES ${_bench}/bench_world_test.cpp
               LIBS llrr_session_sim llrr_hal_socketcan llrr_drive_emu LABELS vcan TIMEOUT 300)
 llrr_add_test(NAME candump_capture_test SOURCES ${_bench}/candump_capture_test.cpp
-              LIBS llrr_session_sim llrr_hal_socketcan llrr_drive_emu nlohmann_json::nlohmann_json
+              LIBS llrr_session_sim llrr_hal_socketcan llrr_drive_emu llrr_test_run_command nlohmann_json::nlohmann_json
               LABELS vcan TIMEOUT 180)
 llrr_add_test(NAME session_restart_test SOURCES ${_bench}/session_restart_test.cpp
-              LIBS llrr_session_sim llrr_hal_socketcan llrr_drive_emu LABELS vcan TIMEOUT 300)
+              LIBS llrr_session_sim llrr_hal_socketcan llrr_drive_emu llrr_test_run_command LABELS vcan TIMEOUT 300)
 llrr_add_test(NAME bus_timing_test SOURCES ${_bench}/bus_timing_test.cpp
-              LIBS llrr_session_sim llrr_hal_socketcan llrr_drive_emu LABELS vcan TIMEOUT 300)
+              LIBS llrr_session_sim llrr_hal_socketcan llrr_drive_emu llrr_test_run_command LABELS vcan TIMEOUT 300)
 # The in-VM run needs the tools these tests start as child processes.
 add_dependencies(candump_capture_test llrr-drive-emu llrr-candecode)
 add_dependencies(session_restart_test llrr-drive-emu llrr-firmware)

@@ -15,24 +15,11 @@
 
 #include "firmware/app/session.h"
 #include "hal/can_protocol/bus_load.h"
+#include "tests/support/run_command.h"
 #include "tests/vcan/bench/bench_support.h"
 
 namespace llrr {
 namespace {
-
-pid_t spawn_to(const std::vector<std::string>& argv, const std::string& out_file) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int fd = ::open(out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd < 0 || ::dup2(fd, 1) < 0) ::_exit(126);
-    std::vector<char*> a;
-    for (const auto& s : argv) a.push_back(const_cast<char*>(s.c_str()));
-    a.push_back(nullptr);
-    ::execvp(a[0], a.data());
-    ::_exit(127);
-  }
-  return pid;
-}
 
 // canbusload's per-second lines for `iface`: " vcan0@1000000  frames  bits  payload  NN%".
 std::vector<std::pair<std::uint64_t, double>> load_lines(const std::string& path, const std::string& iface) {
@@ -55,8 +42,8 @@ TEST(BusTiming, HeartbeatsKeepTheirPeriodAndTheLoadIsMeasured) {
   ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
   const std::string iface = bench::vcan_iface();
   // canbusload's default estimate (worst-case stuffing) and its exact count (-e).
-  const pid_t worst = spawn_to({"stdbuf", "-oL", "canbusload", iface + "@1000000"}, dir + "/canbusload.txt");
-  const pid_t exact = spawn_to({"stdbuf", "-oL", "canbusload", "-e", iface + "@1000000"}, dir + "/canbusload-e.txt");
+  const pid_t worst = test::spawn_process({"stdbuf", "-oL", "canbusload", iface + "@1000000"}, dir + "/canbusload.txt");
+  const pid_t exact = test::spawn_process({"stdbuf", "-oL", "canbusload", "-e", iface + "@1000000"}, dir + "/canbusload-e.txt");
   ASSERT_GT(worst, 0);
   ASSERT_GT(exact, 0);
   bench::Sniffer sniff;

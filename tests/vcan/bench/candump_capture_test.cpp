@@ -18,32 +18,11 @@
 #include <thread>
 
 #include "firmware/app/session.h"
+#include "tests/support/run_command.h"
 #include "tests/vcan/bench/bench_support.h"
 
 namespace llrr {
 namespace {
-
-pid_t spawn(const std::vector<std::string>& argv, const std::string& out_file) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    if (!out_file.empty()) {
-      const int fd = ::open(out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (fd < 0 || ::dup2(fd, 1) < 0) ::_exit(126);
-    }
-    std::vector<char*> a;
-    for (const auto& s : argv) a.push_back(const_cast<char*>(s.c_str()));
-    a.push_back(nullptr);
-    ::execvp(a[0], a.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
-int wait_exit(pid_t pid) {
-  int status = 0;
-  if (::waitpid(pid, &status, 0) != pid) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
 
 std::vector<std::string> lines_of(const std::string& path) {
   std::ifstream in(path);
@@ -77,11 +56,10 @@ TEST(CandumpCapture, EverySessionFrameDecodesBack) {
   // when it gets to run).
   std::filesystem::remove(log);
   // Line-buffered, so the log shows how far candump has got (see the end of the session).
-  const pid_t dump = spawn({"stdbuf", "-oL", "candump", "-L", bench::vcan_iface()}, log);
+  const pid_t dump = test::spawn_process({"stdbuf", "-oL", "candump", "-L", bench::vcan_iface()}, log);
   ASSERT_GT(dump, 0);
-  const pid_t emu = spawn({LLRR_BIN_DIR "/llrr-drive-emu", "--iface", bench::vcan_iface(), "--board", bench::kBenchBoard,
-                           "--exit-after-idle", "1", "--command-timeout-ms", "2000"},
-                          "");
+  const pid_t emu = test::spawn_process({LLRR_BIN_DIR "/llrr-drive-emu", "--iface", bench::vcan_iface(), "--board",
+                                        bench::kBenchBoard, "--exit-after-idle", "1", "--command-timeout-ms", "2000"});
   ASSERT_GT(emu, 0);
   // Both ready: candump has logged a heartbeat of the emulator (one every 100 ms per drive).
   ASSERT_TRUE(log_reaches(log, " 701#", std::chrono::seconds(30))) << "candump logged no heartbeat of llrr-drive-emu";
@@ -94,12 +72,12 @@ TEST(CandumpCapture, EverySessionFrameDecodesBack) {
   o.keep_telemetry = false;
   const firmware::SessionResult r = firmware::run_session(o);
   EXPECT_EQ(r.end, firmware::SessionEnd::kCompleted) << r.reason;
-  EXPECT_EQ(wait_exit(emu), 0) << "llrr-drive-emu ends by itself once the bus is idle";
+  EXPECT_EQ(test::wait_exit(emu), 0) << "llrr-drive-emu ends by itself once the bus is idle";
   // candump may still be working through its socket's backlog (under TCG it lags the bus by
   // hundreds of cycles): stop it only once it has logged the session's last frame, NMT stop.
   EXPECT_TRUE(log_reaches(log, "000#0200", std::chrono::seconds(60))) << "candump never logged the NMT stop";
   ::kill(dump, SIGINT);
-  wait_exit(dump);
+  test::wait_exit(dump);
 
   const std::vector<std::string> logged = lines_of(log);
   ASSERT_GT(logged.size(), 3 * r.cycles) << "the log holds every command and its answers";

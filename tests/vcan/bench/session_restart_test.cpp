@@ -18,30 +18,11 @@
 
 #include "firmware/app/session.h"
 #include "hal/can_protocol/emcy_codes.h"
+#include "tests/support/run_command.h"
 #include "tests/vcan/bench/bench_support.h"
 
 namespace llrr {
 namespace {
-
-pid_t spawn(const std::vector<std::string>& argv) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int null = ::open("/dev/null", O_WRONLY);
-    if (null >= 0) ::dup2(null, 1);
-    std::vector<char*> a;
-    for (const auto& s : argv) a.push_back(const_cast<char*>(s.c_str()));
-    a.push_back(nullptr);
-    ::execv(a[0], a.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
-int wait_exit(pid_t pid) {
-  int status = 0;
-  if (::waitpid(pid, &status, 0) != pid) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
 
 // Every data frame on the interface, readable while it records.
 class BusWatch {
@@ -99,8 +80,9 @@ bool is_heartbeat(const hal::RawCanFrame& f, std::uint32_t node, int state = -1)
 TEST(SessionRestart, AfterTheControllerIsKilledTheNextSessionStartsWithoutRestartingTheDrives) {
   BusWatch bus;
   ASSERT_TRUE(bus.ok());
-  const pid_t emu = spawn({LLRR_BIN_DIR "/llrr-drive-emu", "--iface", bench::vcan_iface(), "--board", bench::kBenchBoard,
-                           "--command-timeout-ms", "100", "--quiet"});
+  const pid_t emu = test::spawn_process({LLRR_BIN_DIR "/llrr-drive-emu", "--iface", bench::vcan_iface(), "--board",
+                                        bench::kBenchBoard, "--command-timeout-ms", "100", "--quiet"},
+                                       "/dev/null");
   ASSERT_GT(emu, 0);
   // Ready: a heartbeat from each drive.
   ASSERT_TRUE(bus.wait_for(0, [](const auto& v, std::size_t from) {
@@ -113,8 +95,9 @@ TEST(SessionRestart, AfterTheControllerIsKilledTheNextSessionStartsWithoutRestar
 
   const std::string dir = LLRR_BIN_DIR "/../tests/vcan/session-restart";
   ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
-  const pid_t first = spawn({LLRR_BIN_DIR "/llrr-firmware", "--board", bench::kBenchBoard, "--exercise", "cpm-knee",
-                             "--duration", "60", "--out", dir + "/killed"});
+  const pid_t first = test::spawn_process({LLRR_BIN_DIR "/llrr-firmware", "--board", bench::kBenchBoard, "--exercise",
+                                          "cpm-knee", "--duration", "60", "--out", dir + "/killed"},
+                                         "/dev/null");
   ASSERT_GT(first, 0);
   // Mid-run: 50 commands that enable every drive.
   const bool running = bus.wait_for(0, [](const auto& v, std::size_t from) {
@@ -125,7 +108,7 @@ TEST(SessionRestart, AfterTheControllerIsKilledTheNextSessionStartsWithoutRestar
     return enabled >= 50;
   }, std::chrono::seconds(120));
   ::kill(first, SIGKILL);
-  EXPECT_EQ(wait_exit(first), 128 + SIGKILL);
+  EXPECT_EQ(test::wait_exit(first), 128 + SIGKILL);
   ASSERT_TRUE(running) << "the first session never enabled the drives";
   const std::size_t killed_at = bus.size();
 
@@ -165,7 +148,7 @@ TEST(SessionRestart, AfterTheControllerIsKilledTheNextSessionStartsWithoutRestar
     return reset < v.size() && booted[0] && booted[1] && booted[2];
   }, std::chrono::seconds(10))) << "no NMT reset communication followed by three boot-up messages";
   ::kill(emu, SIGTERM);
-  EXPECT_EQ(wait_exit(emu), 0);
+  EXPECT_EQ(test::wait_exit(emu), 0);
 }
 
 }  // namespace
