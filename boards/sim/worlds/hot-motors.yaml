@@ -5,7 +5,7 @@
 # Differs from nominal.yaml in the drives: every winding's resistance is 30 % above the
 # robot description and its back-EMF constant 10 % below, the state of a motor run hot for
 # a long time (copper: +30 % is 0.3 / 0.0039 = 77 K above the reference temperature; NdFeB
-# magnets lose about 0.12 %/K, so ~ -9 % flux). The issue fixes Ke -10 %; the torque
+# magnets lose about 0.12 %/K, so ~ -9 % flux). This world sets Ke -10 %; the torque
 # constant, which the same flux sets, is left as described (torque_constant_scale would
 # make the world harsher). The thermal model runs on top of these resistances.
 description: winding resistance +30 %, back-EMF constant -10 %
