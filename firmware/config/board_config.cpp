@@ -7,6 +7,7 @@
 
 #include "firmware/config/posture_check.h"
 #include "firmware/loop/overrun_window.h"
+#include "firmware/trajectory/soft_stop.h"
 #include "hal/angle_counts.h"
 #include "sim/params/robot_params_yaml.h"
 
@@ -325,7 +326,27 @@ void visit_limits(ConfigReader r, BoardConfig& board) {
   l.enable_timeout_ns = static_cast<hal::TimeNs>(std::llround(enable_ms * 1e6));
   r.number("stop_time_s", l.stop_time_s, 0.01, 10.0, "s");
   ceiling(r, "stop_time_s", l.stop_time_s, C::kStopTime_s, "s",
-          "a faulted robot stays powered this long; the soft stop itself lasts 0.25-0.3 s");
+          "a faulted robot stays powered this long; the soft stop itself lasts 0.25-0.33 s");
+  // The supervisor ends STOPPING at stop_time_s: a stop still under way then would leave its
+  // joints to a hold at a moving reference's pose. So the longest controlled stop the board's
+  // velocity limits can produce (SoftStop::max_duration_s; a limit-aware stop is never longer)
+  // must fit in it.
+  std::size_t fastest = 0;
+  for (std::size_t j = 1; j < 3; ++j) {
+    if (l.joints[j].velocity_max_rad_s > l.joints[fastest].velocity_max_rad_s) fastest = j;
+  }
+  const SoftStopSettings stop{};
+  const double longest_stop_s = SoftStop::max_duration_s(l.joints[fastest].velocity_max_rad_s, stop);
+  if (l.stop_time_s < longest_stop_s * (1.0 - 1e-12)) {
+    char why[320];
+    std::snprintf(why, sizeof why,
+                  "shorter than the longest controlled stop these limits can produce, %.4g s (from the %s's "
+                  "velocity_max_deg_s %.6g at the stop's nominal deceleration of %.6g rad/s^2, at least %.6g s): "
+                  "the stop would be cut short; stop_time_s must be at least %.4g s, or velocity_max_deg_s lower",
+                  longest_stop_s, kJointKeys[fastest], l.joints[fastest].velocity_max_rad_s / kDeg,
+                  stop.deceleration_rad_s2, stop.min_duration_s, longest_stop_s);
+    r.fail("stop_time_s", num(l.stop_time_s), why);
+  }
   r.finish();
 }
 

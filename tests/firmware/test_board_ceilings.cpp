@@ -81,7 +81,7 @@ const Case kCases[] = {
      "ceiling of 20 ms"},
     {"enable", "enable_timeout_ms: 200", "enable_timeout_ms: 1001", "enable_timeout_ms: 1000",
      "limits.enable_timeout_ms = 1001", "ceiling of 1000 ms"},
-    {"stop_time", "stop_time_s: 0.3", "stop_time_s: 1.5", "stop_time_s: 1", "limits.stop_time_s = 1.5",
+    {"stop_time", "stop_time_s: 0.35 ", "stop_time_s: 1.5", "stop_time_s: 1", "limits.stop_time_s = 1.5",
      "ceiling of 1 s"},
     {"overruns", "max_consecutive_overruns: 5", "max_consecutive_overruns: 101", "max_consecutive_overruns: 100",
      "loop.max_consecutive_overruns = 101", "ceiling of 100 overruns"},
@@ -94,7 +94,8 @@ const Case kCases[] = {
 };
 
 TEST(BoardCeilings, ShippedSimBoardsLoad) {
-  for (const char* b : {"/boards/sim/board.yaml", "/boards/sim/supine.yaml", "/boards/vcan-bench/board.yaml",
+  for (const char* b : {"/boards/sim/board.yaml", "/boards/sim/supine.yaml", "/boards/sim/seated.yaml",
+                        "/boards/vcan-bench/board.yaml",
                         "/boards/llrr-controller/board.yaml", "/tests/closed_loop/homing/board.yaml"}) {
     EXPECT_NO_THROW((void)load_board_config(kSrc + b)) << b;
   }
@@ -139,6 +140,33 @@ TEST(BoardCeilings, TrackingCorridorBelowTheTrackingErrorIsRefused) {
 TEST(BoardCeilings, StallCurrentFollowsTheSupply) {
   const std::string err = load_error(edited(sim_board_text(), "supply_V: 24", "supply_V: 12"), "supply12");
   EXPECT_THAT(err, AllOf(HasSubstr("limits.hip.current_max_A = 19"), HasSubstr("stall current of 10 A")));
+}
+
+// stop_time_s against the longest controlled stop: the stop peaks at 1.5 v / T, so from the
+// fastest joint's velocity limit v at the nominal 20 rad/s^2 it lasts max(0.25 s, 1.5 v / 20).
+// At the shipped 250 deg/s that is 1.5 x 4.3633 / 20 = 0.3272 s: 0.3 s is refused, 0.33 s loads.
+TEST(BoardStopTime, ShorterThanTheLongestControlledStopIsRefusedNamingWhatItMustBe) {
+  const std::string base = sim_board_text();
+  const std::string err = load_error(edited(base, "stop_time_s: 0.35 ", "stop_time_s: 0.3 "), "stop_short");
+  EXPECT_THAT(err, AllOf(HasSubstr("llrr_ceiling_stop_short.yaml:"), HasSubstr("limits.stop_time_s = 0.3"),
+                         HasSubstr("longest controlled stop these limits can produce, 0.3272 s"),
+                         HasSubstr("velocity_max_deg_s 250"), HasSubstr("must be at least 0.3272 s")));
+  EXPECT_EQ(load_error(edited(base, "stop_time_s: 0.35 ", "stop_time_s: 0.33 "), "stop_enough"), "");
+}
+
+// The longest stop follows the fastest joint: the knee alone at 100 deg/s leaves the hip and
+// ankle at 250 (still 0.3272 s); every joint at 100 deg/s gives 1.5 x 1.7453 / 20 = 0.1309 s,
+// under the 0.25 s minimum, so 0.25 s loads and 0.24 s is refused.
+TEST(BoardStopTime, FollowsTheFastestJointAndTheMinimumDuration) {
+  std::string slow = sim_board_text();
+  for (int j = 0; j < 3; ++j) slow = edited(slow, "velocity_max_deg_s: 250,", "velocity_max_deg_s: 100,");
+  EXPECT_EQ(load_error(edited(slow, "stop_time_s: 0.35 ", "stop_time_s: 0.25 "), "stop_slow_ok"), "");
+  EXPECT_THAT(load_error(edited(slow, "stop_time_s: 0.35 ", "stop_time_s: 0.24 "), "stop_slow_short"),
+              AllOf(HasSubstr("limits.stop_time_s = 0.24"), HasSubstr("must be at least 0.25 s")));
+  const std::string knee_slow = edited(sim_board_text(), "velocity_max_deg_s: 250, current_max_A: 15",
+                                       "velocity_max_deg_s: 100, current_max_A: 15");
+  EXPECT_THAT(load_error(edited(knee_slow, "stop_time_s: 0.35 ", "stop_time_s: 0.3 "), "stop_knee_slow"),
+              AllOf(HasSubstr("from the hip's velocity_max_deg_s 250"), HasSubstr("must be at least 0.3272 s")));
 }
 
 }  // namespace
