@@ -13,6 +13,7 @@
 #include "firmware/app/session_report.h"
 #include "firmware/config/rest_pose.h"
 #include "firmware/config/session_bounds.h"
+#include "firmware/config/stop_bounds.h"
 #include "firmware/control/controller_factory.h"
 #include "firmware/estimation/joint_estimator.h"
 #include "firmware/exercise/exercise.h"
@@ -80,8 +81,14 @@ SessionResult refused(SessionResult r, const std::string& why) {
   return r;
 }
 
-ExerciseLimits exercise_limits(const BoardConfig& board, const Posture& posture) {
+ExerciseLimits exercise_limits(const BoardConfig& board, const Posture& posture, const sim::RobotParams& model) {
   ExerciseLimits l = default_exercise_limits(posture);
+  // Every controlled stop (soft limit, velocity, tracking, thermal, the operator's, the end of
+  // the exercise) ends inside the hard limits, braking as hard as the controller's model says
+  // the actuators can (firmware/config/stop_bounds.h).
+  if (board.limit_aware_stop) {
+    l.stop.limits = controlled_stop_limits(model, board.limits, board.controller.caps.torque_max_Nm);
+  }
   for (std::size_t j = 0; j < 3; ++j) {
     const JointSafetyLimits& s = board.limits.joints[j];
     l.joint[j].min_rad = s.soft_min_rad;
@@ -265,7 +272,7 @@ SessionResult run_session_core(const SessionCoreOptions& o, SessionExtension* ex
     const JointState s0 = probe.update(fb0, 1.0 / board.loop.rate_hz);
     if (exercise) {
       try {
-        player = make_exercise_player(*exercise, *posture, exercise_limits(board, *posture), s0.q_rad);
+        player = make_exercise_player(*exercise, *posture, exercise_limits(board, *posture, model), s0.q_rad);
       } catch (const std::exception& e) {
         hardware->stop();
         return refuse(std::string("exercise refused: ") + e.what());
@@ -285,7 +292,7 @@ SessionResult run_session_core(const SessionCoreOptions& o, SessionExtension* ex
     if (o.duration_s > 0.0) v.until_s = f.until_s = o.duration_s;
     f.hold_before_s = CyclePlan{}.settle_s;
     try {
-      if (auto why = validate(*player, exercise_limits(board, *posture), v)) throw ExerciseRefused(*why);
+      if (auto why = validate(*player, exercise_limits(board, *posture, model), v)) throw ExerciseRefused(*why);
       if (auto why = check_drive_feasibility(*player, model, drive_feasibility_limits(board), board.posture, f)) {
         throw ExerciseRefused(*why);
       }

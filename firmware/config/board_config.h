@@ -137,6 +137,9 @@ struct BoardConfig {
   double current_resolution_A = 0.01;
   EstimatorConfig estimator{};  // geometry filled from encoders + robot
   SafetyLimits limits{};
+  // Not a board key: false plans every controlled stop nominally, whatever the limits (the
+  // stop before it knew them; tests show what that does).
+  bool limit_aware_stop = true;
   SessionEndBoardConfig session_end{};
   ControllerConfig controller{};  // controller.type selects it; supply_V is the board's
   std::size_t telemetry_ring_capacity = 8192;

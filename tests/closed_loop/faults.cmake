@@ -7,3 +7,6 @@ endforeach()
 # Stop categories and scope: per-joint cuts and holds against the plant's truth.
 llrr_add_test(NAME test_closed_loop_fault_reactions SOURCES ${CMAKE_CURRENT_LIST_DIR}/fault_reactions.cpp
               LIBS llrr_session_sim LABELS closed_loop TIMEOUT 300)
+# A controlled stop at speed near a hard limit: it ends inside it and holds with power.
+llrr_add_test(NAME test_closed_loop_stop_near_limit SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_stop_near_limit.cpp
+              LIBS llrr_session_sim LABELS closed_loop TIMEOUT 300)

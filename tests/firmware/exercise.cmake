@@ -2,7 +2,7 @@
 # Included by tests/firmware/CMakeLists.txt.
 llrr_add_test(NAME test_exercise
   SOURCES exercise_trajectory_test.cpp exercise_posture_test.cpp exercise_player_test.cpp
-          exercise_validation_test.cpp exercise_builtin_test.cpp
+          exercise_validation_test.cpp exercise_builtin_test.cpp test_soft_stop_limits.cpp
   LIBS llrr_firmware
   LABELS unit firmware exercise)
 
