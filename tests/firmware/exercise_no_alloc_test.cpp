@@ -34,5 +34,34 @@ TEST(ExerciseRealTime, SampleAndStopDoNotAllocate) {
   EXPECT_GT(counter.count(), 0u);
 }
 
+// The limit-aware stop (bounds near the knee, so it is shortened and a joint may end at its
+// bound) and a stop from the measured state allocate nothing either.
+TEST(ExerciseRealTime, LimitAwareStopsDoNotAllocate) {
+  const Posture posture = Posture::supine();
+  ExerciseLimits limits = default_exercise_limits(posture);
+  limits.stop.limits.active = true;
+  for (auto& j : limits.stop.limits.joint) {
+    j.min_rad = -2.5;
+    j.max_rad = 2.5;
+    j.brake_time_s = 0.1;
+    j.predict_min_rad = -2.6;
+    j.predict_max_rad = 2.6;
+    j.budget_up_Nm = j.budget_down_Nm = 10.0;
+    j.inertia_kg_m2 = {0.5, 0.2, 0.05};
+  }
+  auto p = compile_exercise(load_exercise("cpm-knee"), posture, limits, posture.to_model_rad(Vec3(0.05, 0.1, 0.0)));
+  ReferenceSource& src = *p;
+  llrr::test::CountAllocations counter;
+  Sample3 at;
+  at.pos = Vec3(0.0, 2.45, 0.0);
+  at.vel = Vec3(0.5, 3.0, -1.0);
+  const SoftStop near = SoftStop::from_state(at, limits.stop);
+  src.request_stop_from(3.0, at.pos, at.vel);
+  double checksum = near.eval(0.1).pos.sum() + src.sample(3.1).q_rad.sum();
+  EXPECT_EQ(counter.count(), 0u);
+  EXPECT_LT(near.duration_s(), 0.25);  // the bound did shorten it
+  EXPECT_TRUE(std::isfinite(checksum));
+}
+
 }  // namespace
 }  // namespace llrr::firmware

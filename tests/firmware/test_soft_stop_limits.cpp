@@ -12,6 +12,7 @@
 #include <string>
 
 #include "firmware/config/board_config.h"
+#include "firmware/config/patient_profile.h"
 #include "firmware/config/stop_bounds.h"
 #include "firmware/trajectory/soft_stop.h"
 #include "sim/dynamics/newton_euler.h"
@@ -255,6 +256,31 @@ TEST(SoftStopLimits, TheBoundsComeFromTheRobotDescriptionAndTheLimits) {
   EXPECT_GT(a, (torque - g_max * 1.02) / (m22 * 1.02));
   EXPECT_LT(a, torque / (0.5 * m22));
   RecordProperty("knee_deceleration_bound_rad_s2", std::to_string(a));
+}
+
+// The figures firmware/safety/README.md quotes: each joint's braking budget and the
+// deceleration it promises at rest, for the robot alone and with the reference patient's leg
+// (the session's model on the sim board). The patient's leg only adds mass: every bound is
+// lower with it.
+TEST(SoftStopLimits, FiguresForTheSimBoard) {
+  BoardConfig board = load_board_config(kBoard);
+  const PatientProfile patient = reference_patient_profile();
+  ASSERT_FALSE(apply_patient_limits(patient, board).has_value());
+  const SoftStopLimits alone = controlled_stop_limits(board.robot, board.limits, board.controller.caps.torque_max_Nm);
+  const SoftStopLimits with_leg =
+      controlled_stop_limits(controller_model(board, &patient), board.limits, board.controller.caps.torque_max_Nm);
+  const char* names[] = {"hip", "knee", "ankle"};
+  for (std::size_t j = 0; j < 3; ++j) {
+    for (const auto& [what, l] : {std::pair{"robot alone", &alone}, std::pair{"with the leg", &with_leg}}) {
+      const SoftStopJointBound& b = l->joint[j];
+      const double up = b.budget_up_Nm / b.inertia_kg_m2[j], down = b.budget_down_Nm / b.inertia_kg_m2[j];
+      std::printf("[figures] %s %s: budget towards max %.1f N m, towards min %.1f N m, |M_jj| <= %.3f kg m^2: "
+                  "%.1f / %.1f rad/s^2\n", names[j], what, b.budget_up_Nm, b.budget_down_Nm, b.inertia_kg_m2[j], up, down);
+    }
+    EXPECT_LE(with_leg.joint[j].budget_up_Nm, alone.joint[j].budget_up_Nm + 1e-9);
+    EXPECT_LE(with_leg.joint[j].budget_down_Nm, alone.joint[j].budget_down_Nm + 1e-9);
+    EXPECT_GE(with_leg.joint[j].inertia_kg_m2[j], alone.joint[j].inertia_kg_m2[j] - 1e-12);
+  }
 }
 
 }  // namespace
