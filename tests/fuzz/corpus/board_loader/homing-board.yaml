@@ -54,7 +54,7 @@ limits:
   frozen_min_ref_speed_deg_s: 5
   stale_timeout_ms: 3
   enable_timeout_ms: 200
-  stop_time_s: 0.3
+  stop_time_s: 0.35
 
 controller:
   type: computed-torque

@@ -104,7 +104,7 @@ limits:
   frozen_min_ref_speed_deg_s: 5
   stale_timeout_ms: 3
   enable_timeout_ms: 200
-  stop_time_s: 0.3
+  stop_time_s: 0.35
 
 # The winding temperature each motor is estimated at, from its measured current alone: a
 # first-order model (firmware/safety/winding_thermal.h) with the motor's resistance from the
