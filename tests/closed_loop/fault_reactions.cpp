@@ -140,9 +140,10 @@ TEST(ClosedLoopReaction, AnAnkleEncoderJumpDuringKneeMotionStopsTheKneeThenHolds
   EXPECT_EQ(f.joint, 2);
   const auto hold = first_holding_s(probe.log);
   ASSERT_TRUE(hold.has_value());
-  // The knee was moving: its reference stops within the controlled stop's time and is then
-  // held still; the knee (true angle) settles onto it and stays there, hip held throughout.
-  EXPECT_LE(*hold - f.t_s, 0.3 + 0.0015);
+  // The knee was moving: its reference stops within the controlled stop's time (the board's
+  // stop_time_s) and is then held still; the knee (true angle) settles onto it and stays
+  // there, hip held throughout.
+  EXPECT_LE(*hold - f.t_s, load_board_config(kBoard).limits.stop_time_s + 0.0015);
   const double t_power_off = probe.log.back().t_s - 0.0015;
   EXPECT_LT(range_rad(probe.log, 0, f.t_s, t_power_off), 1.0 * kDeg);
   const double t_settled = *hold + 0.5;
