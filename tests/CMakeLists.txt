@@ -41,7 +41,12 @@ function(llrr_add_test)
   if("llrr_test_run_command" IN_LIST T_LIBS)
     list(APPEND T_LABELS spawns)
   endif()
-  gtest_discover_tests(${T_NAME} PROPERTIES TIMEOUT ${T_TIMEOUT} DISCOVERY_TIMEOUT 60)
+  # A scaled build's tests also scale the waits they bound themselves (tests/support/timeout_scale.h).
+  set(_env "")
+  if(NOT LLRR_TEST_TIMEOUT_SCALE EQUAL 1)
+    set(_env ENVIRONMENT "LLRR_TEST_TIMEOUT_SCALE=${LLRR_TEST_TIMEOUT_SCALE}")
+  endif()
+  gtest_discover_tests(${T_NAME} PROPERTIES TIMEOUT ${T_TIMEOUT} ${_env} DISCOVERY_TIMEOUT 60)
   if(T_LABELS)
     # Labels are applied by a ctest include file that runs after the discovered tests are
     # defined: passed through gtest_discover_tests, a list of labels would be flattened.

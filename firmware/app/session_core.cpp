@@ -81,14 +81,20 @@ SessionResult refused(SessionResult r, const std::string& why) {
   return r;
 }
 
-ExerciseLimits exercise_limits(const BoardConfig& board, const Posture& posture, const sim::RobotParams& model) {
+// Every controlled stop (soft limit, velocity, tracking, thermal, the operator's, the end of
+// the exercise) ends inside the hard limits, braking as hard as the controller's model says
+// the actuators can (firmware/config/stop_bounds.h). A search over the hard-limit box: done
+// once, before the backend starts, so the drives never wait on it between referencing and
+// enabling (in the test VM, under software emulation, that pause outlasted a drive
+// emulator's 1 s idle exit).
+SoftStopLimits stop_limits_for(const BoardConfig& board, const sim::RobotParams& model) {
+  if (!board.limit_aware_stop) return SoftStopLimits{};
+  return controlled_stop_limits(model, board.limits, board.controller.caps.torque_max_Nm);
+}
+
+ExerciseLimits exercise_limits(const BoardConfig& board, const Posture& posture, const SoftStopLimits& stop_limits) {
   ExerciseLimits l = default_exercise_limits(posture);
-  // Every controlled stop (soft limit, velocity, tracking, thermal, the operator's, the end of
-  // the exercise) ends inside the hard limits, braking as hard as the controller's model says
-  // the actuators can (firmware/config/stop_bounds.h).
-  if (board.limit_aware_stop) {
-    l.stop.limits = controlled_stop_limits(model, board.limits, board.controller.caps.torque_max_Nm);
-  }
+  l.stop.limits = stop_limits;
   for (std::size_t j = 0; j < 3; ++j) {
     const JointSafetyLimits& s = board.limits.joints[j];
     l.joint[j].min_rad = s.soft_min_rad;
@@ -206,6 +212,7 @@ SessionResult run_session_core(const SessionCoreOptions& o, SessionExtension* ex
     if (auto why = apply_patient_limits(*r.patient, board)) return refuse(*why);
   }
   const sim::RobotParams model = controller_model(board, r.patient ? &*r.patient : nullptr);
+  const SoftStopLimits stop_limits = stop_limits_for(board, model);
 
   std::unique_ptr<JointController> controller;
   try {
@@ -272,7 +279,7 @@ SessionResult run_session_core(const SessionCoreOptions& o, SessionExtension* ex
     const JointState s0 = probe.update(fb0, 1.0 / board.loop.rate_hz);
     if (exercise) {
       try {
-        player = make_exercise_player(*exercise, *posture, exercise_limits(board, *posture, model), s0.q_rad);
+        player = make_exercise_player(*exercise, *posture, exercise_limits(board, *posture, stop_limits), s0.q_rad);
       } catch (const std::exception& e) {
         hardware->stop();
         return refuse(std::string("exercise refused: ") + e.what());
@@ -292,7 +299,7 @@ SessionResult run_session_core(const SessionCoreOptions& o, SessionExtension* ex
     if (o.duration_s > 0.0) v.until_s = f.until_s = o.duration_s;
     f.hold_before_s = CyclePlan{}.settle_s;
     try {
-      if (auto why = validate(*player, exercise_limits(board, *posture, model), v)) throw ExerciseRefused(*why);
+      if (auto why = validate(*player, exercise_limits(board, *posture, stop_limits), v)) throw ExerciseRefused(*why);
       if (auto why = check_drive_feasibility(*player, model, drive_feasibility_limits(board), board.posture, f)) {
         throw ExerciseRefused(*why);
       }

@@ -23,6 +23,8 @@ set(LLRR_FUZZ_SOURCES_board_loader ${_config_reader}
   firmware/config/board_config.cpp
   firmware/config/posture_check.cpp
   firmware/exercise/posture.cpp
+  firmware/trajectory/soft_stop.cpp
+  firmware/trajectory/quintic.cpp
   firmware/referencing/homing_config.cpp
   firmware/control/controller_config.cpp
   firmware/estimation/estimator_config.cpp

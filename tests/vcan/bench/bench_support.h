@@ -18,6 +18,7 @@
 #include "host_tools/drive_emu/emulator_config.h"
 #include "host_tools/drive_emu/emulator_runner.h"
 #include "tests/support/board_text.h"
+#include "tests/support/timeout_scale.h"
 
 namespace llrr::bench {
 
@@ -95,7 +96,7 @@ class EmulatorThread {
     });
     // Ready once its socket is bound (the backend's start-up resets the drives, so their
     // first boot-up need not be seen); bounded, in case the socket cannot be opened.
-    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    const auto until = std::chrono::steady_clock::now() + llrr::test::scaled(std::chrono::seconds(10));
     while (!ready_.load() && !done_.load() && std::chrono::steady_clock::now() < until) {
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }

@@ -19,6 +19,7 @@
 
 #include "firmware/app/session.h"
 #include "tests/support/run_command.h"
+#include "tests/support/timeout_scale.h"
 #include "tests/vcan/bench/bench_support.h"
 
 namespace llrr {
@@ -62,7 +63,7 @@ TEST(CandumpCapture, EverySessionFrameDecodesBack) {
                                         bench::kBenchBoard, "--exit-after-idle", "1", "--command-timeout-ms", "2000"});
   ASSERT_GT(emu, 0);
   // Both ready: candump has logged a heartbeat of the emulator (one every 100 ms per drive).
-  ASSERT_TRUE(log_reaches(log, " 701#", std::chrono::seconds(30))) << "candump logged no heartbeat of llrr-drive-emu";
+  ASSERT_TRUE(log_reaches(log, " 701#", test::scaled(std::chrono::seconds(30)))) << "candump logged no heartbeat of llrr-drive-emu";
 
   firmware::SessionOptions o;
   o.board_path = bench::kBenchBoard;
@@ -75,7 +76,7 @@ TEST(CandumpCapture, EverySessionFrameDecodesBack) {
   EXPECT_EQ(test::wait_exit(emu), 0) << "llrr-drive-emu ends by itself once the bus is idle";
   // candump may still be working through its socket's backlog (under TCG it lags the bus by
   // hundreds of cycles): stop it only once it has logged the session's last frame, NMT stop.
-  EXPECT_TRUE(log_reaches(log, "000#0200", std::chrono::seconds(60))) << "candump never logged the NMT stop";
+  EXPECT_TRUE(log_reaches(log, "000#0200", test::scaled(std::chrono::seconds(60)))) << "candump never logged the NMT stop";
   ::kill(dump, SIGINT);
   test::wait_exit(dump);
 

@@ -19,6 +19,7 @@
 #include "firmware/app/session.h"
 #include "hal/can_protocol/emcy_codes.h"
 #include "tests/support/run_command.h"
+#include "tests/support/timeout_scale.h"
 #include "tests/vcan/bench/bench_support.h"
 
 namespace llrr {
@@ -91,7 +92,7 @@ TEST(SessionRestart, AfterTheControllerIsKilledTheNextSessionStartsWithoutRestar
       for (std::uint32_t n = 1; n <= 3; ++n) seen[n - 1] = seen[n - 1] || is_heartbeat(v[i], n);
     }
     return seen[0] && seen[1] && seen[2];
-  }, std::chrono::seconds(20))) << "llrr-drive-emu never sent its heartbeats";
+  }, test::scaled(std::chrono::seconds(20)))) << "llrr-drive-emu never sent its heartbeats";
 
   const std::string dir = LLRR_BIN_DIR "/../tests/vcan/session-restart";
   ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
@@ -106,7 +107,7 @@ TEST(SessionRestart, AfterTheControllerIsKilledTheNextSessionStartsWithoutRestar
       enabled += !v[i].error && v[i].id == 0x200 && v[i].len == 8 && v[i].data[6] == 0x07 ? 1 : 0;
     }
     return enabled >= 50;
-  }, std::chrono::seconds(120));
+  }, test::scaled(std::chrono::seconds(120)));
   ::kill(first, SIGKILL);
   EXPECT_EQ(test::wait_exit(first), 128 + SIGKILL);
   ASSERT_TRUE(running) << "the first session never enabled the drives";
@@ -122,7 +123,7 @@ TEST(SessionRestart, AfterTheControllerIsKilledTheNextSessionStartsWithoutRestar
       if (code == hal::emcy_code::kRpdoTimeout) seen[f.id - 0x081] = true;
     }
     return seen[0] && seen[1] && seen[2];
-  }, std::chrono::seconds(20))) << "the drives never announced their command timeout";
+  }, test::scaled(std::chrono::seconds(20)))) << "the drives never announced their command timeout";
   const std::size_t latched_at = bus.size();
 
   firmware::SessionOptions o;
@@ -146,7 +147,7 @@ TEST(SessionRestart, AfterTheControllerIsKilledTheNextSessionStartsWithoutRestar
       for (std::uint32_t n = 1; n <= 3; ++n) booted[n - 1] = booted[n - 1] || is_heartbeat(v[i], n, 0x00);
     }
     return reset < v.size() && booted[0] && booted[1] && booted[2];
-  }, std::chrono::seconds(10))) << "no NMT reset communication followed by three boot-up messages";
+  }, test::scaled(std::chrono::seconds(10)))) << "no NMT reset communication followed by three boot-up messages";
   ::kill(emu, SIGTERM);
   EXPECT_EQ(test::wait_exit(emu), 0);
 }
