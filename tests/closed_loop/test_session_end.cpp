@@ -133,6 +133,11 @@ void expect_still_after_power_off(const Case& c, const EndRun& r) {
   }
 }
 
+// Where the drives went off (true angles, model degrees), joint by joint.
+void expect_off_at(const EndRun& r, const std::array<double, 3>& pose_deg, const std::array<double, 3>& tol_deg) {
+  for (std::size_t j = 0; j < 3; ++j) EXPECT_NEAR(r.q_off_deg[j], pose_deg[j], tol_deg[j]) << hal::kJointNames[j];
+}
+
 class UprightEnd : public ::testing::TestWithParam<Case> {};
 
 // Upright, the drives go off at the board's rest pose (-90, -3, 42), within 1 deg true.
@@ -141,9 +146,7 @@ TEST_P(UprightEnd, NoJointMovesMoreThanTwoDegreesAfterTheDrivesGoOff) {
   const EndRun r = run_to_the_end(c);
   report(c, r);
   expect_still_after_power_off(c, r);
-  EXPECT_NEAR(r.q_off_deg[0], -90.0, 1.0);
-  EXPECT_NEAR(r.q_off_deg[1], -3.0, 1.0);
-  EXPECT_NEAR(r.q_off_deg[2], 42.0, 1.0);
+  expect_off_at(r, {-90.0, -3.0, 42.0}, {1.0, 1.0, 1.0});
 }
 
 // PID does not carry gait-70 (a tracking-error stop at the hip within its first 5 s in each of
@@ -172,9 +175,7 @@ TEST_P(SeatedEnd, NoJointMovesMoreThanTwoDegreesAfterTheDrivesGoOff) {
   const EndRun r = run_to_the_end(c);
   report(c, r);
   expect_still_after_power_off(c, r);
-  EXPECT_NEAR(r.q_off_deg[0], -50.0, 0.5);
-  EXPECT_NEAR(r.q_off_deg[1], -40.0, 1.0);
-  EXPECT_NEAR(r.q_off_deg[2], 90.0, 1.0);
+  expect_off_at(r, {-50.0, -40.0, 90.0}, {0.5, 1.0, 1.0});
 }
 
 INSTANTIATE_TEST_SUITE_P(Seat, SeatedEnd,

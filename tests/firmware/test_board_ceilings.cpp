@@ -12,6 +12,7 @@
 
 #include "firmware/config/board_config.h"
 #include "sim/yaml/config_reader.h"
+#include "tests/support/board_load_error.h"
 #include "tests/support/board_text.h"
 
 namespace llrr::firmware {
@@ -23,19 +24,12 @@ using ::testing::HasSubstr;
 const std::string kSrc = LLRR_SOURCE_DIR;
 
 using test::edited;
-using test::sim_board_text;
 
 // Loads `text` from a file; returns the error ("" when it loads).
 std::string load_error(const std::string& text, const std::string& name) {
-  const auto p = std::filesystem::path(::testing::TempDir()) / ("llrr_ceiling_" + name + ".yaml");
-  std::ofstream(p) << text;
-  try {
-    (void)load_board_config(p.string());
-    return "";
-  } catch (const sim::yaml::ConfigError& e) {
-    return std::string(e.what()) + " [file " + p.string() + "]";
-  }
+  return test::board_load_error(text, "llrr_ceiling_" + name);
 }
+using test::sim_board_text;
 
 struct Case {
   const char* name;

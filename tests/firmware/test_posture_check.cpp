@@ -16,6 +16,7 @@
 #include "firmware/config/patient_profile.h"
 #include "firmware/config/rest_pose.h"
 #include "sim/yaml/config_reader.h"
+#include "tests/support/board_load_error.h"
 #include "tests/support/board_text.h"
 
 namespace llrr::firmware {
@@ -27,26 +28,15 @@ using ::testing::HasSubstr;
 const std::string kSrc = LLRR_SOURCE_DIR;
 
 using test::edited;
+
+// Loads `text` from a file; returns the error ("" when it loads).
+std::string load_error(const std::string& text, const std::string& name) {
+  return test::board_load_error(text, "llrr_posture_" + name);
+}
 using test::read_all;
 
 // A shipped board with its robot and world named by absolute path, so the copy loads anywhere.
 std::string board_text(const std::string& name) { return test::sim_board_text(name); }
-
-std::string write(const std::string& text, const std::string& name) {
-  const auto p = std::filesystem::path(::testing::TempDir()) / ("llrr_posture_" + name + ".yaml");
-  std::ofstream(p) << text;
-  return p.string();
-}
-
-// Loads `text` from a file; returns the error ("" when it loads).
-std::string load_error(const std::string& text, const std::string& name) {
-  try {
-    (void)load_board_config(write(text, name));
-    return "";
-  } catch (const sim::yaml::ConfigError& e) {
-    return e.what();
-  }
-}
 
 TEST(PostureCheck, ShippedBoardsLoad) {
   for (const char* b : {"/boards/sim/board.yaml", "/boards/sim/supine.yaml", "/boards/sim/seated.yaml",
