@@ -319,6 +319,10 @@ SessionResult run_session_core(const SessionCoreOptions& o, SessionExtension* ex
   Supervisor supervisor;
   JointGeometry geometry = joint_geometry(board);
   geometry.joint_sensors = joint_sensor_geometry(board);
+  // Fault 14's coast prediction: the controller's model, and what the board's disabled bridge
+  // does (the real drives are configured to match it).
+  geometry.coast_model = model;
+  geometry.disabled_bridge_brakes = board.backend.plant.disabled_bridge == "brake";
   if (!supervisor.configure(board.limits, geometry)) {
     return refuse("the supervisor refused the board's limits (inconsistent or non-finite)");
   }

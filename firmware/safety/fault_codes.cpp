@@ -43,6 +43,12 @@ StopCategory stop_category(FaultCode code) noexcept {
     case FaultCode::kVelocityLimit:
     case FaultCode::kTrackingError:
       return StopCategory::k2;
+    // A predicted hard-limit crossing: a cut now would coast past the limit (the prediction
+    // includes the cut's braking and gravity), so cutting is what would produce the breach.
+    // Position and drive are trusted: brake with power from the measured state (the stop is
+    // planned to end inside the hard limit) and hold there under the standstill monitor.
+    case FaultCode::kHardLimitPredicted:
+      return StopCategory::k2;
     // The winding is still below its limit when the estimate trips (the board's margin): the
     // stop costs a fraction of a second of current against a 600 s time constant, but a hold
     // would go on heating it, so the hot joint's drive goes off after the stop.

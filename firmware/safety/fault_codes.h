@@ -13,7 +13,7 @@ enum class FaultCode : std::uint16_t {
   kHardLimit = 11,        // hard position limit crossed: immediate disable
   kVelocityLimit = 12,
   kTrackingError = 13,    // |q_ref - q| too large (patient resisting, spasticity): controlled stop
-  kHardLimitPredicted = 14,  // q + qd * brake_time would pass the hard limit: immediate disable
+  kHardLimitPredicted = 14,  // a cut now would coast past the hard limit: stop with power, hold
   kOverspeed = 15,        // |qd| far above the velocity limit (a runaway): immediate disable
   // A joint holding with power after a fault (stop category 2, or the others of a joint-scope
   // cut) moved more than standstill_window_rad from where its hold began: that joint is cut.

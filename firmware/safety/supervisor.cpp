@@ -136,6 +136,8 @@ bool Supervisor::configure(const SafetyLimits& limits, const JointGeometry& geom
     joint_sensor_[j].configure(geometry.joint_sensors.joints[j], geometry.joint_sensors.lost_timeout_ns);
     winding_[j].configure(limits.winding, geometry.motors[j].resistance_Ohm);
   }
+  coast_ = CoastPredictor{};
+  if (geometry.coast_model) coast_.configure(*geometry.coast_model, geometry.disabled_bridge_brakes);
   drives_.set_timeout(limits.enable_timeout_ns);
   configured_ = true;
   return true;
@@ -370,6 +372,9 @@ void Supervisor::observe(const SupervisorInput& in) noexcept {
 
   bool within_soft = true;
   bool any_stale = false;
+  const bool predict_coast = state_ == SafetyState::kEnabled || state_ == SafetyState::kRunning ||
+                             (state_ == SafetyState::kDisabled &&
+                              drives_.phase() == DriveEnableSequencer::Phase::kEnabling);
   for (std::size_t j = 0; j < hal::kJointCount; ++j) {
     const JointSafetyLimits& l = limits_.joints[j];
     const double q = in.state.q_rad[static_cast<Eigen::Index>(j)];
@@ -392,9 +397,23 @@ void Supervisor::observe(const SupervisorInput& in) noexcept {
         const double moved = q - hold_q_[ji];
         if (std::fabs(moved) > limits_.standstill_window_rad + hold_offset_rad_[ji]) present(FC::kHoldMotion, j, moved);
       }
-      const double q_rest = q + qd * l.brake_time_s;
-      if ((qd > 0.0 && q_rest > l.hard_max_rad) || (qd < 0.0 && q_rest < l.hard_min_rad)) {
-        present(FC::kHardLimitPredicted, j, q_rest);
+      // Fault 14: where the joint would coast to if its drive were cut now. Asked only where
+      // its reaction (a stop with power, then a hold) is still to come: a stop under way or a
+      // hold is already that reaction, and cutting is what must not happen then.
+      if (predict_coast && qd != 0.0) {
+        double reach = q + qd * l.brake_time_s;
+        if (coast_.configured()) {
+          // Slower than the stiction band the joint is at rest (the estimate's noise): a hold
+          // where gravity beats friction is the hold's and the rest pose's concern.
+          reach = q;
+          if (std::fabs(qd) > coast_.rest_band_rad_s()) {
+            const CoastPrediction c = coast_.predict(j, in.state.q_rad, in.state.qd_rad_s);
+            reach = qd > 0.0 ? c.q_max_rad : c.q_min_rad;
+          }
+        }
+        if ((qd > 0.0 && reach > l.hard_max_rad) || (qd < 0.0 && reach < l.hard_min_rad)) {
+          present(FC::kHardLimitPredicted, j, reach);
+        }
       }
       if (q < l.soft_min_rad || q > l.soft_max_rad) {
         present(FC::kSoftLimit, j, q);
@@ -555,7 +574,9 @@ SupervisorVerdict Supervisor::update(const SupervisorInput& in) noexcept {
       } else {
         controlled = true;
         if (cat == StopCategory::k1) cut_after |= joint_scoped ? joint_mask(slot) : kAllJointsMask;
-        if (code == FC::kTrackingError) from_measured = true;
+        // Tracking error: the patient resists the reference. Predicted hard-limit crossing:
+        // the joint's own motion carries it there, wherever the reference is.
+        if (code == FC::kTrackingError || code == FC::kHardLimitPredicted) from_measured = true;
       }
     }
   }

@@ -7,8 +7,10 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <optional>
 
 #include "firmware/control/control_types.h"
+#include "firmware/safety/coast_prediction.h"
 #include "firmware/safety/drive_enable.h"
 #include "firmware/safety/fault_codes.h"
 #include "firmware/safety/fault_log.h"
@@ -51,8 +53,11 @@ struct JointSafetyLimits {
   // guidance level.
   double tracking_corridor_rad = 0.0;
   double encoder_jump_max_rad = 0.05;  // per sample; above this a step is implausible
-  // Time constant of the joint coasting at zero duty with back-EMF braking (J / b): moving
-  // towards a hard limit with q + qd * brake_time_s beyond it is a predicted breach.
+  // A linear coast envelope, q + qd * brake_time_s. Fault 14 uses it only on a supervisor
+  // configured without a model (JointGeometry::coast_model absent); with one, fault 14 asks the
+  // gravity-aware coast prediction (coast_prediction.h) instead. It stays the limit-aware
+  // controlled stop's envelope (SoftStopJointBound::brake_time_s): the room the stop keeps
+  // for a joint cut on its way by another fault (firmware/safety/README.md, "Hard limit").
   double brake_time_s = 0.1;
 };
 
@@ -93,6 +98,13 @@ struct JointGeometry {
   // The joint-side sensors, for the cross-check against the (referenced) motor encoders;
   // present = false: the board has none, nothing is cross-checked.
   JointSensorGeometry joint_sensors{};
+  // The controller's model (the robot description with the patient's leg) and what a disabled
+  // bridge does (board backend.plant.disabled_bridge: brake = shorted windings, float = open):
+  // fault 14 predicts where a joint would coast to if its drive were cut now, with gravity,
+  // the shorted windings' braking and friction (coast_prediction.h). Absent: the linear
+  // q + qd * brake_time_s.
+  std::optional<sim::RobotParams> coast_model;
+  bool disabled_bridge_brakes = true;
 };
 
 // Everything the supervisor looks at in one cycle.
@@ -226,6 +238,8 @@ class Supervisor {
   const Vec3& hold_pose() const noexcept { return hold_q_; }
   // Each joint's distance from hold_pose() when the hold began (it widens its window).
   const Vec3& hold_offset() const noexcept { return hold_offset_rad_; }
+  // The coast prediction fault 14 uses (unconfigured without JointGeometry::coast_model).
+  const CoastPredictor& coast() const noexcept { return coast_; }
   // The fault log since configure(); it survives reset() as a record.
   const FaultRecord* faults() const noexcept { return log_.data(); }
   std::size_t fault_count() const noexcept { return log_.size(); }
@@ -286,6 +300,7 @@ class Supervisor {
   std::array<FrozenEncoderDetector, hal::kJointCount> frozen_{};
   std::array<JointSensorCheck, hal::kJointCount> joint_sensor_{};
   std::array<WindingThermalEstimator, hal::kJointCount> winding_{};
+  CoastPredictor coast_{};
   // Terminal voltage applied over the period that ends at the next update (model sign; NaN
   // while the bridges are not known to be on), for the back-EMF cross-check.
   Vec3 applied_V_ = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
