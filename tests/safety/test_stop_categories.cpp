@@ -30,7 +30,7 @@ TEST(StopCategories, EveryCodeHasTheDocumentedCategoryAndScope) {
   const std::map<C, Row> table = {
       {C::kSoftLimit, {k2, joint}},          {C::kHardLimit, {k0, joint}},
       {C::kVelocityLimit, {k2, joint}},      {C::kTrackingError, {k2, joint}},
-      {C::kHardLimitPredicted, {k0, joint}}, {C::kOverspeed, {k0, joint}},
+      {C::kHardLimitPredicted, {k2, joint}}, {C::kOverspeed, {k0, joint}},
       {C::kHoldMotion, {k0, joint}},         {C::kOvercurrent, {k0, joint}},
       {C::kEncoderJump, {k0, joint}},        {C::kEncoderFrozen, {k0, joint}},
       {C::kStaleFeedback, {k0, joint}},      {C::kJointSensorMismatch, {k0, joint}},

@@ -366,7 +366,18 @@ TEST(SupervisorFault, ControlledStopEndsEarlyWhenTheSoftStopHasFinished) {
   EXPECT_EQ(w.step().state, SafetyState::kFault);
 }
 
-TEST(SupervisorFault, PredictedHardLimitBreachDisablesBeforeTheLimit) {
+// A predicted hard-limit crossing (fault 14) is a stop with power from the measured state,
+// then a hold (category 2): cutting is what would carry the joint past the limit.
+void expect_stop_with_power_from_measured(const SupervisorVerdict& v, std::size_t joint) {
+  expect_controlled_stop(v, FaultCode::kHardLimitPredicted);
+  EXPECT_EQ(stop_category(FaultCode::kHardLimitPredicted), StopCategory::k2);
+  EXPECT_TRUE(v.stop_from_measured);
+  EXPECT_EQ(v.fault_joint, static_cast<std::int8_t>(joint));
+  for (std::size_t j = 0; j < 3; ++j) EXPECT_TRUE(v.joint_enabled[j]) << j << ": nothing is cut";
+}
+
+TEST(SupervisorFault, PredictedHardLimitBreachStopsWithPowerBeforeTheLimit) {
+  // No model configured (JointGeometry::coast_model absent): the linear q + qd * brake_time_s.
   SyntheticWorld w;
   ASSERT_TRUE(w.run());
   // Fast enough that where the joint would coast to, q + qd * brake_time, passes the hard
@@ -376,30 +387,71 @@ TEST(SupervisorFault, PredictedHardLimitBreachDisablesBeforeTheLimit) {
   const JointSafetyLimits& l = w.limits.joints[0];
   const int n = w.cycles_until_fault(2000);
   ASSERT_GT(n, 0);
-  expect_immediate_disable(w.verdict, FaultCode::kHardLimitPredicted);
+  expect_stop_with_power_from_measured(w.verdict, 0);
   // The first cycle where the prediction passes hard_max, not a cycle later.
   EXPECT_GT(w.q_rad[0] + v_rad_s * l.brake_time_s, l.hard_max_rad);
   EXPECT_LE(w.q_rad[0] - v_rad_s * test::kPeriod_s + v_rad_s * l.brake_time_s,
             l.hard_max_rad + 1e-9);
   EXPECT_LT(w.q_rad[0], l.soft_max_rad);
   EXPECT_NEAR(w.sup.first_fault().value, w.q_rad[0] + v_rad_s * l.brake_time_s, 1e-9);
+  // The stop obeyed (the world comes to rest): it ends in a hold with every joint powered.
+  w.qd_rad_s.setZero();
+  w.stop_finished = true;
+  EXPECT_FALSE(w.step().new_fault);
+  EXPECT_TRUE(w.sup.holding());
+  EXPECT_EQ(w.sup.cut_joints(), 0u);
 }
 
-TEST(SupervisorFault, AControlledStopThatFailsIsCutBeforeTheHardLimit) {
+TEST(SupervisorFault, WithAModelThePredictionIsTheCoastOfTheCutJoint) {
+  // The controller's model without gravity and Coulomb friction: a cut joint coasts to
+  // q + qd J / b, J its inertia (from the kinetic energy at unit speed, plus the rotor's
+  // Kg^2 Im), b = Kg^2 Km Ke / R + the viscous friction (shorted windings).
+  sim::RobotParams p;
+  p.gravity_m_s2 = {0.0, 0.0};
+  for (auto& d : p.drives) d.coulomb_friction_Nm = d.static_friction_Nm = 0.0;
   SyntheticWorld w;
+  JointGeometry g = test::test_geometry();
+  g.coast_model = p;
+  ASSERT_TRUE(w.sup.configure(w.limits, g));
+  ASSERT_TRUE(w.run());
+  const double v_rad_s = 2.9;
+  w.qd_rad_s << v_rad_s, 0.0, 0.0;
+  const sim::RigidModel m(p);
+  const sim::DriveParams& d = p.drives[0];
+  const double J = 2.0 * m.kinetic_energy_J(w.q_rad, Vec3(1.0, 0.0, 0.0)) + d.gear_ratio * d.gear_ratio * d.rotor_inertia_kg_m2;
+  const double b = d.gear_ratio * d.gear_ratio * d.torque_constant_Nm_A * d.back_emf_V_s / d.resistance_Ohm +
+                   d.viscous_friction_Nm_s;
+  const double reach = v_rad_s * J / b;
+  const JointSafetyLimits& l = w.limits.joints[0];
+  ASSERT_GT(reach, 2.0 * l.brake_time_s * v_rad_s) << "the linear envelope would trip later";
+  ASSERT_GT(w.cycles_until_fault(2000), 0);
+  expect_stop_with_power_from_measured(w.verdict, 0);
+  EXPECT_GT(w.q_rad[0] + reach, l.hard_max_rad);
+  EXPECT_LE(w.q_rad[0] - v_rad_s * test::kPeriod_s + reach, l.hard_max_rad + 1e-6);
+  EXPECT_NEAR(w.sup.first_fault().value, w.q_rad[0] + reach, 1e-6);
+}
+
+TEST(SupervisorFault, AControlledStopThatFailsIsCutAtTheHardLimit) {
+  SafetyLimits limits;
+  limits.stop_time_s = 10.0;  // the stop is still going on at the hard limit
+  SyntheticWorld w(limits);
   ASSERT_TRUE(w.run());
   const double v_rad_s = 0.5;
   w.qd_rad_s << 0.0, 0.0, v_rad_s;
   ASSERT_GT(w.cycles_until_fault(5000), 0);
   expect_controlled_stop(w.verdict, FaultCode::kSoftLimit);
-  // The joint keeps going (the stop is not obeyed): cut off where it would coast past the
-  // hard limit, i.e. before q + qd * brake_time > hard_max.
+  // The joint keeps going (the stop is not obeyed). The stop is already the reaction a
+  // predicted crossing asks for (braking with power), so fault 14 is not raised on its way;
+  // the hard limit cuts the joint at the first sample beyond it.
   const JointSafetyLimits& l = w.limits.joints[2];
   ASSERT_GT(w.cycles_until_fault(5000), 0);
-  expect_immediate_disable(w.verdict, FaultCode::kHardLimitPredicted);
-  EXPECT_LT(w.q_rad[2], l.hard_max_rad);
-  EXPECT_GT(w.q_rad[2] + v_rad_s * l.brake_time_s, l.hard_max_rad);
+  expect_immediate_disable(w.verdict, FaultCode::kHardLimit);
+  EXPECT_GT(w.q_rad[2], l.hard_max_rad);
+  EXPECT_LE(w.q_rad[2] - v_rad_s * test::kPeriod_s, l.hard_max_rad);
   EXPECT_EQ(w.sup.first_fault().code, FaultCode::kSoftLimit);
+  for (std::size_t i = 0; i < w.sup.fault_count(); ++i) {
+    EXPECT_NE(w.sup.faults()[i].code, FaultCode::kHardLimitPredicted);
+  }
 }
 
 TEST(SupervisorFault, HardLimitDisablesAtTheFirstSampleBeyond) {
