@@ -372,9 +372,10 @@ void Supervisor::observe(const SupervisorInput& in) noexcept {
 
   bool within_soft = true;
   bool any_stale = false;
-  const bool predict_coast = state_ == SafetyState::kEnabled || state_ == SafetyState::kRunning ||
-                             (state_ == SafetyState::kDisabled &&
-                              drives_.phase() == DriveEnableSequencer::Phase::kEnabling);
+  // Fault 14 is asked while the drives follow the controller: not while enabling (zero duty,
+  // the limb sags until the enable completes: no reaction but a cut of every joint exists
+  // then), nor in a stop or a hold (already the reaction it calls for).
+  const bool predict_coast = state_ == SafetyState::kEnabled || state_ == SafetyState::kRunning;
   for (std::size_t j = 0; j < hal::kJointCount; ++j) {
     const JointSafetyLimits& l = limits_.joints[j];
     const double q = in.state.q_rad[static_cast<Eigen::Index>(j)];
@@ -397,18 +398,24 @@ void Supervisor::observe(const SupervisorInput& in) noexcept {
         const double moved = q - hold_q_[ji];
         if (std::fabs(moved) > limits_.standstill_window_rad + hold_offset_rad_[ji]) present(FC::kHoldMotion, j, moved);
       }
-      // Fault 14: where the joint would coast to if its drive were cut now. Asked only where
-      // its reaction (a stop with power, then a hold) is still to come: a stop under way or a
-      // hold is already that reaction, and cutting is what must not happen then.
+      // Fault 14: where the joint would coast to if its drive were cut now.
       if (predict_coast && qd != 0.0) {
         double reach = q + qd * l.brake_time_s;
         if (coast_.configured()) {
-          // Slower than the stiction band the joint is at rest (the estimate's noise): a hold
-          // where gravity beats friction is the hold's and the rest pose's concern.
+          // Slower than the stiction band the joint is at rest (the estimate's noise).
           reach = q;
           if (std::fabs(qd) > coast_.rest_band_rad_s()) {
             const CoastPrediction c = coast_.predict(j, in.state.q_rad, in.state.qd_rad_s);
             reach = qd > 0.0 ? c.q_max_rad : c.q_min_rad;
+            if ((qd > 0.0 && reach > l.hard_max_rad) || (qd < 0.0 && reach < l.hard_min_rad)) {
+              // The motion's doing only if the same pose at rest, cut, would stay inside: where
+              // gravity alone would sink a cut joint past the limit (a limb held near it) the
+              // hazard is the pose's, which holding with power already answers, and a joint
+              // sagging onto its hold (the enable's first cycles) is no predicted breach.
+              const CoastPrediction r = coast_.predict(j, in.state.q_rad, Vec3::Zero());
+              const double sink = qd > 0.0 ? r.q_max_rad : r.q_min_rad;
+              if ((qd > 0.0 && sink > l.hard_max_rad) || (qd < 0.0 && sink < l.hard_min_rad)) reach = q;
+            }
           }
         }
         if ((qd > 0.0 && reach > l.hard_max_rad) || (qd < 0.0 && reach < l.hard_min_rad)) {

@@ -10,3 +10,6 @@ llrr_add_test(NAME test_closed_loop_fault_reactions SOURCES ${CMAKE_CURRENT_LIST
 # A controlled stop at speed near a hard limit: it ends inside it and holds with power.
 llrr_add_test(NAME test_closed_loop_stop_near_limit SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_stop_near_limit.cpp
               LIBS llrr_session_sim LABELS closed_loop TIMEOUT 300)
+# A predicted hard-limit crossing the constant coast time missed: stopped with power inside.
+llrr_add_test(NAME test_closed_loop_coast_limit SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_coast_limit.cpp
+              LIBS llrr_session_sim LABELS closed_loop TIMEOUT 300)
