@@ -3,13 +3,12 @@
 // limit (soft 2 deg, hard 7 deg) until the tracking error (5 deg) stops the session from the
 // measured state, at 2.35 rad/s of extension 11 deg short of straight; the push ends in the
 // cycle of the latch. The nominal stop from there (0.25 s, travelling v T / 2 = 17 deg) ends
-// 1 deg short of the 7 deg hard limit, but on its way the supervisor's predicted crossing
-// (q + qd 0.1 s) passes it, and the knee's drive is cut, the leg left to gravity and the
-// patient. The limit-aware stop brakes harder, ends inside the hard limit less its margin,
+// 1 deg short of the 7 deg hard limit, but on its way the linear envelope q + qd brake_time_s
+// (0.1 s) passes it: a knee cut there by another fault would have no room. The limit-aware stop brakes harder, ends inside the hard limit less its margin,
 // and holds there with power: no cut, the TRUE knee angle (the plant's) never past the hard
 // limit, the knee's bridge on until the reset. The same session with the stop planned
-// nominally (BoardConfig::limit_aware_stop = false, the stop before it knew the limits) is
-// cut by the prediction: the check can fail.
+// nominally (BoardConfig::limit_aware_stop = false, the stop before it knew the limits) ends
+// closer to the limit, its envelope past it: the check can fail.
 #include "firmware/config/stop_bounds.h"
 #include "tests/closed_loop/fault_support.h"
 
@@ -99,13 +98,22 @@ TEST(StopNearLimit, AFastStopTowardsTheHardLimitEndsInsideItAndHoldsWithPower) {
   EXPECT_TRUE(held) << "the stop ended in a hold (FAULT, holding)";
 }
 
-TEST(StopNearLimit, TheNominalStopFromTheSameSpeedIsCutByThePredictedCrossing) {
-  const FaultRun r = run_scenario(push_towards_extension(false));
-  ASSERT_EQ(r.result.end, SessionEnd::kFault) << r.result.reason;
-  ASSERT_FALSE(r.result.faults.empty());
-  EXPECT_EQ(r.result.faults.front().code, FaultCode::kTrackingError);
-  EXPECT_TRUE(has_fault(r, FaultCode::kHardLimitPredicted));
-  std::printf("[figures] nominal stop: true knee maximum %.3f deg\n", true_knee_max(r) * 180 / M_PI);
+// Planned nominally (the stop before it knew the limits) the same stop is not cut either: a
+// predicted crossing (fault 14) is not raised in a stop, which is already the reaction it asks
+// for (braking with power). What the limit-aware stop adds is the room: along the nominal path
+// the envelope q + qd brake_time_s passes the hard limit (the first test), so a joint cut on the
+// way by another fault would have none, and the true knee ends closer to its hard limit.
+TEST(StopNearLimit, TheNominalStopFromTheSameSpeedIsNotCutButEndsCloserToTheLimit) {
+  const FaultRun nominal = run_scenario(push_towards_extension(false));
+  ASSERT_EQ(nominal.result.end, SessionEnd::kFault) << nominal.result.reason;
+  ASSERT_FALSE(nominal.result.faults.empty());
+  EXPECT_EQ(nominal.result.faults.front().code, FaultCode::kTrackingError);
+  EXPECT_FALSE(has_fault(nominal, FaultCode::kHardLimitPredicted));
+  EXPECT_FALSE(has_fault(nominal, FaultCode::kHardLimit));
+  const FaultRun aware = run_scenario(push_towards_extension(true));
+  std::printf("[figures] nominal stop: true knee maximum %.3f deg (limit-aware %.3f deg)\n",
+              true_knee_max(nominal) * 180 / M_PI, true_knee_max(aware) * 180 / M_PI);
+  EXPECT_GT(true_knee_max(nominal), true_knee_max(aware) + 2.0 * M_PI / 180);
 }
 
 }  // namespace
