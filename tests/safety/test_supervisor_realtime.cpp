@@ -60,6 +60,43 @@ TEST(SupervisorRealtime, NoAllocationThroughEveryStateAndAFullLog) {
   EXPECT_EQ(during, 0u);
 }
 
+static_assert(noexcept(std::declval<const CoastPredictor&>().predict(0, std::declval<const Vec3&>(),
+                                                                      std::declval<const Vec3&>())));
+
+// Fault 14's coast prediction runs every cycle a joint moves: with the controller's model
+// configured, through a predicted crossing, its stop and hold, and the reset, nothing allocates;
+// each prediction stays within its fixed number of steps.
+TEST(SupervisorRealtime, NoAllocationInTheCoastPrediction) {
+  auto* w = new test::SyntheticWorld();
+  JointGeometry g = test::test_geometry();
+  g.coast_model = sim::RobotParams{};
+  ASSERT_TRUE(w->sup.configure(w->limits, g));
+  ASSERT_TRUE(w->sup.coast().configured());
+  auto counter = std::make_unique<llrr::test::CountAllocations>();
+  int predicted = 0;
+  for (int rep = 0; rep < 5; ++rep) {
+    if (!w->run()) break;
+    w->qd_rad_s << 2.9, -1.0, 2.0;
+    for (int i = 0; i < 600 && !w->sup.latched(); ++i) w->step();
+    if (w->sup.first_fault().code == FaultCode::kHardLimitPredicted) ++predicted;
+    w->qd_rad_s.setZero();
+    w->stop_finished = true;
+    w->steps(5);
+    w->stop_finished = false;
+    w->q_rad.setZero();
+    w->steps(2);
+    if (!w->sup.reset()) break;
+    w->steps(2);
+  }
+  const CoastPrediction p = w->sup.coast().predict(0, Vec3(0.3, -0.5, 1.2), Vec3(2.0, 0.0, 0.0));
+  const std::uint64_t during = counter->count();
+  counter.reset();
+  EXPECT_EQ(predicted, 5) << "the scenario must really reach fault 14";
+  EXPECT_LE(p.steps, CoastPredictor::kSteps);
+  delete w;
+  EXPECT_EQ(during, 0u);
+}
+
 // The joint-sensor cross-check and the referencing run in the cycle's rules too.
 TEST(SupervisorRealtime, NoAllocationInReferencingAndTheJointSensorCrossCheck) {
   JointSensorGeometry g;
