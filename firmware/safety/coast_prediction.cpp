@@ -18,20 +18,22 @@ double sign_of(double x) noexcept { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0
 // phi and psi by series where l t is small (b = 0 included: phi = t, psi = t^2 / 2).
 struct Flow {
   double lambda, inv_J;
-  void at(double t, double d0, double v0, double f, double& d, double& v) const noexcept {
+  struct Step {
+    double decay, phi, psi;  // 1 - E, phi, psi over one t
+  };
+  Step over(double t) const noexcept {
     const double x = lambda * t;
-    double phi, psi;
     if (x < 1e-4) {
-      phi = t * (1.0 - x * (0.5 - x / 6.0));
-      psi = t * t * (0.5 - x * (1.0 / 6.0 - x / 24.0));
-    } else {
-      const double E = -std::expm1(-x);
-      phi = E / lambda;
-      psi = (t - phi) / lambda;
+      return {1.0 - x * (1.0 - x * 0.5), t * (1.0 - x * (0.5 - x / 6.0)), t * t * (0.5 - x * (1.0 / 6.0 - x / 24.0))};
     }
+    const double E = -std::expm1(-x);
+    const double phi = E / lambda;
+    return {1.0 - E, phi, (t - phi) / lambda};
+  }
+  void at(const Step& c, double d0, double v0, double f, double& d, double& v) const noexcept {
     const double a = f * inv_J;
-    v = v0 * (1.0 - lambda * phi) + a * phi;
-    d = d0 + v0 * phi + a * psi;
+    v = v0 * c.decay + a * c.phi;
+    d = d0 + v0 * c.phi + a * c.psi;
   }
   // When v reaches 0 from v0 under f (f opposing v0), measured from the step's start.
   double zero_time(double v0, double f, double b) const noexcept {
@@ -67,7 +69,8 @@ double CoastPredictor::inertia_kg_m2(std::size_t j, const Vec3& q_rad) const noe
   return model_->mass_matrix(q_rad)(k, k) + reflected_[j];
 }
 
-CoastPrediction CoastPredictor::predict(std::size_t j, const Vec3& q_rad, const Vec3& qd_rad_s) const noexcept {
+CoastPrediction CoastPredictor::predict(std::size_t j, const Vec3& q_rad, const Vec3& qd_rad_s,
+                                        CoastExtent extent) const noexcept {
   CoastPrediction p;
   if (j >= 3) return p;
   const auto k = static_cast<Eigen::Index>(j);
@@ -103,6 +106,7 @@ CoastPrediction CoastPredictor::predict(std::size_t j, const Vec3& q_rad, const 
     return p;
   }
   const double h = horizon / kSteps;
+  const Flow::Step half = flow.over(0.5 * h), full = flow.over(h);
 
   double d = 0.0;  // the angle turned through since the cut
   double t = 0.0;
@@ -115,23 +119,25 @@ CoastPrediction CoastPredictor::predict(std::size_t j, const Vec3& q_rad, const 
   };
   bool settled = v == 0.0 && stuck_at(gravity(0.0));
   int steps = 0;
-  while (!settled && steps < kSteps) {
+  bool turned = false;
+  while (!settled && steps < kSteps && !(turned && extent == CoastExtent::kFirstTurn)) {
     ++steps;
     const double f0 = -gravity(d) - Fc * s;
     double dm, vm;
-    flow.at(0.5 * h, d, v, f0, dm, vm);
+    flow.at(half, d, v, f0, dm, vm);
     const double f = -gravity(dm) - Fc * s;
     double d1, v1;
-    flow.at(h, d, v, f, d1, v1);
+    flow.at(full, d, v, f, d1, v1);
     if (v != 0.0 && sign_of(v1) != sign_of(v)) {
       // A turning point inside the step: where the velocity reaches 0 under this torque.
       double tz = flow.zero_time(v, f, b);
       if (!(tz >= 0.0 && tz <= h)) tz = h;
       double vz;
-      flow.at(tz, d, v, f, d1, vz);
+      flow.at(flow.over(tz), d, v, f, d1, vz);
       v1 = 0.0;
       t += tz;
       settled = stuck_at(gravity(d1));
+      turned = true;
     } else {
       t += h;
       if (v == 0.0) s = sign_of(v1);

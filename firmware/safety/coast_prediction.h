@@ -33,9 +33,12 @@
 // by then.
 //
 // Real-time: predict() is noexcept, allocates nothing, and does at most kSteps steps (two
-// sin/cos pairs each) after two gravity and one mass-matrix evaluation.
+// sin/cos pairs each) after two gravity and one mass-matrix evaluation; the supervisor asks
+// only for the first turning point (CoastExtent::kFirstTurn), which most coasts reach in a
+// few steps.
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 
 #include "firmware/control/control_types.h"
@@ -43,6 +46,11 @@
 #include "sim/params/robot_params.h"
 
 namespace llrr::firmware {
+
+// How far predict() integrates: to rest (or the horizon), or only to the first turning point,
+// the furthest the joint gets in the direction it moves (each later swing that way is
+// smaller: the motion only loses energy, and a 1-DOF joint's reach is bounded by it).
+enum class CoastExtent : std::uint8_t { kToRest, kFirstTurn };
 
 struct CoastPrediction {
   double q_min_rad = 0.0;  // smallest / largest angle over the coast, the start included
@@ -75,7 +83,8 @@ class CoastPredictor {
 
   // Real-time. Joint j's coast from the estimated state (q, qd) with its drive cut and the
   // other joints held at q. Unconfigured or j out of range: the start, settled.
-  CoastPrediction predict(std::size_t j, const Vec3& q_rad, const Vec3& qd_rad_s) const noexcept;
+  CoastPrediction predict(std::size_t j, const Vec3& q_rad, const Vec3& qd_rad_s,
+                          CoastExtent extent = CoastExtent::kToRest) const noexcept;
 
   // The joint's total damping with its drive cut (N m s): Kg^2 Km Ke / R (brake) + b.
   double damping_Nm_s(std::size_t j) const noexcept { return damping_[j]; }

@@ -405,14 +405,14 @@ void Supervisor::observe(const SupervisorInput& in) noexcept {
           // Slower than the stiction band the joint is at rest (the estimate's noise).
           reach = q;
           if (std::fabs(qd) > coast_.rest_band_rad_s()) {
-            const CoastPrediction c = coast_.predict(j, in.state.q_rad, in.state.qd_rad_s);
+            const CoastPrediction c = coast_.predict(j, in.state.q_rad, in.state.qd_rad_s, CoastExtent::kFirstTurn);
             reach = qd > 0.0 ? c.q_max_rad : c.q_min_rad;
             if ((qd > 0.0 && reach > l.hard_max_rad) || (qd < 0.0 && reach < l.hard_min_rad)) {
               // The motion's doing only if the same pose at rest, cut, would stay inside: where
               // gravity alone would sink a cut joint past the limit (a limb held near it) the
               // hazard is the pose's, which holding with power already answers, and a joint
               // sagging onto its hold (the enable's first cycles) is no predicted breach.
-              const CoastPrediction r = coast_.predict(j, in.state.q_rad, Vec3::Zero());
+              const CoastPrediction r = coast_.predict(j, in.state.q_rad, Vec3::Zero(), CoastExtent::kFirstTurn);
               const double sink = qd > 0.0 ? r.q_max_rad : r.q_min_rad;
               if ((qd > 0.0 && sink > l.hard_max_rad) || (qd < 0.0 && sink < l.hard_min_rad)) reach = q;
             }

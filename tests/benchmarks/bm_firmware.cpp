@@ -6,8 +6,15 @@
 //                       with the controller's model (robot + the profile's leg) + the plant at
 //                       its 0.1 ms step, in virtual time: >= 150x faster than real time
 //                       (counter x_realtime).
+//  BM_CoastPrediction   fault 14's worst case in one cycle: every joint moving towards a hard
+//                       limit whose coast passes it, so each joint is predicted twice (the coast,
+//                       and the same pose at rest, each to its first turning point, as the
+//                       supervisor asks), on the sim board's model with the reference patient's
+//                       leg (counter steps: integration steps per cycle); BM_CoastToRest: one
+//                       joint's full coast to rest, the bound of kSteps steps.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -20,6 +27,7 @@
 #include "firmware/loop/control_loop.h"
 #include "firmware/loop/virtual_clock.h"
 #include "firmware/referencing/start_referencing.h"
+#include "firmware/safety/coast_prediction.h"
 #include "firmware/safety/supervisor.h"
 #include "hal/plant/plant_hardware.h"
 
@@ -74,6 +82,7 @@ struct Rig {
     board.estimator.zero_offset_counts = ref.zero_offset_counts;
     JointGeometry geometry = joint_geometry(board);
     geometry.joint_sensors = joint_sensor_geometry(board);
+    geometry.coast_model = controller_model(board, leg);
     if (!supervisor.configure(board.limits, geometry)) return;
     estimator = std::make_unique<JointEstimator>(board.estimator);
     CyclePlan plan;
@@ -152,3 +161,43 @@ static void BM_ClosedLoopSecond(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ClosedLoopSecond)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+static void BM_CoastPrediction(benchmark::State& state) {
+  const BoardConfig board = load_board_config(kBoard);
+  const PatientProfile patient = reference_patient_profile();
+  CoastPredictor coast;
+  coast.configure(controller_model(board, &patient), true);
+  // Hip towards its extension limit, knee towards straight, ankle towards plantarflexion,
+  // each fast enough for its coast to pass the limit (the upright board's hard limits).
+  const Vec3 q(-95.0 * M_PI / 180, -5.0 * M_PI / 180, 40.0 * M_PI / 180);
+  const Vec3 qd(-2.0, 3.0, -4.0);
+  long steps = 0;
+  for (auto _ : state) {
+    for (std::size_t j = 0; j < 3; ++j) {
+      const CoastPrediction moving = coast.predict(j, q, qd, CoastExtent::kFirstTurn);
+      const CoastPrediction rest = coast.predict(j, q, Vec3::Zero(), CoastExtent::kFirstTurn);
+      benchmark::DoNotOptimize(moving);
+      benchmark::DoNotOptimize(rest);
+      steps += moving.steps + rest.steps;
+    }
+  }
+  state.counters["steps"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_CoastPrediction);
+
+static void BM_CoastToRest(benchmark::State& state) {
+  const BoardConfig board = load_board_config(kBoard);
+  const PatientProfile patient = reference_patient_profile();
+  CoastPredictor coast;
+  coast.configure(controller_model(board, &patient), false);  // open bridges: the longest swing
+  const Vec3 q(-95.0 * M_PI / 180, -5.0 * M_PI / 180, 40.0 * M_PI / 180);
+  const Vec3 qd(-2.0, 0.0, 0.0);
+  long steps = 0;
+  for (auto _ : state) {
+    const CoastPrediction p = coast.predict(0, q, qd);
+    benchmark::DoNotOptimize(p);
+    steps += p.steps;
+  }
+  state.counters["steps"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_CoastToRest);
