@@ -12,6 +12,25 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double sign_of(double x) noexcept { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
 
+// cos and sin of an angle d, carried along as d changes: turning by a small step costs a few
+// multiplications instead of two library calls (the Taylor terms up to the fifth power are
+// within 4e-7 for steps up to 0.25 rad; larger steps call the library).
+struct Angle {
+  double c = 1.0, s = 0.0;
+  Angle turned(double delta) const noexcept {
+    double cd, sd;
+    if (std::fabs(delta) <= 0.25) {
+      const double d2 = delta * delta;
+      cd = 1.0 - d2 * (0.5 - d2 / 24.0);
+      sd = delta * (1.0 - d2 * (1.0 / 6.0 - d2 / 120.0));
+    } else {
+      cd = std::cos(delta);
+      sd = std::sin(delta);
+    }
+    return {c * cd - s * sd, s * cd + c * sd};
+  }
+};
+
 // The damped motion J v' = -b v + f under a constant torque f, over t from (d0, v0), solved
 // exactly: with E = 1 - e^(-l t), l = b / J, phi = E / l and psi = (t - phi) / l,
 //   v(t) = v0 (1 - E) + (f / J) phi,   d(t) = d0 + v0 phi + (f / J) psi.
@@ -89,7 +108,7 @@ CoastPrediction CoastPredictor::predict(std::size_t j, const Vec3& q_rad, const 
   q90[k] += 0.5 * std::numbers::pi;
   const double G0 = model_->gravity(q_rad)[k];
   const double G90 = model_->gravity(q90)[k];
-  auto gravity = [G0, G90](double d) noexcept { return G0 * std::cos(d) + G90 * std::sin(d); };
+  auto gravity = [G0, G90](const Angle& a) noexcept { return G0 * a.c + G90 * a.s; };
   const Flow flow{b / J, 1.0 / J};
 
   // The horizon: the momentum's decay (kHorizonTimeConstants J / b), at least kMinHorizon_s for a sink under
@@ -117,15 +136,16 @@ CoastPrediction CoastPredictor::predict(std::size_t j, const Vec3& q_rad, const 
     s = sign_of(-g);
     return false;
   };
-  bool settled = v == 0.0 && stuck_at(gravity(0.0));
+  Angle at{};  // cos, sin of d
+  bool settled = v == 0.0 && stuck_at(gravity(at));
   int steps = 0;
   bool turned = false;
   while (!settled && steps < kSteps && !(turned && extent == CoastExtent::kFirstTurn)) {
     ++steps;
-    const double f0 = -gravity(d) - Fc * s;
+    const double f0 = -gravity(at) - Fc * s;
     double dm, vm;
     flow.at(half, d, v, f0, dm, vm);
-    const double f = -gravity(dm) - Fc * s;
+    const double f = -gravity(at.turned(dm - d)) - Fc * s;
     double d1, v1;
     flow.at(full, d, v, f, d1, v1);
     if (v != 0.0 && sign_of(v1) != sign_of(v)) {
@@ -136,12 +156,13 @@ CoastPrediction CoastPredictor::predict(std::size_t j, const Vec3& q_rad, const 
       flow.at(flow.over(tz), d, v, f, d1, vz);
       v1 = 0.0;
       t += tz;
-      settled = stuck_at(gravity(d1));
+      settled = stuck_at(gravity(at.turned(d1 - d)));
       turned = true;
     } else {
       t += h;
       if (v == 0.0) s = sign_of(v1);
     }
+    at = at.turned(d1 - d);
     d = d1;
     v = v1;
     p.q_min_rad = std::fmin(p.q_min_rad, q0 + d);
