@@ -4,8 +4,8 @@
 // quartic (fifth-derivative zero at the end) that travels vel T / 2 + acc T^2 / 12.
 //
 // Limit-aware (SoftStopLimits::active): the stop never plans a joint past its bound (the hard
-// limit minus a margin), nor so that the supervisor's predicted crossing, q + qd brake_time,
-// passes it on the way. When the nominal stop would, every joint stops sooner (harder), as far
+// limit minus a margin), nor so that its linear coast envelope, q + qd brake_time (room for a
+// joint cut on the way by another fault; JointSafetyLimits::brake_time_s), passes it on the way. When the nominal stop would, every joint stops sooner (harder), as far
 // as the torque each actuator can spare lets it; a joint that still cannot stop in time ends
 // AT its bound in the time that takes and holds there while the others finish.
 // firmware/safety/README.md, "Controlled stop near a limit".
@@ -22,9 +22,10 @@ namespace llrr::firmware {
 struct SoftStopJointBound {
   double min_rad = -std::numeric_limits<double>::infinity();  // never planned below ...
   double max_rad = std::numeric_limits<double>::infinity();   // ... nor above
-  // The supervisor's predicted crossing (JointSafetyLimits::brake_time_s): q + qd * brake_time_s
-  // is kept inside [predict_min_rad, predict_max_rad] (the hard limits, less a slack for the
-  // tracking error) along the stop, when it is there at the stop's start.
+  // The linear coast envelope (JointSafetyLimits::brake_time_s): q + qd * brake_time_s is kept
+  // inside [predict_min_rad, predict_max_rad] (the hard limits, less a slack for the tracking
+  // error) along the stop, when it is there at the stop's start. Not the supervisor's fault-14
+  // prediction (coast_prediction.h), which is not asked during a stop.
   double brake_time_s = 0.0;
   double predict_min_rad = -std::numeric_limits<double>::infinity();
   double predict_max_rad = std::numeric_limits<double>::infinity();
