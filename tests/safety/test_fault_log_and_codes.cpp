@@ -59,9 +59,11 @@ TEST(FaultCodes, NamesAndBitsAreUniqueAndEveryCodeHasThem) {
 
 TEST(FaultCodes, OnlyTrustedMotionFaultsGetAControlledStop) {
   for (FaultCode c : kAllFaultCodes) {
-    // ...and the winding temperature, which trips with a margin below the winding's limit.
+    // ...and the winding temperature, which trips with a margin below the winding's limit;
+    // and a predicted hard-limit crossing, where a cut is what would produce the breach.
     const bool controlled = c == FaultCode::kSoftLimit || c == FaultCode::kVelocityLimit ||
-                            c == FaultCode::kTrackingError || c == FaultCode::kWindingTemperature;
+                            c == FaultCode::kTrackingError || c == FaultCode::kWindingTemperature ||
+                            c == FaultCode::kHardLimitPredicted;
     EXPECT_EQ(fault_reaction(c) == FaultReaction::kControlledStop, controlled) << fault_name(c);
   }
   EXPECT_EQ(fault_reaction(static_cast<FaultCode>(999)), FaultReaction::kImmediateDisable);
