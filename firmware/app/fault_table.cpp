@@ -23,6 +23,10 @@ const char* scope_text(FaultCode c) {
   return fault_scope(c) == FaultScope::kFaultyJoint ? "faulty joint" : "all joints";
 }
 
+// The category when the data name the failed position channel (boards with joint sensors);
+// the same channel-independent rule for either channel, so one of them answers.
+StopCategory category_channel_named(FaultCode c) { return stop_category(c, PositionChannel::kMotorEncoder); }
+
 }  // namespace
 
 std::string fault_table_text() {
@@ -34,6 +38,18 @@ std::string fault_table_text() {
                   fault_blocks_reset(c) ? "refused" : "allowed");
     out += line;
   }
+  // The codes whose reaction depends on the board and on which channel the data show failed.
+  std::string held;
+  for (FaultCode c : kAllFaultCodes) {
+    if (category_channel_named(c) == stop_category(c)) continue;
+    held += (held.empty() ? "" : ", ") + std::to_string(static_cast<int>(c)) + " " + fault_name(c);
+  }
+  if (!held.empty()) {
+    out += "\n" + held +
+           ": on a board with joint sensors, when the data name the failed position channel (firmware/safety/README.md,\n"
+           "\"Holding on the healthy channel\"), category 2 in the faulty joint: a controlled stop from the measured\n"
+           "state, then a hold on the healthy channel; otherwise as above.\n";
+  }
   return out;
 }
 
@@ -43,6 +59,8 @@ std::string fault_table_json() {
     faults.push_back({{"code", static_cast<int>(c)},
                       {"name", fault_name(c)},
                       {"category", static_cast<int>(stop_category(c))},
+                      // Boards with joint sensors, the failed position channel named by the data.
+                      {"category_channel_named", static_cast<int>(category_channel_named(c))},
                       {"scope", scope_text(c)},
                       {"reaction", reaction_text(c)},
                       {"blocks_reset", fault_blocks_reset(c)}});

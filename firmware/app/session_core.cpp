@@ -455,7 +455,8 @@ SessionResult run_session_core(const SessionCoreOptions& o, SessionExtension* ex
   }
   for (std::size_t k = 0; k < supervisor.fault_count(); ++k) {
     const FaultRecord& f = supervisor.faults()[k];
-    r.faults.push_back({f.code, f.joint, static_cast<double>(f.t_ns - loop.start_ns()) * 1e-9, f.value});
+    r.faults.push_back(
+        {f.code, f.joint, static_cast<double>(f.t_ns - loop.start_ns()) * 1e-9, f.value, f.category, f.diagnosis});
   }
   r.final_state = supervisor.state();
   r.telemetry_dropped = telemetry->dropped();
@@ -484,7 +485,8 @@ SessionResult run_session_core(const SessionCoreOptions& o, SessionExtension* ex
     const FaultRecord live = supervisor.first_fault();
     const SessionFault f = !r.faults.empty()
                                ? r.faults.front()
-                               : SessionFault{live.code, live.joint, static_cast<double>(live.t_ns - loop.start_ns()) * 1e-9, live.value};
+                               : SessionFault{live.code, live.joint, static_cast<double>(live.t_ns - loop.start_ns()) * 1e-9,
+                                              live.value, live.category, live.diagnosis};
     r.reason = std::string("fault ") + fault_name(f.code) + " (" + std::to_string(static_cast<int>(f.code)) + ")" +
                (f.joint >= 0 ? std::string(" on ") + hal::kJointNames[static_cast<std::size_t>(f.joint)] : "") +
                " at t = " + std::to_string(f.t_s) + " s";

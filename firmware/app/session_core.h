@@ -75,6 +75,8 @@ struct SessionFault {
   int joint = -1;  // 0..2 or -1
   double t_s = 0.0;
   double value = 0.0;
+  StopCategory category = StopCategory::k0;  // the reaction applied (FaultRecord::category)
+  ChannelDiagnosis diagnosis = ChannelDiagnosis::kNotApplicable;  // codes 21/24/25, joint sensors
 };
 
 struct InjectionOutcome {

@@ -167,10 +167,19 @@ std::string summary_json(const SessionResult& r) {
                       {"joint", f.joint >= 0 ? json(hal::kJointNames[static_cast<std::size_t>(f.joint)]) : json(nullptr)},
                       {"t_s", f.t_s},
                       {"value", f.value},
-                      // The code's stop category and scope (firmware/safety/README.md); a
-                      // joint-scope code recorded without a joint acted on all joints.
-                      {"category", static_cast<int>(stop_category(f.code))},
-                      {"scope", fault_scope(f.code) == FaultScope::kFaultyJoint && f.joint >= 0 ? "joint" : "all"}});
+                      // The stop category the supervisor applied and the code's scope
+                      // (firmware/safety/README.md); a joint-scope code recorded without a
+                      // joint acted on all joints.
+                      {"category", static_cast<int>(f.category)},
+                      {"scope", fault_scope(f.code) == FaultScope::kFaultyJoint && f.joint >= 0 ? "joint" : "all"},
+                      // Codes 21/24/25 on a board with joint sensors: the channel the data show
+                      // failed (the joint then held on the other), or why they cannot tell.
+                      {"diagnosis", f.diagnosis == ChannelDiagnosis::kNotApplicable
+                                        ? json(nullptr)
+                                        : json(channel_diagnosis_name(f.diagnosis))},
+                      {"failed_channel", channel_named(f.diagnosis) == PositionChannel::kNone
+                                             ? json(nullptr)
+                                             : json(position_channel_name(channel_named(f.diagnosis)))}});
   }
   j["faults"] = faults;
   json inj = json::array();

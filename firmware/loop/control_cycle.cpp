@@ -29,6 +29,16 @@ ControlCycle::ControlCycle(const CyclePlan& plan, JointEstimator& estimator, Joi
     : plan_(plan), estimator_(estimator), controller_(controller), supervisor_(supervisor), exercise_(exercise) {
   joint_sensor_rad_.fill(std::numeric_limits<double>::quiet_NaN());
   end_.configure(plan_.end);
+  joint_sensor_state_.configure(plan_.joint_sensors);
+}
+
+void ControlCycle::run_on_joint_sensors(JointState& s) const noexcept {
+  for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+    if (supervisor_.failed_channel(j) != PositionChannel::kMotorEncoder || !joint_sensor_state_.valid(j)) continue;
+    const auto e = static_cast<Eigen::Index>(j);
+    s.q_rad[e] = joint_sensor_state_.q_rad(j);
+    s.qd_rad_s[e] = joint_sensor_state_.qd_rad_s(j);
+  }
 }
 
 void ControlCycle::begin_end(double t_s) noexcept {
@@ -62,7 +72,10 @@ void ControlCycle::step(double t_s, hal::TimeNs now_ns, double dt_s, int consecu
     estimator_.reset(fb);
     first_ = false;
   }
-  state_ = estimator_.update(fb, dt_s);
+  const JointState motor_state = estimator_.update(fb, dt_s);
+  joint_sensor_state_.update(fb, now_ns);
+  state_ = motor_state;
+  run_on_joint_sensors(state_);
 
   // The reference: the measured pose until the drives report enabled (a limb that sags
   // through the enable delay takes the reference along, so nothing jumps when the output
@@ -133,7 +146,12 @@ void ControlCycle::step(double t_s, hal::TimeNs now_ns, double dt_s, int consecu
   SupervisorInput in;
   in.now_ns = now_ns;
   in.feedback = &fb;
-  in.state = state_;
+  in.state = motor_state;
+  for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+    const auto e = static_cast<Eigen::Index>(j);
+    in.joint_sensor_q_rad[e] = joint_sensor_state_.q_rad(j);
+    in.joint_sensor_qd_rad_s[e] = joint_sensor_state_.qd_rad_s(j);
+  }
   in.reference = ref_;
   in.output = out;
   in.guidance = controller_.guidance_fraction();
@@ -141,6 +159,8 @@ void ControlCycle::step(double t_s, hal::TimeNs now_ns, double dt_s, int consecu
   in.overruns_in_window = overruns_in_window;
   in.stop_finished = exercise_ != nullptr ? (run_t0_s_ < 0.0 || exercise_->finished(t_s - run_t0_s_)) : true;
   const SupervisorVerdict v = supervisor_.update(in);
+  // A joint moved onto its joint sensor by this verdict stops from that sensor's state.
+  run_on_joint_sensors(state_);
   if (v.begin_controlled_stop && exercise_ != nullptr && run_t0_s_ >= 0.0) {
     if (v.stop_from_measured) {
       exercise_->request_stop_from(t_s - run_t0_s_, state_.q_rad, state_.qd_rad_s);

@@ -16,6 +16,7 @@
 
 #include "firmware/control/joint_controller.h"
 #include "firmware/estimation/joint_estimator.h"
+#include "firmware/estimation/joint_sensor_estimator.h"
 #include "firmware/loop/end_sequence.h"
 #include "firmware/exercise/reference_source.h"
 #include "firmware/referencing/joint_sensor_geometry.h"
@@ -105,6 +106,8 @@ class ControlCycle {
   const EnableBlock& start_refusal() const noexcept { return start_refusal_; }
   const TrackingStats& tracking() const noexcept { return tracking_; }
   double run_started_s() const noexcept { return run_t0_s_; }
+  // The joint state the controller ran on: the motor encoders', but for a joint whose motor
+  // encoder the supervisor found failed, its joint sensor's (JointSensorEstimator).
   const JointState& state() const noexcept { return state_; }
   const Reference& reference() const noexcept { return ref_; }
   // The end sequence: when the drives were commanded off after it (< 0: not yet).
@@ -116,6 +119,8 @@ class ControlCycle {
  private:
   void advance_lifecycle(double t_s, const SupervisorVerdict& v, const hal::Feedback& fb) noexcept;
   Reference hold_reference(double t_s) const noexcept;
+  // The joints whose motor encoder failed take their joint sensor's angle and velocity.
+  void run_on_joint_sensors(JointState& s) const noexcept;
   // From a hold at rest in ENABLED: the end sequence, or a disable when it is off.
   void begin_end(double t_s) noexcept;
 
@@ -142,6 +147,7 @@ class ControlCycle {
   double catch_t0_s_ = 0.0;
   bool caught_ = false;
   JointState state_{};
+  JointSensorEstimator joint_sensor_state_{};
   Reference ref_{};
   TrackingStats tracking_{};
   std::array<double, hal::kJointCount> start_step_rad_{};

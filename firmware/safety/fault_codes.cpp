@@ -64,6 +64,16 @@ StopCategory stop_category(FaultCode code) noexcept {
   }
 }
 
+StopCategory stop_category(FaultCode code, PositionChannel failed) noexcept {
+  // The data named the failed channel and the other one still measures the joint: hold it
+  // with power on that one (the controlled stop comes to rest from the measured state, the
+  // reference's own may be the failed channel's). Which code reported it does not matter.
+  const bool position_channel = code == FaultCode::kEncoderJump || code == FaultCode::kJointSensorMismatch ||
+                                code == FaultCode::kJointSensorLost;
+  if (position_channel && failed != PositionChannel::kNone) return StopCategory::k2;
+  return stop_category(code);
+}
+
 FaultScope fault_scope(FaultCode code) noexcept {
   switch (code) {
     // Checks of one joint's own measurement chain (its encoder, joint sensor, current

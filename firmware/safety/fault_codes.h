@@ -4,6 +4,8 @@
 // detection rule and latency are tabulated in firmware/safety/README.md.
 #include <cstdint>
 
+#include "firmware/safety/channel_diagnosis.h"
+
 namespace llrr::firmware {
 
 enum class FaultCode : std::uint16_t {
@@ -81,6 +83,12 @@ const char* fault_name(FaultCode code) noexcept;
 FaultReaction fault_reaction(FaultCode code) noexcept;
 // The stop category of each code (k0 for unknown numbers).
 StopCategory stop_category(FaultCode code) noexcept;
+// On a board with joint sensors, a fault of one of a joint's two position measurements
+// (21 encoder-jump, 24 joint-sensor-mismatch, 25 joint-sensor-lost) whose failed channel the
+// data name (channel_diagnosis.h): k2 in the faulty joint, a controlled stop from the measured
+// state and a hold on the healthy channel. Every other code, and failed == kNone (the data
+// cannot tell, or no second channel): stop_category(code).
+StopCategory stop_category(FaultCode code, PositionChannel failed) noexcept;
 // The scope of each code (kAllJoints for unknown numbers). A joint-scope code recorded
 // without a joint (joint -1) acts on all joints.
 FaultScope fault_scope(FaultCode code) noexcept;

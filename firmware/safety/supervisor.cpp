@@ -55,11 +55,23 @@ constexpr FC kRaiseOrder[] = {
     FC::kHoldMotion,   FC::kVelocityLimit, FC::kSoftLimit,      FC::kTrackingError,
 };
 
+// The checks of one position channel: once a joint runs on the other, the failed one's
+// conditions still block reset and enable, but they raise no further faults.
+constexpr std::uint32_t channel_checks(PositionChannel c) noexcept {
+  return c == PositionChannel::kMotorEncoder ? bits_of({FC::kEncoderJump, FC::kEncoderFrozen, FC::kJointSensorMismatch})
+         : c == PositionChannel::kJointSensor ? bits_of({FC::kJointSensorMismatch, FC::kJointSensorLost})
+                                              : 0u;
+}
+
 constexpr std::uint8_t kAllJointsMask = (1u << hal::kJointCount) - 1u;
 constexpr std::uint8_t joint_mask(std::size_t j) noexcept { return static_cast<std::uint8_t>(1u << j); }
 
 std::size_t bit_index(FC code) noexcept {
   return static_cast<std::size_t>(std::countr_zero(fault_bit(code)));
+}
+
+bool is_channel_code(FC c) noexcept {
+  return c == FC::kEncoderJump || c == FC::kJointSensorMismatch || c == FC::kJointSensorLost;
 }
 
 bool positive(double x) noexcept { return std::isfinite(x) && x > 0.0; }
@@ -261,6 +273,7 @@ bool Supervisor::reset() noexcept {
   // the next enable's rising edge clears them, so they are not raised again meanwhile.
   for (std::size_t s = 0; s < kSlots; ++s) recorded_[s] &= fault_bit(FC::kDriveFault);
   for (auto& f : frozen_) f.reset();
+  failed_ = {};
   ++counters_.resets;
   return true;
 }
@@ -286,7 +299,7 @@ void Supervisor::enter_fault_holding(const SupervisorInput& in) noexcept {
   // here on). A joint still short of it (tracking lag) converging onto it is the hold at
   // work, not motion: each joint's window is widened by its distance from the target now.
   hold_q_ = in.reference.q_rad;
-  for (Eigen::Index j = 0; j < 3; ++j) hold_offset_rad_[j] = std::fabs(in.state.q_rad[j] - hold_q_[j]);
+  for (Eigen::Index j = 0; j < 3; ++j) hold_offset_rad_[j] = std::fabs(checked_q_[j] - hold_q_[j]);
 }
 
 bool Supervisor::request_power_off() noexcept {
@@ -311,10 +324,10 @@ void Supervisor::present(FaultCode code, std::size_t slot, double value) noexcep
   present_[slot] |= bit;
 }
 
-void Supervisor::raise(FaultCode code, std::size_t slot, hal::TimeNs t_ns, double value,
-                       SupervisorVerdict& v) noexcept {
+void Supervisor::raise(FaultCode code, std::size_t slot, hal::TimeNs t_ns, double value, StopCategory category,
+                       ChannelDiagnosis diagnosis, SupervisorVerdict& v) noexcept {
   const FaultRecord r{code, slot == kRobotSlot ? std::int8_t{-1} : static_cast<std::int8_t>(slot),
-                      t_ns, value};
+                      t_ns, value, category, diagnosis};
   log_.push(r);
   if (first_fault_.code == FaultCode::kNone) first_fault_ = r;
   fault_bits_ |= fault_bit(code);
@@ -328,6 +341,77 @@ void Supervisor::raise(FaultCode code, std::size_t slot, hal::TimeNs t_ns, doubl
 double Supervisor::age_s(hal::TimeNs now_ns, std::size_t j) const noexcept {
   return have_sample_[j] ? 1e-9 * static_cast<double>(now_ns - last_sample_ns_[j])
                          : std::numeric_limits<double>::infinity();
+}
+
+void Supervisor::observe_channels(const SupervisorInput& in) noexcept {
+  const hal::Feedback* fb = in.feedback;
+  for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+    diagnosis_[j] = ChannelDiagnosis::kNotApplicable;
+    diagnosed_code_[j] = FC::kNone;
+    if (fb == nullptr) continue;
+    const hal::JointFeedback& f = fb->joints[j];
+    const JointSafetyLimits& l = limits_.joints[j];
+    const auto ji = static_cast<Eigen::Index>(j);
+    bool jumped = false;
+    if (f.fresh) {
+      if (have_sample_[j]) {
+        // Counts wrap as int32: the difference modulo 2^32 is the true step.
+        const auto step = static_cast<std::int32_t>(static_cast<std::uint32_t>(f.encoder_counts) -
+                                                    static_cast<std::uint32_t>(last_counts_[j]));
+        const double step_rad = static_cast<double>(step) / geometry_.counts_per_joint_rad[j];
+        if (configured_ && std::fabs(step_rad) > l.encoder_jump_max_rad) {
+          present(FC::kEncoderJump, j, step_rad);
+          jumped = true;
+        }
+      }
+      last_counts_[j] = f.encoder_counts;
+      last_sample_ns_[j] = f.sample_time_ns;
+      have_sample_[j] = true;
+    }
+    if (!geometry_.joint_sensors.present) continue;
+    // The cross-check always compares with the motor encoder's reading (in.state), also for a
+    // joint that runs on its joint sensor: the condition stays on record for reset and enable.
+    const double qm = in.state.q_rad[ji];
+    const double qdm = in.state.qd_rad_s[ji];
+    const bool prior_mismatch = joint_sensor_[j].verdict().mismatch;
+    const bool prior_lost = joint_sensor_[j].verdict().lost;
+    const hal::TimeNs motor_t = f.fresh ? f.sample_time_ns : in.now_ns;
+    const JointSensorCheck::Verdict& js = joint_sensor_[j].update(in.now_ns, f, qm, qdm, motor_t);
+    const JointSensorJoint& g = geometry_.joint_sensors.joints[j];
+    if (f.fresh && f.joint_sensor_fresh && f.joint_sensor_ok) {
+      const double skew_s = 1e-9 * static_cast<double>(f.joint_sensor_time_ns - motor_t);
+      evidence_[j].sample(joint_sensor_angle_rad(g, f.joint_sensor_raw), joint_sensor_resolution_rad(g),
+                          f.encoder_counts, qm + qdm * skew_s, 1e-9 * static_cast<double>(f.joint_sensor_time_ns));
+    }
+    if (js.lost) {
+      present(FC::kJointSensorLost, j, js.lost_age_s);
+    } else if (js.mismatch) {
+      present(FC::kJointSensorMismatch, j, js.mismatch_rad);
+    }
+    // A new condition of a joint that still has both channels: which one failed? (A joint
+    // already on one channel, or cut, has nothing left to choose.)
+    if (failed_[j] != PositionChannel::kNone || (cut_ & joint_mask(j)) != 0) continue;
+    const bool sensor_state_ok = std::isfinite(in.joint_sensor_q_rad[ji]) && std::isfinite(in.joint_sensor_qd_rad_s[ji]);
+    if (jumped && (recorded_[j] & fault_bit(FC::kEncoderJump)) == 0) {
+      // The counts stepped beyond any motion: the encoder's. The joint sensor can take over
+      // only if it agreed with the encoder up to now and is still there.
+      diagnosed_code_[j] = FC::kEncoderJump;
+      diagnosis_[j] = prior_mismatch || prior_lost || js.lost || !sensor_state_ok ? ChannelDiagnosis::kOtherChannelInDoubt
+                                                                                 : ChannelDiagnosis::kMotorEncoderJump;
+    } else if (js.lost && (recorded_[j] & fault_bit(FC::kJointSensorLost)) == 0) {
+      diagnosed_code_[j] = FC::kJointSensorLost;
+      diagnosis_[j] = prior_mismatch ? ChannelDiagnosis::kOtherChannelInDoubt : ChannelDiagnosis::kJointSensorLost;
+    } else if (js.mismatch && (recorded_[j] & fault_bit(FC::kJointSensorMismatch)) == 0) {
+      diagnosed_code_[j] = FC::kJointSensorMismatch;
+      const DiagnosisLimits dl{g.tolerance_rad, l.velocity_max_rad_s * limits_.overspeed_factor,
+                               joint_sensor_resolution_rad(g)};
+      diagnosis_[j] = diagnose_mismatch(evidence_[j].evidence(), dl);
+      // The joint sensor takes over only with a state of its own.
+      if (channel_named(diagnosis_[j]) == PositionChannel::kMotorEncoder && !sensor_state_ok) {
+        diagnosis_[j] = ChannelDiagnosis::kOtherChannelInDoubt;
+      }
+    }
+  }
 }
 
 void Supervisor::observe(const SupervisorInput& in) noexcept {
@@ -370,17 +454,31 @@ void Supervisor::observe(const SupervisorInput& in) noexcept {
   prev_now_ns_ = in.now_ns;
   have_prev_now_ = true;
 
+  observe_channels(in);
+
   bool within_soft = true;
   bool any_stale = false;
   // Fault 14 is asked while the drives follow the controller: not while enabling (zero duty,
   // the limb sags until the enable completes: no reaction but a cut of every joint exists
   // then), nor in a stop or a hold (already the reaction it calls for).
   const bool predict_coast = state_ == SafetyState::kEnabled || state_ == SafetyState::kRunning;
+  // A joint whose motor encoder failed (before, or found in this cycle) is checked on its
+  // joint sensor: the limits, speeds, coast and tracking of the encoder's reading are its
+  // failure's.
+  Vec3 checked_qd = in.state.qd_rad_s;
+  checked_q_ = in.state.q_rad;
+  for (std::size_t j = 0; j < hal::kJointCount; ++j) {
+    const auto ji = static_cast<Eigen::Index>(j);
+    if (failed_[j] == PositionChannel::kMotorEncoder || channel_named(diagnosis_[j]) == PositionChannel::kMotorEncoder) {
+      checked_q_[ji] = in.joint_sensor_q_rad[ji];
+      checked_qd[ji] = in.joint_sensor_qd_rad_s[ji];
+    }
+  }
   for (std::size_t j = 0; j < hal::kJointCount; ++j) {
     const JointSafetyLimits& l = limits_.joints[j];
-    const double q = in.state.q_rad[static_cast<Eigen::Index>(j)];
-    const double qd = in.state.qd_rad_s[static_cast<Eigen::Index>(j)];
     const auto ji = static_cast<Eigen::Index>(j);
+    const double q = checked_q_[ji];
+    const double qd = checked_qd[ji];
 
     const bool finite = std::isfinite(in.output.voltage_V[ji]) && std::isfinite(q) &&
                         std::isfinite(qd) && std::isfinite(in.reference.q_rad[ji]) &&
@@ -405,14 +503,14 @@ void Supervisor::observe(const SupervisorInput& in) noexcept {
           // Slower than the stiction band the joint is at rest (the estimate's noise).
           reach = q;
           if (std::fabs(qd) > coast_.rest_band_rad_s()) {
-            const CoastPrediction c = coast_.predict(j, in.state.q_rad, in.state.qd_rad_s, CoastExtent::kFirstTurn);
+            const CoastPrediction c = coast_.predict(j, checked_q_, checked_qd, CoastExtent::kFirstTurn);
             reach = qd > 0.0 ? c.q_max_rad : c.q_min_rad;
             if ((qd > 0.0 && reach > l.hard_max_rad) || (qd < 0.0 && reach < l.hard_min_rad)) {
               // The motion's doing only if the same pose at rest, cut, would stay inside: where
               // gravity alone would sink a cut joint past the limit (a limb held near it) the
               // hazard is the pose's, which holding with power already answers, and a joint
               // sagging onto its hold (the enable's first cycles) is no predicted breach.
-              const CoastPrediction r = coast_.predict(j, in.state.q_rad, Vec3::Zero(), CoastExtent::kFirstTurn);
+              const CoastPrediction r = coast_.predict(j, checked_q_, Vec3::Zero(), CoastExtent::kFirstTurn);
               const double sink = qd > 0.0 ? r.q_max_rad : r.q_min_rad;
               if ((qd > 0.0 && sink > l.hard_max_rad) || (qd < 0.0 && sink < l.hard_min_rad)) reach = q;
             }
@@ -464,26 +562,13 @@ void Supervisor::observe(const SupervisorInput& in) noexcept {
       advisories_ |= advisory::kCurrentNearLimit;
     }
 
-    if (f.fresh) {
-      if (have_sample_[j]) {
-        // Counts wrap as int32: the difference modulo 2^32 is the true step.
-        const auto step = static_cast<std::int32_t>(static_cast<std::uint32_t>(f.encoder_counts) -
-                                                    static_cast<std::uint32_t>(last_counts_[j]));
-        const double step_rad = static_cast<double>(step) / geometry_.counts_per_joint_rad[j];
-        if (configured_ && std::fabs(step_rad) > l.encoder_jump_max_rad) {
-          present(FC::kEncoderJump, j, step_rad);
-        }
-      }
-      last_counts_[j] = f.encoder_counts;
-      last_sample_ns_[j] = f.sample_time_ns;
-      have_sample_[j] = true;
-    } else {
-      any_stale = true;
-    }
-    // With joint sensors the cross-check below catches a frozen motor encoder from the joint's
-    // own angle; the back-EMF heuristic is left to boards without them, because it trusts the
-    // described motor (a winding 30 % hotter than described reads as motion and false-trips).
-    if (armed() && !geometry_.joint_sensors.present && (cut_ & joint_mask(j)) == 0) {
+    if (!f.fresh) any_stale = true;
+    // With joint sensors the cross-check catches a frozen motor encoder from the joint's own
+    // angle; the back-EMF heuristic is left to boards without them, because it trusts the
+    // described motor (a winding 30 % hotter than described reads as motion and false-trips),
+    // and to a joint whose joint sensor has failed (it has no second channel left).
+    const bool no_second_channel = !geometry_.joint_sensors.present || failed_[j] == PositionChannel::kJointSensor;
+    if (armed() && no_second_channel && (cut_ & joint_mask(j)) == 0) {
       frozen_[j].update(f.fresh, f.encoder_counts, in.reference.qd_rad_s[ji],
                         in.state.current_A[ji], applied_V_[ji], dt_s);
     } else {
@@ -494,15 +579,6 @@ void Supervisor::observe(const SupervisorInput& in) noexcept {
       present(FC::kEncoderFrozen, j,
               frozen_[j].cross_checked() ? frozen_[j].back_emf_motion_rad()
                                          : static_cast<double>(frozen_[j].unchanged_cycles()));
-    }
-    if (geometry_.joint_sensors.present) {
-      const JointSensorCheck::Verdict& js =
-          joint_sensor_[j].update(in.now_ns, f, q, qd, f.fresh ? f.sample_time_ns : in.now_ns);
-      if (js.lost) {
-        present(FC::kJointSensorLost, j, js.lost_age_s);
-      } else if (js.mismatch) {
-        present(FC::kJointSensorMismatch, j, js.mismatch_rad);
-      }
     }
     if (!have_sample_[j] || in.now_ns - last_sample_ns_[j] > limits_.stale_timeout_ns) {
       present(FC::kStaleFeedback, j, age_s(in.now_ns, j));
@@ -558,20 +634,54 @@ SupervisorVerdict Supervisor::update(const SupervisorInput& in) noexcept {
     // reset and enable), but they are not raised again as faults — except its drive staying
     // enabled, which is about the cut itself not taking effect.
     const bool cut = s != kRobotSlot && (cut_ & joint_mask(s)) != 0;
-    const std::uint32_t maskable = cut ? fault_bit(FC::kDriveNotDisabled) : ~0u;
+    std::uint32_t maskable = cut ? fault_bit(FC::kDriveNotDisabled) : ~0u;
+    if (s != kRobotSlot) {
+      // A failed channel's checks raise nothing once the joint runs on the other one (the
+      // same for the checks of the channel named in this cycle, but the one that named it).
+      maskable &= ~channel_checks(failed_[s]);
+      maskable &= ~(channel_checks(channel_named(diagnosis_[s])) & ~fault_bit(diagnosed_code_[s]));
+    }
     fresh_edges[s] = present_[s] & raisable & ~recorded_[s] & maskable;
     recorded_[s] = (recorded_[s] | fresh_edges[s]) & present_[s];
   }
+  // A joint that something else cuts in this cycle (or every joint: a robot-wide cut, or no
+  // powered state to hold from) is not held on a channel, whatever the diagnosis says.
+  std::uint8_t cut_anyway = armed_at_start && state_ != SafetyState::kFault ? 0 : kAllJointsMask;
+  for (std::size_t s = 0; s < kSlots; ++s) {
+    for (FC code : kRaiseOrder) {
+      if ((fresh_edges[s] & fault_bit(code)) == 0 || stop_category(code) != StopCategory::k0) continue;
+      if (s == kRobotSlot || fault_scope(code) != FaultScope::kFaultyJoint) {
+        cut_anyway = kAllJointsMask;
+      } else if (!is_channel_code(code) || diagnosed_code_[s] != code ||
+                 channel_named(diagnosis_[s]) == PositionChannel::kNone) {
+        cut_anyway |= joint_mask(s);
+      }
+    }
+  }
+  const DriveEnableSequencer::Poll p = drives_.poll(in.now_ns, in.feedback);
+  if (p.timed_out) cut_anyway = kAllJointsMask;
+  bool switched_to_sensor = false;  // a joint's state changes channel in this verdict
   for (FC code : kRaiseOrder) {
     const std::uint32_t bit = fault_bit(code);
     for (std::size_t k = 0; k < kSlots; ++k) {
       const std::size_t slot = (k + kRobotSlot) % kSlots;  // robot, hip, knee, ankle
       if ((fresh_edges[slot] & bit) == 0) continue;
-      raise(code, slot, in.now_ns, present_value_[slot][bit_index(code)], v);
       const bool joint_scoped = fault_scope(code) == FaultScope::kFaultyJoint && slot != kRobotSlot;
       // Once latched and holding, anything further means the hold itself is in doubt: it is
       // cut at once in its scope, whatever its own category.
-      const StopCategory cat = state_ == SafetyState::kFault ? StopCategory::k0 : stop_category(code);
+      StopCategory cat = state_ == SafetyState::kFault ? StopCategory::k0 : stop_category(code);
+      ChannelDiagnosis diag = ChannelDiagnosis::kNotApplicable;
+      if (joint_scoped && is_channel_code(code) && geometry_.joint_sensors.present) {
+        diag = diagnosed_code_[slot] == code ? diagnosis_[slot] : ChannelDiagnosis::kOtherChannelInDoubt;
+        const PositionChannel named = channel_named(diag);
+        if ((cut_anyway & joint_mask(slot)) == 0 && named != PositionChannel::kNone) {
+          cat = stop_category(code, named);
+          failed_[slot] = named;
+          from_measured = true;
+          switched_to_sensor = switched_to_sensor || named == PositionChannel::kMotorEncoder;
+        }
+      }
+      raise(code, slot, in.now_ns, present_value_[slot][bit_index(code)], cat, diag, v);
       if (cat == StopCategory::k0) {
         if (joint_scoped) {
           cut_now |= joint_mask(slot);
@@ -588,10 +698,9 @@ SupervisorVerdict Supervisor::update(const SupervisorInput& in) noexcept {
     }
   }
 
-  const DriveEnableSequencer::Poll p = drives_.poll(in.now_ns, in.feedback);
   if (p.timed_out) {
     raise(FC::kDriveEnableTimeout, static_cast<std::size_t>(p.joint), in.now_ns,
-          static_cast<double>(p.status), v);
+          static_cast<double>(p.status), StopCategory::k0, ChannelDiagnosis::kNotApplicable, v);
     immediate = true;
   }
 
@@ -657,7 +766,10 @@ SupervisorVerdict Supervisor::update(const SupervisorInput& in) noexcept {
   // The verdict that cuts a joint passes no output to any joint: this cycle's output was
   // computed from the measurement now in doubt (a model-based controller couples one joint's
   // estimate into the others' torques). One period of zero duty, the enable bits held.
-  v.output_allowed = armed() && armed_at_start && v.drives_enabled && !non_finite && cut_now == 0;
+  // So does the verdict that moves a joint onto its joint sensor: the controller saw the
+  // failed encoder's reading.
+  v.output_allowed =
+      armed() && armed_at_start && v.drives_enabled && !non_finite && cut_now == 0 && !switched_to_sensor;
   // What the drives apply until the next update: the output, or zero duty (shorted terminals)
   // on bridges known to be on; unknown otherwise (an open bridge shows the back-EMF).
   for (Eigen::Index j = 0; j < 3; ++j) {

@@ -11,6 +11,7 @@
 
 #include "firmware/control/control_types.h"
 #include "firmware/safety/coast_prediction.h"
+#include "firmware/safety/channel_diagnosis.h"
 #include "firmware/safety/drive_enable.h"
 #include "firmware/safety/fault_codes.h"
 #include "firmware/safety/fault_log.h"
@@ -111,7 +112,12 @@ struct JointGeometry {
 struct SupervisorInput {
   hal::TimeNs now_ns = 0;
   const hal::Feedback* feedback = nullptr;  // raw drive data (counts, status, faults, fresh)
-  JointState state;                         // estimated
+  JointState state;                         // estimated from the motor encoders
+  // Each joint's angle and velocity from its joint sensor alone (JointSensorEstimator; NaN
+  // while it has no sample; ignored on a board without joint sensors). A joint whose motor
+  // encoder has failed (failed_channel()) is checked on these from the cycle that finds it.
+  Vec3 joint_sensor_q_rad = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+  Vec3 joint_sensor_qd_rad_s = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
   Reference reference;                      // what the controller was asked to follow
   ControlOutput output;                     // what the controller wants to send
   int consecutive_overruns = 0;
@@ -131,6 +137,12 @@ struct FaultRecord {
   std::int8_t joint = -1;  // 0..2, or -1 when not joint-specific
   hal::TimeNs t_ns = 0;
   double value = 0.0;      // the offending measurement (SI), for the log
+  // The reaction applied: stop_category(code), or for codes 21/24/25 on a board with joint
+  // sensors stop_category(code, failed channel) when the diagnosis names one.
+  StopCategory category = StopCategory::k0;
+  // Codes 21/24/25 on a board with joint sensors: which channel the data show failed, or why
+  // they cannot tell (kNotApplicable for every other code).
+  ChannelDiagnosis diagnosis = ChannelDiagnosis::kNotApplicable;
 };
 
 // What the loop must do this cycle.
@@ -240,6 +252,11 @@ class Supervisor {
   const Vec3& hold_offset() const noexcept { return hold_offset_rad_; }
   // The coast prediction fault 14 uses (unconfigured without JointGeometry::coast_model).
   const CoastPredictor& coast() const noexcept { return coast_; }
+  // The position channel of joint j found failed since the last reset (kNone: both trusted).
+  // kMotorEncoder: the joint runs on its joint sensor (the loop feeds the controller
+  // SupervisorInput::joint_sensor_*; the checks use them); kJointSensor: on its motor encoder,
+  // the joint-sensor checks of that joint no longer raise.
+  PositionChannel failed_channel(std::size_t j) const noexcept { return failed_[j]; }
   // The fault log since configure(); it survives reset() as a record.
   const FaultRecord* faults() const noexcept { return log_.data(); }
   std::size_t fault_count() const noexcept { return log_.size(); }
@@ -263,8 +280,11 @@ class Supervisor {
   void observe(const SupervisorInput& in) noexcept;
   double age_s(hal::TimeNs now_ns, std::size_t j) const noexcept;  // of joint j's last sample
   void present(FaultCode code, std::size_t slot, double value) noexcept;
-  void raise(FaultCode code, std::size_t slot, hal::TimeNs t_ns, double value,
-             SupervisorVerdict& v) noexcept;
+  void raise(FaultCode code, std::size_t slot, hal::TimeNs t_ns, double value, StopCategory category,
+             ChannelDiagnosis diagnosis, SupervisorVerdict& v) noexcept;
+  // The position-channel checks of every joint (encoder jump, joint-sensor cross-check, lost)
+  // and, for a new condition, the diagnosis of the failed channel (diagnosis_).
+  void observe_channels(const SupervisorInput& in) noexcept;
   void enter_fault() noexcept;
   void enter_disabled() noexcept;
   void enter_fault_holding(const SupervisorInput& in) noexcept;
@@ -299,6 +319,13 @@ class Supervisor {
   std::array<hal::TimeNs, hal::kJointCount> off_since_ns_{};
   std::array<FrozenEncoderDetector, hal::kJointCount> frozen_{};
   std::array<JointSensorCheck, hal::kJointCount> joint_sensor_{};
+  // The channel diagnosis (channel_diagnosis.h): the evidence at each joint-sensor sample, the
+  // channel found failed, and this cycle's diagnosis of a new 21/24/25 condition.
+  std::array<ChannelEvidence, hal::kJointCount> evidence_{};
+  std::array<PositionChannel, hal::kJointCount> failed_{};
+  std::array<ChannelDiagnosis, hal::kJointCount> diagnosis_{};
+  std::array<FaultCode, hal::kJointCount> diagnosed_code_{};  // the code diagnosis_ is about
+  Vec3 checked_q_ = Vec3::Zero();  // the angles this cycle's checks ran on
   std::array<WindingThermalEstimator, hal::kJointCount> winding_{};
   CoastPredictor coast_{};
   // Terminal voltage applied over the period that ends at the next update (model sign; NaN

@@ -48,7 +48,13 @@ TEST(ClosedLoopFault, FrozenEncoderIsCaughtByTheJointSensorOnTheShippedBoard) {
   ASSERT_GT(qd_ref, 0.1) << "the knee must be moving when its count freezes";
   const int cycles = static_cast<int>(std::ceil(tolerance_rad / qd_ref / r.period_s)) + 5 + 1;
   std::printf("[figures] frozen knee encoder at %.3f rad/s: bound %d cycles\n", qd_ref, cycles);
-  expect_fault_handled(r, Expectation{FaultCode::kJointSensorMismatch, 1, cycles});
+  // The motor counts stood while the joint sensor moved on: the motor encoder's failure, so
+  // the knee is held with power on its joint sensor (category 2).
+  Expectation e{FaultCode::kJointSensorMismatch, 1, cycles};
+  e.controlled_stop = true;
+  e.category = StopCategory::k2;
+  e.diagnosis = ChannelDiagnosis::kMotorEncoderFrozen;
+  expect_fault_handled(r, e);
 }
 
 }  // namespace

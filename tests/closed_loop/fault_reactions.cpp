@@ -78,10 +78,18 @@ std::optional<double> first_holding_s(const std::vector<Cycle>& log) {
   return std::nullopt;
 }
 
+// On a board without joint sensors (an encoder jump has no second channel to hold on; with
+// them the ankle would be held on its joint sensor: test_closed_loop_fault_sensor_hold).
 TEST(ClosedLoopReaction, AnAnkleEncoderJumpCutsTheAnkleOnlyWhileHipAndKneeHoldARaisedLeg) {
   Probe probe;
   SessionOptions o;
   o.board_path = kBoard;
+  o.edit_board = [](BoardConfig& b) {
+    b.backend.plant.world.clear();
+    b.joint_sensors.reset();
+    b.encoders.absolute = true;
+    b.commissioning = true;
+  };
   o.plots = false;
   o.duration_s = 4.0;  // hold only: the leg raised, hip 20 deg flexed, knee 30 deg flexed
   o.start_q_deg = std::array<double, 3>{-70.0, -30.0, 90.0};
@@ -310,8 +318,12 @@ TEST(ClosedLoopReaction, SummaryFaultsCarryTheirCategoryAndScope) {
   const nlohmann::json j = test::summary_of(dir);
   ASSERT_GE(j["faults"].size(), 2u);
   EXPECT_EQ(j["faults"][0]["code"], 21);
-  EXPECT_EQ(j["faults"][0]["category"], 0);
+  // The shipped board has joint sensors: the ankle is held on its joint sensor, and the record
+  // says so (firmware/safety/README.md, "Holding on the healthy channel").
+  EXPECT_EQ(j["faults"][0]["category"], 2);
   EXPECT_EQ(j["faults"][0]["scope"], "joint");
+  EXPECT_EQ(j["faults"][0]["diagnosis"], "motor-encoder-jump");
+  EXPECT_EQ(j["faults"][0]["failed_channel"], "motor-encoder");
   // The e-stop, while hip and knee held (their drives, forced off by it, also report the
   // dropped enable: drive-fault, joint scope).
   bool estop = false;

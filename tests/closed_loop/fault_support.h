@@ -175,6 +175,10 @@ struct Expectation {
   // The condition outlives the release (a motor encoder that jumped stays off its joint
   // sensor until the joints are referenced again): every reset is refused, FAULT stays.
   bool reset_stays_refused = false;
+  // The category the supervisor must apply, when it is not the code's own (stop_category()):
+  // a position-channel fault held on the healthy channel (firmware/safety/README.md).
+  std::optional<StopCategory> category{};
+  ChannelDiagnosis diagnosis = ChannelDiagnosis::kNotApplicable;  // checked when category is set
 };
 
 // Detection, safe state, latch and reset, from the session's report, its telemetry and the
@@ -210,8 +214,12 @@ inline void expect_fault_handled(const FaultRun& run, const Expectation& e,
   // powered (the others of a joint-scope fault, every joint for category 2) stay powered,
   // bridges on, until the reset. The state is STOPPING or FAULT meanwhile, FAULT once any
   // controlled stop is over.
-  const StopCategory cat = stop_category(e.code);
+  const StopCategory cat = e.category.value_or(stop_category(e.code));
   EXPECT_EQ(e.controlled_stop, cat != StopCategory::k0) << fault_name(e.code);
+  EXPECT_EQ(f.category, cat) << fault_name(e.code) << ": the category on record";
+  if (e.category) {
+    EXPECT_EQ(f.diagnosis, e.diagnosis) << channel_diagnosis_name(f.diagnosis);
+  }
   const bool joint_scope = fault_scope(e.code) == FaultScope::kFaultyJoint && f.joint >= 0;
   std::array<bool, 3> cut{};
   for (std::size_t j = 0; j < 3; ++j) {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "firmware/estimation/joint_sensor_estimator.h"
 #include "firmware/safety/supervisor.h"
 #include "hal/types.h"
 #include "hal/angle_counts.h"
@@ -84,7 +85,10 @@ struct SyntheticWorld {
     JointGeometry g = test_geometry(with_motor_model);
     g.joint_sensors = joint_sensors;
     configured = sup.configure(limits, g);
+    js_estimator.configure(joint_sensors);
   }
+  // The joint state from the joint sensors alone, as the loop feeds it (SupervisorInput).
+  JointSensorEstimator js_estimator{};
 
   // Joint-side sensors (when js.present): joint j samples when cycle % 5 == j, raw from the
   // true angle (+ js_offset_rad) by the sensor's formula; stuck holds the last raw reading.
@@ -142,6 +146,11 @@ struct SyntheticWorld {
     SupervisorInput in;
     in.now_ns = now_ns;
     in.feedback = &fb;
+    js_estimator.update(fb, now_ns);
+    for (std::size_t j = 0; j < 3; ++j) {
+      in.joint_sensor_q_rad[static_cast<Eigen::Index>(j)] = js_estimator.q_rad(j);
+      in.joint_sensor_qd_rad_s[static_cast<Eigen::Index>(j)] = js_estimator.qd_rad_s(j);
+    }
     if (estimate_is_truth) {
       in.state.q_rad = q_rad;
       in.state.qd_rad_s = qd_rad_s;

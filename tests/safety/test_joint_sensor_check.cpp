@@ -112,9 +112,12 @@ TEST(JointSensorCrossCheck, AnOffsetJumpIsAMismatchAtTheFirstSampleThatShowsIt) 
   EXPECT_EQ(w.sup.first_fault().joint, 1);
   EXPECT_NEAR(w.sup.first_fault().value, 2.0 * kDeg, kLsb);
   EXPECT_EQ(fault_reaction(FaultCode::kJointSensorMismatch), FaultReaction::kImmediateDisable);
-  // Joint scope: the knee is cut at once, hip and ankle stop and then hold.
-  EXPECT_FALSE(w.verdict.joint_enabled[1]);
-  EXPECT_TRUE(w.verdict.joint_enabled[0] && w.verdict.joint_enabled[2]);
+  // A 2 deg step in one 5 ms sample is beyond the joint's 3 rad/s x 1.5 (1.3 deg, plus half
+  // the tolerance): the sensor's jump (test_channel_diagnosis.cpp). The knee holds on its motor
+  // encoder, hip and ankle stop and then hold.
+  EXPECT_EQ(w.sup.first_fault().diagnosis, ChannelDiagnosis::kJointSensorJump);
+  EXPECT_EQ(w.sup.first_fault().category, StopCategory::k2);
+  EXPECT_TRUE(w.verdict.joint_enabled[0] && w.verdict.joint_enabled[1] && w.verdict.joint_enabled[2]);
   for (int i = 0; i < 1000 && w.sup.state() == SafetyState::kStopping; ++i) w.step();
   EXPECT_EQ(w.sup.state(), SafetyState::kFault);
   EXPECT_TRUE(w.sup.holding());
