@@ -13,3 +13,6 @@ llrr_add_test(NAME test_closed_loop_stop_near_limit SOURCES ${CMAKE_CURRENT_LIST
 # A predicted hard-limit crossing the constant coast time missed: stopped with power inside.
 llrr_add_test(NAME test_closed_loop_coast_limit SOURCES ${CMAKE_CURRENT_LIST_DIR}/test_coast_limit.cpp
               LIBS llrr_session_sim LABELS closed_loop TIMEOUT 300)
+# A failed motor encoder or joint sensor: the joint held on the other channel, three postures.
+llrr_add_test(NAME test_closed_loop_fault_sensor_hold SOURCES ${CMAKE_CURRENT_LIST_DIR}/fault_sensor_hold.cpp
+              LIBS llrr_session_sim LABELS closed_loop TIMEOUT 300)

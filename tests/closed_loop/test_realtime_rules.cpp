@@ -84,8 +84,8 @@ TEST(CounterSelfTest, CountsAlignedAndArrayNew) {
   EXPECT_EQ(llrr::test::allocation_count() - before, 2u);
 }
 
-void expect_no_allocation(const std::string& board, const std::string& exercise, const std::string& controller,
-                          const std::vector<std::string>& injections = {}, SessionOptions o = {}) {
+SessionResult expect_no_allocation(const std::string& board, const std::string& exercise, const std::string& controller,
+                                   const std::vector<std::string>& injections = {}, SessionOptions o = {}) {
   ArmingHook hook(5);  // the first cycles may touch lazily initialised library state
   o.board_path = board;
   o.exercise = exercise;
@@ -101,6 +101,7 @@ void expect_no_allocation(const std::string& board, const std::string& exercise,
   EXPECT_EQ(llrr::test::allocation_count() - before, 0u) << "heap allocation inside the cycle (" << exercise << ", " << controller
                                       << ")";
   EXPECT_GT(r.tracking_samples, 0u) << r.reason;
+  return r;
 }
 
 TEST(RealtimeRules, CycleNeverAllocatesWithComputedTorque) { expect_no_allocation(kBoard, "cpm-knee", "computed-torque"); }
@@ -112,6 +113,18 @@ TEST(RealtimeRules, CycleNeverAllocatesWithPid) {
 TEST(RealtimeRules, CycleNeverAllocatesWithImpedance) { expect_no_allocation(kBoard, "cpm-knee", "impedance"); }
 TEST(RealtimeRules, CycleNeverAllocatesThroughAFaultAndItsStop) {
   expect_no_allocation(kBoard, "cpm-knee", "computed-torque", {"drive-fault:knee@2", "overruns:2@1"});
+}
+
+// A joint held on its healthy channel (firmware/safety/README.md, "Holding on the healthy
+// channel"): the diagnosis, the switch to the joint sensor's state, the stop and the hold.
+TEST(RealtimeRules, CycleNeverAllocatesWhileHoldingOnTheHealthyChannel) {
+  for (const char* fault : {"encoder-freeze:ankle@1.5", "joint-sensor-stuck:ankle@1.5"}) {
+    SessionOptions o;
+    o.observe_after_fault_s = 1.0;
+    const SessionResult r = expect_no_allocation(kBoard, "cpm-ankle", "computed-torque", {fault}, o);
+    ASSERT_FALSE(r.faults.empty()) << fault;
+    EXPECT_EQ(r.faults.front().category, StopCategory::k2) << fault << ": the scenario must really hold";
+  }
 }
 
 // With joint sensors: the cross-check on every sample, through a mismatch and its fault.
