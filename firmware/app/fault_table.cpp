@@ -45,10 +45,10 @@ std::string fault_table_text() {
     held += (held.empty() ? "" : ", ") + std::to_string(static_cast<int>(c)) + " " + fault_name(c);
   }
   if (!held.empty()) {
-    out += "\n" + held +
-           ": on a board with joint sensors, when the data name the failed position channel (firmware/safety/README.md,\n"
-           "\"Holding on the healthy channel\"), category 2 in the faulty joint: a controlled stop from the measured\n"
-           "state, then a hold on the healthy channel; otherwise as above.\n";
+    out += "\nOn a board with joint sensors, when the data name the failed position channel, these are category 2 in\n"
+           "the faulty joint (a controlled stop from the measured state, then a hold on the healthy channel;\n"
+           "firmware/safety/README.md, \"Holding on the healthy channel\"): " +
+           held + ".\n";
   }
   return out;
 }
