@@ -90,6 +90,11 @@ class CoastPredictor {
   double damping_Nm_s(std::size_t j) const noexcept { return damping_[j]; }
   // Its inertia in the coast at pose q (kg m^2): M_jj(q) + Kg^2 Im.
   double inertia_kg_m2(std::size_t j, const Vec3& q_rad) const noexcept;
+  // The torque joint j's drive gives to hold the pose q at rest (the model's gravity, N m; 0
+  // unconfigured). Real-time.
+  double holding_torque_Nm(std::size_t j, const Vec3& q_rad) const noexcept {
+    return model_ && j < 3 ? model_->gravity(q_rad)[static_cast<Eigen::Index>(j)] : 0.0;
+  }
   bool windings_shorted() const noexcept { return shorted_; }
   // Below this speed a joint counts as at rest (the model's stiction band, rad/s).
   double rest_band_rad_s() const noexcept { return band_rad_s_; }

@@ -12,6 +12,7 @@ const char* fault_name(FaultCode code) noexcept {
     case FaultCode::kHardLimitPredicted: return "hard-limit-predicted";
     case FaultCode::kOverspeed: return "overspeed";
     case FaultCode::kHoldMotion: return "hold-motion";
+    case FaultCode::kHoldOverpowered: return "hold-overpowered";
     case FaultCode::kOvercurrent: return "overcurrent";
     case FaultCode::kEncoderJump: return "encoder-jump";
     case FaultCode::kEncoderFrozen: return "encoder-frozen";
@@ -42,6 +43,9 @@ StopCategory stop_category(FaultCode code) noexcept {
     case FaultCode::kSoftLimit:
     case FaultCode::kVelocityLimit:
     case FaultCode::kTrackingError:
+    // Moved out of its hold against its drive: the cause is outside the robot (a patient's
+    // push, a load beyond the torque caps), and the drive is what still resists it.
+    case FaultCode::kHoldOverpowered:
       return StopCategory::k2;
     // A predicted hard-limit crossing: a cut now would coast past the limit (the prediction
     // includes the cut's braking and gravity), so cutting is what would produce the breach.
@@ -87,6 +91,7 @@ FaultScope fault_scope(FaultCode code) noexcept {
     case FaultCode::kHardLimitPredicted:
     case FaultCode::kOverspeed:
     case FaultCode::kHoldMotion:
+    case FaultCode::kHoldOverpowered:
     case FaultCode::kOvercurrent:
     case FaultCode::kEncoderJump:
     case FaultCode::kEncoderFrozen:

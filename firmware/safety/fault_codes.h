@@ -20,6 +20,10 @@ enum class FaultCode : std::uint16_t {
   // A joint holding with power after a fault (stop category 2, or the others of a joint-scope
   // cut) moved more than standstill_window_rad from where its hold began: that joint is cut.
   kHoldMotion = 16,
+  // A joint holding with power was moved out of its standstill window *against* its drive
+  // (the drive's torque opposes the displacement): a patient or a load beyond the torque caps
+  // overpowers the hold. The joint keeps being held; cutting would remove its only resistance.
+  kHoldOverpowered = 17,
   // Sensors
   kOvercurrent = 20,      // measured motor current above the limit
   kEncoderJump = 21,      // implausible step between two samples
@@ -66,7 +70,7 @@ enum class FaultScope : std::uint8_t { kAllJoints = 0, kFaultyJoint = 1 };
 inline constexpr FaultCode kAllFaultCodes[] = {
     FaultCode::kSoftLimit,      FaultCode::kHardLimit,          FaultCode::kVelocityLimit,
     FaultCode::kTrackingError,  FaultCode::kHardLimitPredicted, FaultCode::kOverspeed,
-    FaultCode::kHoldMotion,
+    FaultCode::kHoldMotion,     FaultCode::kHoldOverpowered,
     FaultCode::kOvercurrent,    FaultCode::kEncoderJump,        FaultCode::kEncoderFrozen,
     FaultCode::kStaleFeedback,  FaultCode::kJointSensorMismatch, FaultCode::kJointSensorLost,
     FaultCode::kDriveFault,     FaultCode::kDriveEnableTimeout, FaultCode::kBusError,
@@ -104,6 +108,7 @@ constexpr std::uint32_t fault_bit(FaultCode code) noexcept {
     case FaultCode::kHardLimitPredicted: return 1u << 4;
     case FaultCode::kOverspeed: return 1u << 5;
     case FaultCode::kHoldMotion: return 1u << 6;
+    case FaultCode::kHoldOverpowered: return 1u << 7;
     case FaultCode::kOvercurrent: return 1u << 8;
     case FaultCode::kEncoderJump: return 1u << 9;
     case FaultCode::kEncoderFrozen: return 1u << 10;

@@ -28,7 +28,8 @@ constexpr std::uint32_t kPowered =
              FC::kHardLimitPredicted, FC::kOverspeed, FC::kBusError, FC::kBusOff, FC::kNoDriveOnBus,
              FC::kJointSensorMismatch, FC::kJointSensorLost, FC::kWindingTemperature});
 constexpr std::uint32_t kArmed = bits_of({FC::kDriveFault, FC::kVelocityLimit, FC::kSoftLimit,
-                                          FC::kEncoderFrozen, FC::kTrackingError, FC::kHoldMotion});
+                                          FC::kEncoderFrozen, FC::kTrackingError, FC::kHoldMotion,
+                                          FC::kHoldOverpowered});
 // Raisable while DISABLED too: a drive that reports a fault, or a current reading beyond
 // the limit, before it is enabled is a fault on record, not just a refused enable (the
 // enable's rising edge would clear the drive's sticky fault bits unrecorded).
@@ -52,7 +53,7 @@ constexpr FC kRaiseOrder[] = {
     FC::kBusError,     FC::kDriveNotDisabled, FC::kDriveFault,      FC::kStaleFeedback,   FC::kEncoderJump, FC::kEncoderFrozen,
     FC::kJointSensorLost, FC::kJointSensorMismatch,
     FC::kOvercurrent,  FC::kWindingTemperature, FC::kHardLimit,       FC::kHardLimitPredicted, FC::kOverspeed,
-    FC::kHoldMotion,   FC::kVelocityLimit, FC::kSoftLimit,      FC::kTrackingError,
+    FC::kHoldMotion,   FC::kHoldOverpowered, FC::kVelocityLimit, FC::kSoftLimit,      FC::kTrackingError,
 };
 
 // The checks of one position channel: once a joint runs on the other, the failed one's
@@ -61,6 +62,12 @@ constexpr std::uint32_t channel_checks(PositionChannel c) noexcept {
   return c == PositionChannel::kMotorEncoder ? bits_of({FC::kEncoderJump, FC::kEncoderFrozen, FC::kJointSensorMismatch})
          : c == PositionChannel::kJointSensor ? bits_of({FC::kJointSensorMismatch, FC::kJointSensorLost})
                                               : 0u;
+}
+
+// The checks of a joint's motion against its limits (not of its sensors or drive).
+constexpr bool is_motion_code(FC c) noexcept {
+  return c == FC::kSoftLimit || c == FC::kHardLimit || c == FC::kVelocityLimit || c == FC::kOverspeed ||
+         c == FC::kHoldOverpowered;
 }
 
 constexpr std::uint8_t kAllJointsMask = (1u << hal::kJointCount) - 1u;
@@ -300,6 +307,7 @@ void Supervisor::enter_fault_holding(const SupervisorInput& in) noexcept {
   // work, not motion: each joint's window is widened by its distance from the target now.
   hold_q_ = in.reference.q_rad;
   for (Eigen::Index j = 0; j < 3; ++j) hold_offset_rad_[j] = std::fabs(checked_q_[j] - hold_q_[j]);
+  hold_torque_Nm_ = in.state.torque_Nm;
 }
 
 bool Supervisor::request_power_off() noexcept {
@@ -416,6 +424,7 @@ void Supervisor::observe_channels(const SupervisorInput& in) noexcept {
 
 void Supervisor::observe(const SupervisorInput& in) noexcept {
   present_ = {};
+  overpowered_ = 0;
   advisories_ = 0;
   const hal::Feedback* fb = in.feedback;
   const bool tracking_meaningful =
@@ -494,7 +503,23 @@ void Supervisor::observe(const SupervisorInput& in) noexcept {
       if (q < l.hard_min_rad || q > l.hard_max_rad) present(FC::kHardLimit, j, q);
       if (holding() && (cut_ & joint_mask(j)) == 0) {
         const double moved = q - hold_q_[ji];
-        if (std::fabs(moved) > limits_.standstill_window_rad + hold_offset_rad_[ji]) present(FC::kHoldMotion, j, moved);
+        if (std::fabs(moved) > limits_.standstill_window_rad + hold_offset_rad_[ji]) {
+          // Who moves it. A drive that pushes its joint the way it goes, by itself and beyond
+          // what holding the pose takes, by hold_runaway_Nm or more, is the cause: the hold
+          // failed, and cutting it stops that push. Anything else (a drive pushing back at a
+          // patient, giving all it has against gravity, giving up support to a leg lifted
+          // against gravity, or jostled by the rest of the leg) is the hold overpowered from
+          // outside, and the drive is the only resistance the joint has left. What holding
+          // takes: the model's gravity at the pose (the rest of the leg may have moved), else
+          // the torque when the hold began.
+          const double away = moved > 0.0 ? 1.0 : -1.0;
+          const double tau_hold =
+              coast_.configured() ? coast_.holding_torque_Nm(j, checked_q_) : hold_torque_Nm_[ji];
+          const double along_Nm = std::fmin(in.state.torque_Nm[ji] * away, (in.state.torque_Nm[ji] - tau_hold) * away);
+          const bool overpowered = along_Nm < limits_.hold_runaway_Nm;
+          if (overpowered) overpowered_ |= joint_mask(j);
+          present(overpowered ? FC::kHoldOverpowered : FC::kHoldMotion, j, moved);
+        }
       }
       // Fault 14: where the joint would coast to if its drive were cut now.
       if (predict_coast && qd != 0.0) {
@@ -669,7 +694,13 @@ SupervisorVerdict Supervisor::update(const SupervisorInput& in) noexcept {
       const bool joint_scoped = fault_scope(code) == FaultScope::kFaultyJoint && slot != kRobotSlot;
       // Once latched and holding, anything further means the hold itself is in doubt: it is
       // cut at once in its scope, whatever its own category.
-      StopCategory cat = state_ == SafetyState::kFault ? StopCategory::k0 : stop_category(code);
+      // An overpowered hold is the exception: it is the hold still at work, and so is a joint
+      // it lets be pushed on past a limit or fast while its drive pushes back: cutting would
+      // hand the joint to what overpowers it.
+      const bool overpowered = slot != kRobotSlot && (overpowered_ & joint_mask(slot)) != 0 && is_motion_code(code);
+      StopCategory cat = state_ != SafetyState::kFault ? stop_category(code)
+                         : overpowered                 ? StopCategory::k2
+                                                       : StopCategory::k0;
       ChannelDiagnosis diag = ChannelDiagnosis::kNotApplicable;
       if (joint_scoped && is_channel_code(code) && geometry_.joint_sensors.present) {
         diag = diagnosed_code_[slot] == code ? diagnosis_[slot] : ChannelDiagnosis::kOtherChannelInDoubt;

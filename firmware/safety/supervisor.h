@@ -80,6 +80,12 @@ struct SafetyLimits {
   // was when the hold began is cut (kHoldMotion, category 0): something (a patient, gravity
   // past the torque caps) is moving it against the hold.
   double standstill_window_rad = 0.035;
+  // A held joint out of its window whose drive pushes it the way it goes, by itself and by at
+  // least this much beyond what holding the pose takes, is moved by its own drive: the hold
+  // failed (kHoldMotion: cut). Otherwise something outside overpowers the hold (kHoldOverpowered:
+  // it stays held). 5 N m: well above the few N m a hold gives when the rest of the leg jostles
+  // it, a fifth of the hip's or a third of the ankle's torque cap, which a runaway reaches.
+  double hold_runaway_Nm = 5.0;
   double overspeed_factor = 1.5;         // |qd| above factor * velocity_max: immediate disable
   double advisory_fraction = 0.8;        // "near the limit" advisories above this fraction
   double soft_limit_approach_rad = 0.05;  // advisory band inside the soft limits
@@ -305,6 +311,8 @@ class Supervisor {
   std::uint8_t cut_after_stop_ = 0;  // category-1 joints: cut when the stop is over
   Vec3 hold_q_ = Vec3::Zero();         // the hold target (the reference at the hold's start)
   Vec3 hold_offset_rad_ = Vec3::Zero();  // |measured - target| then: widens the window
+  Vec3 hold_torque_Nm_ = Vec3::Zero();   // the measured torque then: what holding the pose takes
+  std::uint8_t overpowered_ = 0;         // held joints out of their window, their drives pushing back
   bool stop_pending_ = false;  // a stop was requested between cycles: begins next update
   hal::TimeNs stop_started_ns_ = 0;
   std::uint64_t stop_started_cycle_ = 0;

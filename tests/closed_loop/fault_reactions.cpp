@@ -176,7 +176,7 @@ TEST(ClosedLoopReaction, AnAnkleEncoderJumpDuringKneeMotionStopsTheKneeThenHolds
 struct PushRun {
   SessionResult result;
   std::vector<Cycle> log;
-  std::optional<double> hold_s, push_s, cut_seen_s;
+  std::optional<double> hold_s, push_s, cut_seen_s, overpowered_s;
   double window_rad = 0.0;
 };
 
@@ -196,13 +196,16 @@ PushRun push_a_held_hip(double push_Nm) {
     // The push builds up at 50 N m/s (a patient leaning in, not a blow that would swing the
     // rest of the leg against its holds) and stays at push_Nm.
     if (out.push_s && !push_released) plant.set_external_torque(0, std::min(push_Nm, 50.0 * (t_s - *out.push_s)));
-    // The patient lets go 30 ms after the hip has given way (cut).
-    if (out.push_s && !push_released && (sup.cut_joints() & 0b001u) != 0) {
-      if (!out.cut_seen_s) out.cut_seen_s = t_s;
-      if (t_s - *out.cut_seen_s >= 0.03) {
-        plant.set_external_torque(0, 0.0);
-        push_released = true;
-      }
+    // The patient lets go 30 ms after the hip has given way (cut) or the hold was recorded as
+    // overpowered.
+    if (out.push_s && !out.overpowered_s && (sup.fault_bits() & fault_bit(FaultCode::kHoldOverpowered)) != 0) {
+      out.overpowered_s = t_s;
+    }
+    if (out.push_s && !push_released && (sup.cut_joints() & 0b001u) != 0 && !out.cut_seen_s) out.cut_seen_s = t_s;
+    const std::optional<double> gave_way = out.cut_seen_s ? out.cut_seen_s : out.overpowered_s;
+    if (gave_way && !push_released && t_s - *gave_way >= 0.03) {
+      plant.set_external_torque(0, 0.0);
+      push_released = true;
     }
   };
   SessionOptions o;
@@ -218,56 +221,46 @@ PushRun push_a_held_hip(double push_Nm) {
   return out;
 }
 
-TEST(ClosedLoopReaction, ACategoryTwoHoldIsCutWhenThePatientPushesAHeldJointOutOfItsWindow) {
+TEST(ClosedLoopReaction, AHoldThePatientOverpowersIsNotHandedToThemButHeldAndRecorded) {
   const PushRun r = push_a_held_hip(40.0);  // into flexion, beyond the drive's stall torque
   ASSERT_EQ(r.result.end, SessionEnd::kFault) << r.result.reason;
   ASSERT_FALSE(r.result.faults.empty());
   EXPECT_EQ(r.result.faults.front().code, FaultCode::kTrackingError);
-  EXPECT_EQ(stop_category(FaultCode::kTrackingError), StopCategory::k2);
   ASSERT_TRUE(r.hold_s.has_value());
   ASSERT_TRUE(r.push_s.has_value());
-  // Every fault after the push is a hold-motion cut, and the pushed hip is among them (as it
-  // yields the shank swings against the knee's hold too, which may leave its window first).
-  std::array<std::optional<double>, 3> cut_s;
+  ASSERT_TRUE(r.overpowered_s.has_value()) << "the push never took the hip out of its window";
+  // The push takes the hip out of its window against its drive (and, as it yields, the shank
+  // swings the knee out of its own, which may come first): hold-overpowered on the hip, and
+  // nothing is cut (the drive is the only resistance each has).
+  std::optional<SessionFault> hip;
   for (const SessionFault& f : r.result.faults) {
     if (f.t_s <= *r.push_s) continue;
-    EXPECT_EQ(f.code, FaultCode::kHoldMotion) << fault_name(f.code);
-    ASSERT_GE(f.joint, 0);
-    const auto j = static_cast<std::size_t>(f.joint);
-    EXPECT_FALSE(cut_s[j].has_value()) << "cut once";
-    cut_s[j] = f.t_s;
+    EXPECT_EQ(f.code, FaultCode::kHoldOverpowered) << fault_name(f.code) << " on joint " << f.joint;
     EXPECT_GT(std::fabs(f.value), r.window_rad);
+    if (f.joint == 0 && !hip) hip = f;
   }
-  ASSERT_TRUE(cut_s[0].has_value()) << "the pushed hip was never cut";
-  EXPECT_FALSE(cut_s[2].has_value()) << "the ankle held";
-  // The truth agrees: each cut joint was truly one window (widened by its distance from the
-  // hold pose when the hold began) from its hold pose when it was cut, within what the
-  // estimate and one cycle of motion make of it.
+  ASSERT_TRUE(hip.has_value()) << "the hip's hold was never recorded as overpowered";
   const double t_power_off = r.log.back().t_s - 0.0015;
-  for (std::size_t j = 0; j < 3; ++j) {
-    double q_target = NAN, e0 = NAN, q_cut = NAN;
-    for (const Cycle& c : r.log) {
-      if (std::fabs(c.t_s - *r.push_s) < 0.5e-3) {
-        q_target = c.hold_pose_rad[j];
-        e0 = c.hold_offset_rad[j];
-      }
-      if (cut_s[j] && std::fabs(c.t_s - *cut_s[j]) < 0.5e-3) q_cut = c.q_true_rad[j];
-    }
-    ASSERT_TRUE(std::isfinite(q_target) && std::isfinite(e0));
-    EXPECT_LT(e0, 0.5 * kDeg) << j << ": the hold began close to its pose";
-    if (cut_s[j]) {
-      EXPECT_NEAR(std::fabs(q_cut - q_target), r.window_rad + e0, 0.5 * kDeg) << j;
-      std::printf("hold-motion on the %s %.3f s after the push began, %.3f deg (true) from its hold pose\n",
-                  hal::kJointNames[j], *cut_s[j] - *r.push_s, (q_cut - q_target) / kDeg);
-    }
-    // Cut by the fault's own command (the plant opens the bridge as it takes it); powered until
-    // then, and to the end when never cut.
-    for (const Cycle& c : r.log) {
-      if (c.t_s < *r.hold_s || c.t_s >= t_power_off) continue;
-      const bool off = cut_s[j] && c.t_s > *cut_s[j] - 0.5e-3;
-      EXPECT_EQ(c.bridge_on[j], !off) << hal::kJointNames[j] << " t = " << c.t_s;
+  double q_target = NAN;
+  for (const Cycle& c : r.log) {
+    if (std::fabs(c.t_s - *r.push_s) < 0.5e-3) q_target = c.hold_pose_rad[0];
+    if (c.t_s < *r.hold_s || c.t_s >= t_power_off) continue;
+    EXPECT_TRUE(c.bridge_on[0] && c.bridge_on[1] && c.bridge_on[2]) << "t = " << c.t_s;
+  }
+  ASSERT_TRUE(std::isfinite(q_target));
+  // The patient lets go 30 ms after the hold was overpowered: the hold brings the hip back
+  // into its window within a second, true angles.
+  double back_in_s = NAN;
+  for (const Cycle& c : r.log) {
+    if (c.t_s > *r.overpowered_s + 0.03 && std::fabs(c.q_true_rad[0] - q_target) < r.window_rad) {
+      back_in_s = c.t_s - (*r.overpowered_s + 0.03);
+      break;
     }
   }
+  ASSERT_TRUE(std::isfinite(back_in_s)) << "the hip never came back into its window";
+  EXPECT_LT(back_in_s, 1.0);
+  std::printf("hold-overpowered on the hip %.3f s after the push began; back in its window %.3f s after the release\n",
+              hip->t_s - *r.push_s, back_in_s);
 }
 
 TEST(ClosedLoopReaction, APushTheHoldCarriesInsideItsWindowIsNotAFault) {

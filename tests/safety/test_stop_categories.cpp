@@ -31,7 +31,8 @@ TEST(StopCategories, EveryCodeHasTheDocumentedCategoryAndScope) {
       {C::kSoftLimit, {k2, joint}},          {C::kHardLimit, {k0, joint}},
       {C::kVelocityLimit, {k2, joint}},      {C::kTrackingError, {k2, joint}},
       {C::kHardLimitPredicted, {k2, joint}}, {C::kOverspeed, {k0, joint}},
-      {C::kHoldMotion, {k0, joint}},         {C::kOvercurrent, {k0, joint}},
+      {C::kHoldMotion, {k0, joint}},         {C::kHoldOverpowered, {k2, joint}},
+      {C::kOvercurrent, {k0, joint}},
       {C::kEncoderJump, {k0, joint}},        {C::kEncoderFrozen, {k0, joint}},
       {C::kStaleFeedback, {k0, joint}},      {C::kJointSensorMismatch, {k0, joint}},
       {C::kJointSensorLost, {k0, joint}},    {C::kDriveFault, {k0, joint}},
@@ -54,6 +55,9 @@ TEST(StopCategories, EveryCodeHasTheDocumentedCategoryAndScope) {
   EXPECT_EQ(fault_scope(static_cast<FaultCode>(999)), all);
   EXPECT_EQ(static_cast<int>(FaultCode::kHoldMotion), 16);
   EXPECT_STREQ(fault_name(FaultCode::kHoldMotion), "hold-motion");
+  EXPECT_EQ(static_cast<int>(FaultCode::kHoldOverpowered), 17);
+  EXPECT_STREQ(fault_name(FaultCode::kHoldOverpowered), "hold-overpowered");
+  EXPECT_EQ(fault_bit(FaultCode::kHoldOverpowered), 1u << 7);
 }
 
 // Steps until the controlled stop in progress is over (the synthetic reference never reports
@@ -134,8 +138,10 @@ TEST(StopCategories, ACategoryTwoStopHoldsAndMotionBeyondTheWindowCutsThatJoint)
   // Pushed (the estimate moves) to just inside the window: nothing.
   w.estimate.q_rad[0] = 0.99 * window;
   for (int i = 0; i < 50; ++i) ASSERT_FALSE(w.step().new_fault);
-  // Beyond it: the hip is cut (category 0, its scope), the knee and ankle go on holding.
+  // Beyond it, its own drive pushing it there: the hip is cut (category 0, its scope), the
+  // knee and ankle go on holding.
   w.estimate.q_rad[0] = 1.01 * window;
+  w.estimate.torque_Nm[0] = w.limits.hold_runaway_Nm;
   const SupervisorVerdict cut = w.step();
   ASSERT_TRUE(cut.new_fault);
   EXPECT_EQ(cut.fault, FaultCode::kHoldMotion);
@@ -145,15 +151,92 @@ TEST(StopCategories, ACategoryTwoStopHoldsAndMotionBeyondTheWindowCutsThatJoint)
   EXPECT_EQ(cut.state, SafetyState::kFault);
   EXPECT_TRUE(w.sup.holding());
   EXPECT_NEAR(w.sup.faults()[w.sup.fault_count() - 1].value, 1.01 * window, 1e-12);
-  // The other two pushed as well: nothing is left holding, every drive goes off.
+  // The other two driven out as well: nothing is left holding, every drive goes off.
   w.estimate.q_rad[1] = 1.01 + 2.0 * window;
   w.estimate.q_rad[2] = -2.0 * window;
+  w.estimate.torque_Nm[1] = w.limits.hold_runaway_Nm;
+  w.estimate.torque_Nm[2] = -w.limits.hold_runaway_Nm;
   const SupervisorVerdict off = w.step();
   EXPECT_TRUE(off.new_fault);
   EXPECT_FALSE(off.drives_enabled);
   EXPECT_FALSE(off.output_allowed);
   EXPECT_FALSE(w.sup.holding());
   EXPECT_EQ(w.sup.state(), SafetyState::kFault);
+}
+
+// Who moves a held joint decides: its drive pushing it the way it goes, by itself and beyond
+// what holding takes, by hold_runaway_Nm or more, means the hold failed and it is cut;
+// anything less (pushing back at a patient, giving all it has against gravity, giving up
+// support to a leg lifted against gravity) is the hold overpowered from outside: it goes on,
+// also past a limit.
+TEST(StopCategories, AHoldOverpoweredFromOutsideGoesOnHoldingAndOneItsDriveMovesIsCut) {
+  SyntheticWorld w;
+  ASSERT_TRUE(w.run());
+  w.estimate_is_truth = false;
+  w.estimate.q_rad << 0.0, 1.01, 0.0;
+  w.estimate.torque_Nm << 0.0, 0.0, 0.0;
+  w.reference_is_truth = false;
+  w.reference.q_rad = w.estimate.q_rad;
+  ASSERT_EQ(w.step().fault, FaultCode::kSoftLimit);
+  finish_stop(w);
+  ASSERT_TRUE(w.sup.holding());
+  const double window = w.limits.standstill_window_rad;
+  const double runaway = w.limits.hold_runaway_Nm;
+  // Out of the window towards +q with the hip's drive pushing +q by the runaway threshold
+  // (the hold took 0 N m): its own drive moves it, hold-motion, cut.
+  {
+    SyntheticWorld driven = w;
+    driven.estimate.q_rad[0] = 1.01 * window;
+    driven.estimate.torque_Nm[0] = runaway;
+    const SupervisorVerdict v = driven.step();
+    ASSERT_TRUE(v.new_fault);
+    EXPECT_EQ(v.fault, FaultCode::kHoldMotion);
+    EXPECT_FALSE(v.joint_enabled[0]);
+    EXPECT_TRUE(v.joint_enabled[1] && v.joint_enabled[2]);
+  }
+  // Pushing +q by just under it (jostled, a weak push along): overpowered, recorded, held.
+  w.estimate.q_rad[0] = 1.01 * window;
+  w.estimate.torque_Nm[0] = 0.99 * runaway;
+  const SupervisorVerdict over = w.step();
+  ASSERT_TRUE(over.new_fault);
+  EXPECT_EQ(over.fault, FaultCode::kHoldOverpowered);
+  EXPECT_EQ(over.fault_joint, 0);
+  EXPECT_TRUE(over.joint_enabled[0] && over.joint_enabled[1] && over.joint_enabled[2]);
+  EXPECT_TRUE(over.output_allowed);
+  EXPECT_TRUE(w.sup.holding());
+  // Pushed on past the hard limit, the drive pushing back: on record, still held.
+  w.estimate.q_rad[0] = w.limits.joints[0].hard_max_rad + 0.01;
+  w.estimate.torque_Nm[0] = -20.0;
+  const SupervisorVerdict past = w.step();
+  ASSERT_TRUE(past.new_fault);
+  EXPECT_EQ(past.fault, FaultCode::kHardLimit);
+  EXPECT_TRUE(past.joint_enabled[0]);
+  // The drive turns to push the way the joint goes: the hold failed, the hip is cut, the
+  // others hold on.
+  w.estimate.torque_Nm[0] = runaway;
+  const SupervisorVerdict cut = w.step();
+  ASSERT_TRUE(cut.new_fault);
+  EXPECT_EQ(cut.fault, FaultCode::kHoldMotion);
+  EXPECT_FALSE(cut.joint_enabled[0]);
+  EXPECT_TRUE(cut.joint_enabled[1] && cut.joint_enabled[2]);
+  // Sinking under a load beyond the caps: the hold took 30 N m up (+q), the drive gives its
+  // 27 N m up while the knee goes down: overpowered, held.
+  SyntheticWorld sink;
+  ASSERT_TRUE(sink.run());
+  sink.estimate_is_truth = false;
+  sink.estimate.q_rad << 0.0, 1.01, 0.0;
+  sink.estimate.torque_Nm << 0.0, 30.0, 0.0;
+  sink.reference_is_truth = false;
+  sink.reference.q_rad = sink.estimate.q_rad;
+  ASSERT_EQ(sink.step().fault, FaultCode::kSoftLimit);
+  finish_stop(sink);
+  ASSERT_TRUE(sink.sup.holding());
+  sink.estimate.q_rad[1] = 1.01 - 1.01 * window;
+  sink.estimate.torque_Nm[1] = 27.0;
+  const SupervisorVerdict sank = sink.step();
+  ASSERT_TRUE(sank.new_fault);
+  EXPECT_EQ(sank.fault, FaultCode::kHoldOverpowered);
+  EXPECT_TRUE(sank.joint_enabled[1]);
 }
 
 TEST(StopCategories, ARobotWideFaultWhileHoldingCutsEverything) {
