@@ -60,10 +60,11 @@ TEST(FaultCodes, NamesAndBitsAreUniqueAndEveryCodeHasThem) {
 TEST(FaultCodes, OnlyTrustedMotionFaultsGetAControlledStop) {
   for (FaultCode c : kAllFaultCodes) {
     // ...and the winding temperature, which trips with a margin below the winding's limit;
-    // and a predicted hard-limit crossing, where a cut is what would produce the breach.
+    // a predicted hard-limit crossing, where a cut is what would produce the breach; and a hold
+    // overpowered from outside, where a cut would hand the joint to what overpowers it.
     const bool controlled = c == FaultCode::kSoftLimit || c == FaultCode::kVelocityLimit ||
                             c == FaultCode::kTrackingError || c == FaultCode::kWindingTemperature ||
-                            c == FaultCode::kHardLimitPredicted;
+                            c == FaultCode::kHardLimitPredicted || c == FaultCode::kHoldOverpowered;
     EXPECT_EQ(fault_reaction(c) == FaultReaction::kControlledStop, controlled) << fault_name(c);
   }
   EXPECT_EQ(fault_reaction(static_cast<FaultCode>(999)), FaultReaction::kImmediateDisable);
