@@ -67,6 +67,20 @@ void finish_stop(SyntheticWorld& w) {
   ASSERT_NE(w.sup.state(), SafetyState::kStopping);
 }
 
+// The estimate says the knee is past soft_max (the drives giving `torque_Nm`): category 2, a
+// stop, then a hold of all; true when the hold began.
+bool hold_after_a_knee_soft_limit(SyntheticWorld& w, const Vec3& torque_Nm) {
+  if (!w.run()) return false;
+  w.estimate_is_truth = false;
+  w.estimate.q_rad << 0.0, 1.01, 0.0;
+  w.estimate.torque_Nm = torque_Nm;
+  w.reference_is_truth = false;
+  w.reference.q_rad = w.estimate.q_rad;
+  if (w.step().fault != FaultCode::kSoftLimit) return false;
+  finish_stop(w);
+  return w.sup.holding();
+}
+
 TEST(StopCategories, AJointEncoderJumpCutsThatJointOnlyAndTheOthersStopThenHold) {
   SyntheticWorld w;
   ASSERT_TRUE(w.run());
@@ -171,15 +185,7 @@ TEST(StopCategories, ACategoryTwoStopHoldsAndMotionBeyondTheWindowCutsThatJoint)
 // also past a limit.
 TEST(StopCategories, AHoldOverpoweredFromOutsideGoesOnHoldingAndOneItsDriveMovesIsCut) {
   SyntheticWorld w;
-  ASSERT_TRUE(w.run());
-  w.estimate_is_truth = false;
-  w.estimate.q_rad << 0.0, 1.01, 0.0;
-  w.estimate.torque_Nm << 0.0, 0.0, 0.0;
-  w.reference_is_truth = false;
-  w.reference.q_rad = w.estimate.q_rad;
-  ASSERT_EQ(w.step().fault, FaultCode::kSoftLimit);
-  finish_stop(w);
-  ASSERT_TRUE(w.sup.holding());
+  ASSERT_TRUE(hold_after_a_knee_soft_limit(w, Vec3::Zero()));
   const double window = w.limits.standstill_window_rad;
   const double runaway = w.limits.hold_runaway_Nm;
   // Out of the window towards +q with the hip's drive pushing +q by the runaway threshold
@@ -222,15 +228,7 @@ TEST(StopCategories, AHoldOverpoweredFromOutsideGoesOnHoldingAndOneItsDriveMoves
   // Sinking under a load beyond the caps: the hold took 30 N m up (+q), the drive gives its
   // 27 N m up while the knee goes down: overpowered, held.
   SyntheticWorld sink;
-  ASSERT_TRUE(sink.run());
-  sink.estimate_is_truth = false;
-  sink.estimate.q_rad << 0.0, 1.01, 0.0;
-  sink.estimate.torque_Nm << 0.0, 30.0, 0.0;
-  sink.reference_is_truth = false;
-  sink.reference.q_rad = sink.estimate.q_rad;
-  ASSERT_EQ(sink.step().fault, FaultCode::kSoftLimit);
-  finish_stop(sink);
-  ASSERT_TRUE(sink.sup.holding());
+  ASSERT_TRUE(hold_after_a_knee_soft_limit(sink, Vec3(0.0, 30.0, 0.0)));
   sink.estimate.q_rad[1] = 1.01 - 1.01 * window;
   sink.estimate.torque_Nm[1] = 27.0;
   const SupervisorVerdict sank = sink.step();
