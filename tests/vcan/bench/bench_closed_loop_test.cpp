@@ -225,10 +225,38 @@ TEST(BenchFaults, DriveFault) {
                   {FaultCode::kDriveFault}, 2, 1});
 }
 
-TEST(BenchFaults, EncoderGlitch) {
-  run_fault_case({"knee encoder glitch",
-                  [](tools::FaultPlan& p) { p.encoder_glitches.push_back(tools::parse_joint_at("knee@0.6", true, true)); },
-                  {FaultCode::kEncoderJump}, 1, 1});
+// The bench board has joint sensors: a motor-encoder jump names the failed channel, so the knee
+// is held with power on its joint sensor (category 2) and nothing is cut (firmware/safety/
+// README.md, "Holding on the healthy channel"): every enable bit stays high through the stop
+// and the hold that follows, until the session's observation ends.
+TEST(BenchFaults, EncoderGlitchHoldsTheKneeOnItsJointSensor) {
+  tools::EmulatorConfig cfg = bench::bench_emulator_config();
+  cfg.faults.encoder_glitches.push_back(tools::parse_joint_at("knee@0.6", true, true));
+  bench::EmulatorThread emu(cfg);
+  const firmware::SessionResult r = firmware::run_session(session(1.2));
+  emu.stop();
+  ASSERT_EQ(r.end, SessionEnd::kFault) << describe(r);
+  ASSERT_FALSE(r.faults.empty());
+  EXPECT_EQ(r.faults.front().code, FaultCode::kEncoderJump) << describe(r);
+  EXPECT_EQ(r.faults.front().joint, 1) << describe(r);
+  EXPECT_EQ(r.faults.front().category, firmware::StopCategory::k2) << describe(r);
+  EXPECT_EQ(r.faults.front().diagnosis, firmware::ChannelDiagnosis::kMotorEncoderJump) << describe(r);
+  const auto& inj = emu.drives().injections();
+  ASSERT_FALSE(inj.empty());
+  const std::uint64_t n = inj.front().cycle;
+  const auto& cmds = emu.drives().commands();
+  ASSERT_TRUE(enabled_at(cmds, n)) << "the fault must hit a running session (cycle " << n << ")";
+  // Longer than the controlled stop (stop_time_s 0.35 s at 1 kHz): the hold that follows it.
+  const std::uint64_t held_cycles = 400;
+  std::uint64_t seen = 0;
+  for (const auto& c : cmds) {
+    if (c.cycle < n || c.cycle >= n + held_cycles) continue;
+    ++seen;
+    EXPECT_EQ(c.enable_mask, 0x7) << "cycle " << c.cycle << ": a joint was let go";
+  }
+  EXPECT_GE(seen, held_cycles / 2) << "too few commands after the glitch";
+  std::printf("knee encoder glitch: injected at cycle %llu, every drive enabled through cycle %llu; %s\n",
+              static_cast<unsigned long long>(n), static_cast<unsigned long long>(n + held_cycles - 1), describe(r).c_str());
 }
 
 // The drives' logic loses power (llrr-drive-emu --no-ack): nothing answers and the controller's
